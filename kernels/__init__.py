@@ -1,0 +1,1 @@
+"""Warp kernels and functions: the mathematics of warpsph (installed as ``warpsph.kernels``)."""

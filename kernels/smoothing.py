@@ -1,0 +1,109 @@
+"""Smoothing kernels W(r, h) and their radial derivatives.
+
+Convention (used everywhere in warpsph): ``h`` is the *smoothing length*; a kernel's support
+radius is ``r_c = kappa * h`` with ``kappa = 2`` for Wendland C2 and ``kappa = 3`` for the
+quintic spline. The seed writes h for the support radius: its h is our ``r_c``. The one place
+that converts is :meth:`SmoothingKernel.support`.
+
+Each kernel is a dimensionless shape ``f(q)`` of ``q = r / r_c`` in [0, 1]; the normalisation
+``W(r) = sigma_d / h^d * f(r / r_c)`` is computed on the host by :meth:`SmoothingKernel.norm`
+so that one Warp function serves 2D and 3D.
+
+References: Wendland (1995), Dehnen and Aly (2012) MNRAS 425; Morris, Fox and Zhu (1997)
+J. Comput. Phys. 136 (quintic spline).
+"""
+
+from dataclasses import dataclass
+import math
+
+import warp as wp
+
+
+@wp.func
+def wendland_c2(q: float) -> float:
+    """Wendland C2 shape (1 - q)^4 (1 + 4 q), q = r / r_c."""
+    if q >= 1.0:
+        return 0.0
+    a = 1.0 - q
+    return a * a * a * a * (1.0 + 4.0 * q)
+
+
+@wp.func
+def wendland_c2_dq(q: float) -> float:
+    """d/dq of the Wendland C2 shape: -20 q (1 - q)^3."""
+    if q >= 1.0:
+        return 0.0
+    a = 1.0 - q
+    return -20.0 * q * a * a * a
+
+
+@wp.func
+def quintic_spline(q: float) -> float:
+    """Quintic spline shape (3-s)^5 - 6 (2-s)^5 + 15 (1-s)^5 (positive parts), s = 3 q = r / h."""
+    s = 3.0 * q
+    f = 0.0
+    if s < 3.0:
+        a = 3.0 - s
+        f += a * a * a * a * a
+    if s < 2.0:
+        a = 2.0 - s
+        f -= 6.0 * a * a * a * a * a
+    if s < 1.0:
+        a = 1.0 - s
+        f += 15.0 * a * a * a * a * a
+    return f
+
+
+@wp.func
+def quintic_spline_dq(q: float) -> float:
+    """d/dq of the quintic spline shape."""
+    s = 3.0 * q
+    f = 0.0
+    if s < 3.0:
+        a = 3.0 - s
+        f -= a * a * a * a
+    if s < 2.0:
+        a = 2.0 - s
+        f += 6.0 * a * a * a * a
+    if s < 1.0:
+        a = 1.0 - s
+        f -= 15.0 * a * a * a * a
+    return 15.0 * f
+
+
+@dataclass(frozen=True)
+class SmoothingKernel:
+    """A smoothing kernel: shape functions and host-side normalisation."""
+
+    name: str
+    kappa: float  # support radius / smoothing length
+    sigma2: float  # W = sigma_d / h^d * f(q) in 2D
+    sigma3: float  # ... in 3D
+    shape: object  # wp.func f(q)
+    shape_dq: object  # wp.func df/dq
+
+    def support(self, h: float) -> float:
+        """Support radius r_c [m] for smoothing length h [m] (the seed's h)."""
+        return self.kappa * h
+
+    def norm(self, dim: int, h: float) -> float:
+        """Normalisation sigma_d / h^d [1/m^d]."""
+        return (self.sigma2 if dim == 2 else self.sigma3) / h**dim
+
+
+KERNELS = {
+    # Dehnen and Aly 2012, table 1, with r_c = 2 h: 7/(pi r_c^2) and 21/(2 pi r_c^3)
+    "wendland_c2": SmoothingKernel("wendland_c2", 2.0, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi),
+                                   wendland_c2, wendland_c2_dq),
+    # Morris et al. 1997: 7/(478 pi h^2) and 1/(120 pi h^3)
+    "quintic": SmoothingKernel("quintic", 3.0, 7.0 / (478.0 * math.pi), 1.0 / (120.0 * math.pi),
+                               quintic_spline, quintic_spline_dq),
+}
+
+
+def get_kernel(name: str) -> SmoothingKernel:
+    """The smoothing kernel called ``name``; a clear error names the ones there are."""
+    try:
+        return KERNELS[name]
+    except KeyError:
+        raise ValueError(f"kernel={name!r} is not a smoothing kernel; allowed: {sorted(KERNELS)}") from None

@@ -1,0 +1,143 @@
+"""H5MD 1.1 output and checkpoints, written so that a crash never leaves a half-written result.
+
+A run writes ``DIR/NAME.h5.part`` while it goes and renames it to ``DIR/NAME.h5`` when it ends
+(``/parameters`` attribute ``status``: "running", then "complete"). Checkpoints are separate
+files, each written to a temporary name and renamed, so the last one is always whole.
+
+Layout (H5MD 1.1): ``/h5md`` (version, creator), ``/particles/all/<field>/{value,step,time}``
+with ``position`` [m], ``velocity`` [m/s], ``density`` [kg/m^d], ``pressure`` [Pa],
+``number_density`` [1/m^d], ``species`` (phase id), ``id`` (persistent particle id), and
+``mass`` [kg] (fixed); ``/particles/all/box``; ``/parameters`` with the run's parameters as JSON
+(SI units), the warpsph version, device and seed; ``/observables`` for scenario results.
+Particles are stored in id order in every frame.
+"""
+
+import json
+import os
+
+import h5py
+import numpy as np
+
+from warpsph.state import PRIMARY
+
+FRAME_FIELDS = {  # H5MD name -> (state field, unit)
+    "position": ("x", "m"),
+    "velocity": ("v", "m s-1"),
+    "density": ("rho", "kg m-d"),
+    "pressure": ("p", "Pa"),
+    "number_density": ("n", "m-d"),
+    "species": ("phase", ""),
+    "id": ("pid", ""),
+}
+
+
+def atomic_path(path: str) -> str:
+    return path + ".tmp"
+
+
+class H5MDWriter:
+    """Appends frames to ``path + '.part'``; ``close(complete=True)`` renames it to ``path``."""
+
+    def __init__(self, path: str, *, parameters: dict, meta: dict, domain, dim: int, mass: np.ndarray,
+                 resume: bool = False):
+        self.path = path
+        self.part = path + ".part"
+        if resume and os.path.exists(self.part):
+            self.f = h5py.File(self.part, "a")
+            return
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        self.f = f = h5py.File(self.part, "w")
+        h = f.create_group("h5md")
+        h.attrs["version"] = np.array([1, 1], dtype=np.int32)
+        h.create_group("creator").attrs.update({"name": "warpsph", "version": meta["version"]})
+        h.create_group("author").attrs["name"] = meta.get("author", "warpsph user")
+        all_ = f.create_group("particles/all")
+        box = all_.create_group("box")
+        box.attrs["dimension"] = np.int32(dim)
+        box.attrs["boundary"] = np.array([b"periodic" if p else b"none" for p in domain.periodic[:dim]])
+        box.create_dataset("edges", data=(np.asarray(domain.hi) - np.asarray(domain.lo))[:dim])
+        box.create_dataset("lower", data=np.asarray(domain.lo)[:dim])
+        all_.create_dataset("mass", data=mass)
+        for name, (_, unit) in FRAME_FIELDS.items():
+            g = all_.create_group(name)
+            g.attrs["unit"] = unit
+        prm = f.create_group("parameters")
+        prm.attrs["json"] = json.dumps(parameters, sort_keys=True)
+        for key, value in meta.items():
+            prm.attrs[key] = value
+        prm.attrs["status"] = "running"
+        f.create_group("observables")
+        f.flush()
+
+    def truncate_after(self, step: int):
+        """Drop frames after ``step`` (a restart rewrites them)."""
+        for name in FRAME_FIELDS:
+            g = self.f[f"particles/all/{name}"]
+            if "step" not in g:
+                continue
+            keep = int(np.searchsorted(g["step"][:], step, side="right"))
+            for ds in ("value", "step", "time"):
+                g[ds].resize(keep, axis=0)
+
+    def write_frame(self, step: int, time: float, host: dict, dim: int):
+        """Append one frame; ``host`` holds state fields sorted by particle id."""
+        for name, (key, _) in FRAME_FIELDS.items():
+            data = host[key]
+            if data.ndim == 2:
+                data = data[:, :dim]
+            g = self.f[f"particles/all/{name}"]
+            if "value" not in g:
+                g.create_dataset("value", data=data[None], maxshape=(None,) + data.shape, chunks=(1,) + data.shape)
+                g.create_dataset("step", data=np.array([step], dtype=np.int64), maxshape=(None,))
+                g.create_dataset("time", data=np.array([time]), maxshape=(None,))
+            else:
+                k = g["step"].shape[0]
+                for ds in ("value", "step", "time"):
+                    g[ds].resize(k + 1, axis=0)
+                g["value"][k] = data
+                g["step"][k] = step
+                g["time"][k] = time
+        self.f.flush()
+
+    def set_status(self, status: str, **attrs):
+        self.f["parameters"].attrs["status"] = status
+        self.f["parameters"].attrs.update(attrs)
+        self.f.flush()
+
+    def write_observables(self, results: dict):
+        obs = self.f["observables"]
+        for key, value in results.items():
+            if key in obs:
+                del obs[key]
+            obs.create_dataset(key, data=np.asarray(value))
+
+    def close(self, complete: bool):
+        if complete:
+            self.set_status("complete")
+        self.f.close()
+        if complete:
+            os.replace(self.part, self.path)
+
+
+def write_checkpoint(path: str, host: dict, *, step: int, time: float, parameters: dict, meta: dict):
+    """Write the primary state fields to ``path`` atomically (temporary file, then rename)."""
+    tmp = atomic_path(path)
+    with h5py.File(tmp, "w") as f:
+        for name in PRIMARY:
+            f.create_dataset(name, data=host[name])
+        f.attrs["step"] = step
+        f.attrs["time"] = time
+        f.attrs["json"] = json.dumps(parameters, sort_keys=True)
+        for key, value in meta.items():
+            f.attrs[key] = value
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path: str):
+    """(arrays, step, time, parameters) from a checkpoint file."""
+    try:
+        with h5py.File(path, "r") as f:
+            arrays = {name: f[name][:] for name in PRIMARY}
+            return arrays, int(f.attrs["step"]), float(f.attrs["time"]), json.loads(f.attrs["json"])
+    except (OSError, KeyError) as exc:
+        raise ValueError(f"restart file {path!r} is not a warpsph checkpoint: {exc}") from None

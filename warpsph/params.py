@@ -1,0 +1,94 @@
+"""Scenario parameters: defaults with units, parsing of ``name=value`` strings, range checks.
+
+Values from the command line or a file are parsed by the type of their default (float, int,
+bool, str, tuple of floats); nothing is ``eval``'d. Every check names the parameter, the value
+and what is allowed, and runs before any work.
+"""
+
+from dataclasses import dataclass
+import json
+import math
+
+
+class ParameterError(ValueError):
+    """A parameter that is unknown, unparsable or out of its allowed range."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: default value, unit, meaning and allowed values."""
+
+    default: object
+    unit: str
+    doc: str
+    low: float | None = None  # smallest allowed value
+    high: float | None = None  # largest allowed value
+    low_open: bool = False  # True: value must be > low
+    choices: tuple | None = None
+
+    def allowed(self) -> str:
+        if self.choices is not None:
+            return "one of " + ", ".join(map(str, self.choices))
+        parts = []
+        if self.low is not None:
+            parts.append(f"{'>' if self.low_open else '>='} {self.low:g}")
+        if self.high is not None:
+            parts.append(f"<= {self.high:g}")
+        return " and ".join(parts) if parts else "any value"
+
+    def parse(self, name: str, text: str):
+        """Parse ``text`` into the default's type."""
+        kind = type(self.default)
+        try:
+            if kind is bool:
+                if text.lower() not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError
+                return text.lower() in ("true", "1", "yes")
+            if kind is tuple:
+                return tuple(float(t) for t in text.split(",") if t.strip())
+            return kind(text)
+        except ValueError:
+            raise ParameterError(f"parameter {name!r}: cannot read {text!r} as {kind.__name__}") from None
+
+    def check(self, name: str, value):
+        values = value if isinstance(value, tuple) else (value,)
+        for item in values:
+            bad = False
+            if self.choices is not None:
+                bad = item not in self.choices
+            elif isinstance(item, (int, float)) and not isinstance(item, bool):
+                bad = not math.isfinite(item)
+                if self.low is not None:
+                    bad |= item <= self.low if self.low_open else item < self.low
+                if self.high is not None:
+                    bad |= item > self.high
+            if bad:
+                unit = f" [{self.unit}]" if self.unit else ""
+                raise ParameterError(f"parameter {name!r} = {value!r}{unit} is not allowed: must be {self.allowed()}")
+
+
+def resolve(spec: dict, overrides: dict | None = None) -> dict:
+    """Defaults of ``spec`` updated by ``overrides`` (strings or values), each checked."""
+    values = {name: p.default for name, p in spec.items()}
+    for name, value in (overrides or {}).items():
+        if name not in spec:
+            raise ParameterError(f"unknown parameter {name!r}; allowed: {', '.join(sorted(spec))}")
+        values[name] = spec[name].parse(name, value) if isinstance(value, str) else value
+    for name, value in values.items():
+        spec[name].check(name, value)
+    return values
+
+
+def parse_assignments(items) -> dict:
+    """``["a=1", "b=x"]`` -> ``{"a": "1", "b": "x"}``."""
+    out = {}
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise ParameterError(f"--set expects name=value, got {item!r}")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def to_json(values: dict) -> str:
+    return json.dumps(values, sort_keys=True)

@@ -1,0 +1,172 @@
+"""Running a scenario: time-step schedule, output frames, checkpoints, restart, progress."""
+
+from dataclasses import dataclass
+import math
+import os
+import sys
+import time as wallclock
+
+import numpy as np
+import warp as wp
+
+from warpsph import __version__
+from warpsph.io import H5MDWriter, read_checkpoint, write_checkpoint
+from warpsph.params import ParameterError, resolve
+from warpsph.solver import InstabilityError, Solver
+from warpsph.state import PRIMARY, ParticleState
+
+CHECK_EVERY = 50  # steps between host-side checks of the fault flag
+
+
+def schedule(t_out, dt_max: float):
+    """Equal steps inside each output interval, none above dt_max: [(t_start, dt, n_steps), ...]."""
+    out, t = [], 0.0
+    for t_next in t_out:
+        n = max(1, math.ceil((t_next - t) / dt_max * (1 - 1e-12)))
+        out.append((t, (t_next - t) / n, n))
+        t = t_next
+    return out
+
+
+def choose_dt(setup) -> tuple:
+    """(dt_max, name of the limit that sets it); a fixed dt above a limit is an error."""
+    limits = setup.fluid.dt_limits()
+    name = min(limits, key=limits.get)
+    if setup.dt > 0:
+        if setup.dt > limits[name]:
+            raise ParameterError(f"parameter 'dt' = {setup.dt:g} s is above the {name} stability limit "
+                                 f"{limits[name]:.4g} s; allowed: 0 < dt <= {limits[name]:.4g} s")
+        return setup.dt, "fixed"
+    return limits[name], name
+
+
+class Progress:
+    """Step, simulated time, time left and particle-steps per second: one line on a terminal."""
+
+    def __init__(self, total_steps: int, count: int, quiet: bool):
+        self.total, self.count, self.quiet = total_steps, count, quiet
+        self.tty = sys.stderr.isatty()
+        self.t0 = wallclock.perf_counter()
+        self.last = 0.0
+
+    def __call__(self, step: int, t: float, first_step: int, force=False):
+        now = wallclock.perf_counter()
+        if self.quiet or (not force and now - self.last < (0.5 if self.tty else 10.0)):
+            return
+        self.last = now
+        done = max(step - first_step, 1)
+        rate = done / max(now - self.t0, 1e-9)
+        left = (self.total - step) / rate
+        line = (f"step {step}/{self.total}  t = {t:.5g} s  {rate * self.count:.3g} particle-steps/s  "
+                f"{left:.0f} s left")
+        print(("\r" + line) if self.tty else line, end="" if self.tty else "\n", file=sys.stderr, flush=True)
+
+    def done(self):
+        if self.tty and not self.quiet:
+            print(file=sys.stderr)
+
+
+@dataclass
+class RunResult:
+    path: str  # the H5MD file
+    checkpoint: str
+    results: dict  # scenario observables
+    steps: int
+    wall_time: float  # [s]
+    final: dict  # host state at the end, id order
+
+
+def sorted_by_id(host: dict) -> dict:
+    order = np.argsort(host["pid"], kind="stable")
+    return {k: v[order] for k, v in host.items()}
+
+
+def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, stop_step=None,
+        checkpoint_every=1000, quiet=False, log=print) -> RunResult:
+    """Run ``scenario`` with parameter ``overrides`` (strings or values).
+
+    Writes ``out_dir/<name>.h5`` (H5MD) and ``out_dir/<name>.checkpoint.h5``. ``restart`` continues
+    from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a crash).
+    """
+    params = resolve(scenario.params, overrides)
+    if restart is not None:
+        arrays, start_step, _, saved = read_checkpoint(restart)
+        if saved != params:
+            changed = sorted(k for k in params if saved.get(k) != params[k])
+            raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
+    setup = scenario.setup(params)
+    dt_max, limit = choose_dt(setup)
+    plan = schedule(setup.t_out, dt_max)
+    total = sum(n for _, _, n in plan)
+    device = wp.get_device(device)
+    meta = {"version": __version__, "device": str(device), "scenario": scenario.name,
+            "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0))}
+    log(f"{scenario.name}: {len(setup.particles['x'])} particles, dt = {plan[0][1]:.4g} s "
+        f"(set by the {limit} limit {dt_max:.4g} s), {total} steps, device {device}")
+
+    state = ParticleState.from_numpy(setup.particles, device)
+    solver = Solver(state, setup.fluid, setup.domain, str(device))
+    path = os.path.join(out_dir, f"{scenario.name}.h5")
+    ckpt = os.path.join(out_dir, f"{scenario.name}.checkpoint.h5")
+    solver.calibrate_mass()  # from the initial lattice, also on a restart
+    if restart is None:
+        solver.initialise()
+        start_step = 0
+    else:
+        for name in PRIMARY:
+            getattr(state, name).assign(arrays[name])
+        solver.number_density()
+    host = state.to_numpy()
+    writer = H5MDWriter(path, parameters=params, meta=meta, domain=setup.domain, dim=setup.fluid.dim,
+                        mass=sorted_by_id(host)["mass"], resume=restart is not None)
+    if restart is None:
+        writer.write_frame(0, 0.0, sorted_by_id(host), setup.fluid.dim)
+    else:
+        writer.truncate_after(start_step)
+
+    progress = Progress(total, state.count, quiet)
+    t0 = wallclock.perf_counter()
+    step, t = 0, 0.0
+    try:
+        for t_start, dt, n in plan:
+            for k in range(n):
+                if step < start_step:
+                    step += 1
+                    continue
+                if stop_step is not None and step >= stop_step:
+                    raise StopIteration
+                t = t_start + (k + 1) * dt
+                solver.step(dt, step)
+                step += 1
+                if step % CHECK_EVERY == 0 or k == n - 1:
+                    solver.check()
+                if step % checkpoint_every == 0:
+                    write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
+                    writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
+                progress(step, t, start_step)
+            if step > start_step:
+                writer.write_frame(step, t, sorted_by_id(state.to_numpy()), setup.fluid.dim)
+    except StopIteration:
+        solver.check()
+        write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
+        writer.set_status("stopped", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
+        writer.close(complete=False)
+        return RunResult(path + ".part", ckpt, {}, step, wallclock.perf_counter() - t0,
+                         sorted_by_id(state.to_numpy()))
+    except InstabilityError as exc:
+        writer.set_status("unstable", error=str(exc))
+        writer.close(complete=False)
+        raise InstabilityError(f"{exc}; last good checkpoint: {ckpt if os.path.exists(ckpt) else 'none'}") from None
+    progress.done()
+    wall = wallclock.perf_counter() - t0
+    final = sorted_by_id(state.to_numpy())
+    write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
+    writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step, wall_time=wall)
+    results = {}
+    if scenario.analyse is not None:
+        writer.f.flush()
+        results = scenario.analyse(params, writer.f)
+        writer.write_observables(results)
+    writer.close(complete=True)
+    log(f"{scenario.name}: {step} steps in {wall:.2f} s ({step * state.count / max(wall, 1e-9):.3g} particle-steps/s)")
+    return RunResult(path, ckpt, results, step, wall, final)

@@ -1,0 +1,53 @@
+"""What a scenario module provides: parameters, an initial set-up, and a check of its result."""
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from warpsph.params import Param
+from warpsph.solver import Domain, FluidConfig
+
+
+@dataclass
+class Setup:
+    """Initial particles and model of one run."""
+
+    particles: dict  # host arrays for ParticleState.from_numpy (x, v, phase, wall_normal, ...)
+    fluid: FluidConfig
+    domain: Domain
+    t_out: tuple  # output times [s]; the run ends at the last
+    dt: float = 0.0  # fixed time step [s]; 0 chooses it from the stability limits
+
+
+@dataclass
+class Scenario:
+    """A named set-up: ``setup(params) -> Setup``; ``analyse(params, frames) -> dict`` of results."""
+
+    name: str
+    doc: str
+    params: dict  # name -> Param
+    setup: Callable
+    analyse: Callable | None = None
+    view: dict = field(default_factory=dict)  # default camera for movies
+
+
+def lattice(counts, spacing: float, origin) -> np.ndarray:
+    """Cell-centred lattice points origin + (k + 1/2) spacing, k < counts per axis; shape (N, 3)."""
+    axes = [origin[a] + (np.arange(counts[a]) + 0.5) * spacing for a in range(len(counts))]
+    grids = np.meshgrid(*axes, indexing="ij")
+    pts = np.zeros((grids[0].size, 3))
+    for a, g in enumerate(grids):
+        pts[:, a] = g.ravel()
+    return pts
+
+
+COMMON = {  # parameters every fluid scenario shares
+    "dim": Param(2, "", "spatial dimension", choices=(2, 3)),
+    "kernel": Param("quintic", "", "smoothing kernel", choices=("quintic", "wendland_c2")),
+    "h_over_dx": Param(1.0, "", "smoothing length / particle spacing", low=0.8, high=3.0),
+    "mach": Param(0.1, "", "expected largest speed / sound speed", low=0.0, low_open=True, high=0.3),
+    "eos": Param("linear", "", "equation of state", choices=("linear", "tait")),
+    "viscous_renormalise": Param(True, "", "scale mu so the viscous Laplacian is exact on the initial lattice"),
+    "dt": Param(0.0, "s", "fixed time step; 0 takes it from the stability limits", low=0.0),
+}

@@ -1,0 +1,183 @@
+"""Velocity Verlet (kick-drift-kick) time stepping of weakly compressible SPH.
+
+One step: v += dt/2 a; x += dt v; rebuild the neighbour grid; n, rho, P by summation; a from
+pressure, viscosity, walls and body force; v += dt/2 a. The viscous force uses the half-step
+velocity. The acceleration is part of the state, so a restart continues bit for bit.
+"""
+
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+import warp as wp
+
+from warpsph.kernels import fluid
+from warpsph.kernels.smoothing import get_kernel
+from warpsph.neighbours import NeighbourGrid, make_box
+from warpsph.state import ParticleState
+
+EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
+
+# Stability limits (Morris et al. 1997, Monaghan 1992): dt <= C h / (c + v_max), 0.125 h^2 / nu,
+# 0.25 sqrt(h / |g|).
+CFL_ACOUSTIC = 0.25
+CFL_VISCOUS = 0.125
+CFL_FORCE = 0.25
+
+
+class InstabilityError(RuntimeError):
+    """A run broke a stability criterion; the message names it, the step and the particle."""
+
+
+@dataclass
+class FluidConfig:
+    """What a weakly compressible fluid needs (SI units); the switches choose compiled terms."""
+
+    dim: int  # 2 or 3
+    kernel: str  # smoothing kernel name (kernels.smoothing.KERNELS)
+    h: float  # smoothing length [m]
+    dx: float  # initial particle spacing [m]
+    rho0: float  # reference density [kg/m^d]
+    sound_speed: float  # [m/s]
+    nu: float  # kinematic viscosity [m^2/s]
+    v_max: float  # expected largest speed [m/s], for the acoustic limit
+    g: tuple = (0.0, 0.0, 0.0)  # body force per unit mass [m/s^2]
+    eos: str = "linear"
+    walls: bool = False
+    phase_solid: tuple = (0,)  # per phase: 1 for a solid (wall) phase
+    viscous_renormalise: bool = True  # scale mu so the viscous Laplacian is exact on the initial lattice
+
+    def phase_solid_mask(self, phase: np.ndarray) -> np.ndarray:
+        """1 where a particle of ``phase`` is solid."""
+        return np.asarray(self.phase_solid, dtype=np.int32)[phase]
+
+    @property
+    def support(self) -> float:
+        return get_kernel(self.kernel).support(self.h)
+
+    def dt_limits(self) -> dict:
+        """The time-step limits [s], by name."""
+        limits = {"acoustic CFL": CFL_ACOUSTIC * self.h / (self.sound_speed + self.v_max)}
+        if self.nu > 0:
+            limits["viscous"] = CFL_VISCOUS * self.h**2 / self.nu
+        g = math.sqrt(sum(c * c for c in self.g))
+        if g > 0:
+            limits["body force"] = CFL_FORCE * math.sqrt(self.h / g)
+        return limits
+
+    def model(self) -> fluid.FluidModel:
+        k = get_kernel(self.kernel)
+        m = fluid.FluidModel()
+        m.support = self.support
+        m.w_norm = k.norm(self.dim, self.h)
+        m.rho0 = self.rho0
+        m.c2 = self.sound_speed**2
+        m.tait_gamma = 7.0
+        m.mu = self.rho0 * self.nu
+        m.nu = self.nu
+        m.eta2 = 1e-4 * self.h**2
+        m.g = wp.vec3(*self.g)
+        m.wall_dmin = 0.5 * self.dx
+        return m
+
+
+@dataclass
+class Domain:
+    """Box corners [m] and which axes are periodic."""
+
+    lo: tuple
+    hi: tuple
+    periodic: tuple
+
+
+_KERNEL_CACHE = {}
+
+
+def fluid_kernels(cfg: FluidConfig):
+    """The compiled (density, acceleration) kernels for this configuration's switches."""
+    k = get_kernel(cfg.kernel)
+    key = (k.name, EOS[cfg.eos], cfg.nu > 0, any(cfg.g), cfg.walls)
+    if key not in _KERNEL_CACHE:
+        _KERNEL_CACHE[key] = fluid.make_fluid_kernels(
+            shape=k.shape, shape_dq=k.shape_dq, eos=key[1], viscous=key[2], body_force=key[3], walls=key[4])
+    return _KERNEL_CACHE[key]
+
+
+@dataclass
+class Solver:
+    """Kick-drift-kick integrator over a ``ParticleState``."""
+
+    state: ParticleState
+    cfg: FluidConfig
+    domain: Domain
+    device: str
+    grid: NeighbourGrid = field(init=False)
+
+    def __post_init__(self):
+        self.model = self.cfg.model()
+        self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
+        self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
+                                  support=self.cfg.support, count=self.state.count, dim=self.cfg.dim,
+                                  device=self.device)
+        self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
+                                    device=self.device)
+        self.density_kernel, self.acceleration_kernel, self.moment_kernel = fluid_kernels(self.cfg)
+        self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
+
+    def number_density(self):
+        """n, rho and P of the fluid particles at the current positions (grid rebuilt)."""
+        s, g = self.state, self.grid
+        g.build(s.x)
+        wp.launch(self.density_kernel, dim=s.count, device=self.device,
+                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid,
+                          self.box, self.model, s.n, s.rho, s.p])
+
+    def acceleration(self):
+        """a of the fluid particles from the current n, P, v."""
+        s, g = self.state, self.grid
+        wp.launch(self.acceleration_kernel, dim=s.count, device=self.device,
+                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase,
+                          self.phase_solid, s.wall_normal, s.wall_depth, self.box, self.model, s.a])
+
+    def calibrate_mass(self):
+        """Set every mass to rho0 / n0, n0 the median fluid number density of the initial lattice,
+        so that the initial state is at rest at rho0 whatever the kernel's lattice-sum error."""
+        self.number_density()
+        fluid_n = self.state.n.numpy()[self.cfg.phase_solid_mask(self.state.phase.numpy()) == 0]
+        n0 = float(np.median(fluid_n))
+        self.state.mass.fill_(self.cfg.rho0 / n0)
+        if self.cfg.viscous_renormalise and self.cfg.nu > 0:
+            self.model.mu = self.cfg.rho0 * self.cfg.nu / self.viscous_moment()
+
+    def viscous_moment(self) -> float:
+        """Median over fluid particles of the viscous operator's second moment (1 when the
+        particles' quadrature is exact; its error is the seed's C2 (Delta/h) term on a lattice)."""
+        s, g = self.state, self.grid
+        moment = wp.zeros(s.count, dtype=float, device=self.device)
+        wp.launch(self.moment_kernel, dim=s.count, device=self.device,
+                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.n, s.phase, self.phase_solid, self.box,
+                          self.model, float(self.cfg.dim), moment])
+        fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
+        return float(np.median(moment.numpy()[fluid_mask]))
+
+    def initialise(self):
+        """Forces at t = 0 (call once on a fresh state; a restart loads ``a`` instead)."""
+        self.number_density()
+        self.acceleration()
+
+    def step(self, dt: float, step: int):
+        """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
+        s = self.state
+        kick = [s.v, s.v_carry, s.a, s.phase, self.phase_solid, 0.5 * dt, s.pid, step, self.fault]
+        wp.launch(fluid.kick, dim=s.count, inputs=kick, device=self.device)
+        wp.launch(fluid.drift, dim=s.count, inputs=[s.x, s.v, dt, self.box, s.pid, step, self.fault],
+                  device=self.device)
+        self.number_density()
+        self.acceleration()
+        wp.launch(fluid.kick, dim=s.count, inputs=kick, device=self.device)
+
+    def check(self):
+        """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""
+        flag, step, pid, code = self.fault.numpy()
+        if flag:
+            raise InstabilityError(f"unstable at step {step}: particle {pid}: {fluid.FAULT_NAMES[code]}")
