@@ -1,8 +1,9 @@
 """Scenario modules (installed as ``warpsph.scenarios``): short set-ups to copy and adapt."""
 
+from warpsph.scenarios.box import BOX
 from warpsph.scenarios.channel import COUETTE, POISEUILLE
 
-SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE)}
+SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX)}
 
 
 def get_scenario(name: str):

@@ -101,11 +101,10 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     device = wp.get_device(device)
     meta = {"version": __version__, "device": str(device), "scenario": scenario.name,
             "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0))}
-    log(f"{scenario.name}: {len(setup.particles['x'])} particles, dt = {plan[0][1]:.4g} s "
-        f"(set by the {limit} limit {dt_max:.4g} s), {total} steps, device {device}")
-
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, str(device))
+    log(f"{scenario.name}: {state.count} particles, dt = {plan[0][1]:.4g} s "
+        f"(set by the {limit} limit {dt_max:.4g} s), {total} steps, device {device}")
     path = os.path.join(out_dir, f"{scenario.name}.h5")
     ckpt = os.path.join(out_dir, f"{scenario.name}.checkpoint.h5")
     solver.calibrate_mass()  # from the initial lattice, also on a restart

@@ -1,0 +1,13 @@
+"""Shared fixtures: every test that takes ``device`` runs on each available Warp device."""
+
+import pytest
+import warp as wp
+
+wp.config.quiet = True
+wp.init()
+DEVICES = ["cpu"] + [str(d) for d in wp.get_cuda_devices()]
+
+
+@pytest.fixture(params=DEVICES)
+def device(request):
+    return request.param

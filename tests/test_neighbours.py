@@ -1,0 +1,72 @@
+"""HashGrid neighbour sets equal a brute-force O(N^2) search, with and without periodic axes."""
+
+import numpy as np
+import pytest
+import warp as wp
+
+from warpsph.kernels.geometry import Box, minimum_image
+from warpsph.neighbours import NeighbourGrid, make_box
+
+MAX_NEIGHBOURS = 256
+
+
+@wp.kernel
+def list_neighbours(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
+                    box: Box, radius: float, out: wp.array2d(dtype=wp.int32), count: wp.array(dtype=wp.int32)):
+    i = wp.tid()
+    c = int(0)
+    for j in wp.hash_grid_query(grid, q[i], query_radius):
+        if j != i and wp.length(minimum_image(x[i] - x[j], box)) < radius:
+            if c < MAX_NEIGHBOURS:
+                out[i, c] = j
+            c += 1
+    count[i] = c
+
+
+def brute_force(x, lo, hi, periodic, radius):
+    d = x[:, None, :] - x[None, :, :]
+    period = np.where(periodic, np.asarray(hi) - np.asarray(lo), 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        shift = np.where(period > 0, np.round(d / np.where(period > 0, period, 1.0)), 0.0)
+    r = np.linalg.norm(d - shift * period, axis=-1)
+    np.fill_diagonal(r, np.inf)
+    return [set(np.nonzero(row < radius)[0]) for row in r]
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True), (True, True, True)])
+def test_hash_grid_matches_brute_force(dim, periodic, device):
+    rng = np.random.default_rng(7)
+    lo, hi = (0.0, -0.5, 0.25), (1.3, 0.6, 1.0)  # unequal lengths, not multiples of the radius
+    hi = hi if dim == 3 else (hi[0], hi[1], lo[2])
+    n = 600 if dim == 2 else 1500
+    x = rng.uniform(lo, hi, size=(n, 3)).astype(np.float32)
+    # particles within a hair of the periodic faces, where minimum images matter
+    x[:20, 0] = np.float32(lo[0]) + np.float32(1e-6)
+    x[20:40, 0] = np.float32(hi[0]) - np.float32(1e-6)
+    if dim == 2:
+        x[:, 2] = lo[2]
+    radius = 0.23
+    per = tuple(p and a < dim for a, p in enumerate(periodic))
+    grid = NeighbourGrid(lo=lo, hi=hi, periodic=per, support=radius, count=n, dim=dim, device=device)
+    xw = wp.array(x, dtype=wp.vec3, device=device)
+    grid.build(xw)
+    out = wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.int32, device=device)
+    count = wp.zeros(n, dtype=wp.int32, device=device)
+    wp.launch(list_neighbours, dim=n, device=device,
+              inputs=[grid.grid.id, grid.points, grid.query_radius, xw, make_box(lo, hi, per), radius, out, count])
+    out, count = out.numpy(), count.numpy()
+    assert count.max() < MAX_NEIGHBOURS
+    expected = brute_force(x.astype(np.float64), lo, hi, per, radius)
+    for i in range(n):
+        found = out[i, :count[i]].tolist()
+        assert len(found) == len(set(found)), f"particle {i} listed a neighbour twice"
+        assert set(found) == expected[i], f"particle {i}"
+    if any(per):
+        assert sum(len(e) for e in expected[:40]) > 0  # the face particles do have wrapped neighbours
+
+
+def test_periodic_length_below_two_radii_is_rejected():
+    with pytest.raises(ValueError, match="axis x .* at least 2 support radii"):
+        NeighbourGrid(lo=(0, 0, 0), hi=(0.3, 1, 0), periodic=(True, False, False), support=0.2, count=1, dim=2,
+                      device="cpu")

@@ -1,0 +1,73 @@
+"""The ``warpsph`` command line: run, list, bench."""
+
+import argparse
+import sys
+
+from warpsph.params import ParameterError, parse_assignments
+
+
+def cmd_run(args) -> int:
+    from warpsph.run import run
+    from warpsph.scenarios import get_scenario
+
+    scenario = get_scenario(args.scenario)
+    overrides = parse_assignments(args.set)
+    res = run(scenario, overrides, out_dir=args.out, device=args.device, restart=args.restart, quiet=args.quiet)
+    print(f"wrote {res.path}")
+    for key, value in res.results.items():
+        print(f"{key}: {value}")
+    return 0
+
+
+def cmd_list(args) -> int:
+    from warpsph.scenarios import SCENARIOS
+
+    for name, sc in sorted(SCENARIOS.items()):
+        print(f"{name}: {sc.doc}")
+        for pname, p in sc.params.items():
+            unit = f" [{p.unit}]" if p.unit else ""
+            print(f"    {pname} = {p.default!r}{unit}  {p.doc}; {p.allowed()}")
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from warpsph.bench import bench
+
+    sizes = [int(float(s)) for s in args.sizes.split(",")]
+    bench(sizes, dim=args.dim, device=args.device, steps=args.steps, poiseuille=args.poiseuille)
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="warpsph", description="stochastic SPH for multiphase flow, in Warp")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="run a scenario")
+    p.add_argument("scenario")
+    p.add_argument("--device", default=None, help="cpu, cuda or cuda:N (default: Warp's preferred device)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
+    p.add_argument("--out", default="runs", help="output folder (default: runs)")
+    p.add_argument("--restart", default=None, help="continue from this checkpoint file")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser("list", help="scenarios and their parameters")
+    p.set_defaults(func=cmd_list)
+    p = sub.add_parser("bench", help="time steps of a periodic box")
+    p.add_argument("--device", default=None)
+    p.add_argument("--dim", type=int, default=3, choices=(2, 3))
+    p.add_argument("--sizes", default="1e4,1e5", help="comma-separated particle counts")
+    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--poiseuille", action="store_true", help="also time the default 2D Poiseuille run")
+    p.set_defaults(func=cmd_bench)
+    args = parser.parse_args(argv)
+    import warp as wp
+
+    wp.config.quiet = True  # no kernel-compilation chatter; errors still print
+    try:
+        return args.func(args)
+    except (ParameterError, ValueError) as exc:
+        print(f"warpsph: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
