@@ -1,6 +1,7 @@
 """Running a scenario: time-step schedule, output frames, checkpoints, restart, progress."""
 
 from dataclasses import dataclass
+import json
 import math
 import os
 import sys
@@ -26,6 +27,14 @@ def schedule(t_out, dt_max: float):
         out.append((t, (t_next - t) / n, n))
         t = t_next
     return out
+
+
+def check_initial_state(particles: dict):
+    """Non-finite initial positions or velocities are bad input."""
+    for name in ("x", "v"):
+        bad = np.nonzero(~np.all(np.isfinite(np.asarray(particles[name], dtype=np.float64)), axis=1))[0]
+        if len(bad):
+            raise ParameterError(f"initial state: particle {bad[0]} has a non-finite {name}")
 
 
 def choose_dt(setup) -> tuple:
@@ -91,10 +100,12 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     params = resolve(scenario.params, overrides)
     if restart is not None:
         arrays, start_step, _, saved = read_checkpoint(restart)
-        if saved != params:
-            changed = sorted(k for k in params if saved.get(k) != params[k])
+        now = json.loads(json.dumps(params))
+        if saved != now:
+            changed = sorted(k for k in now if saved.get(k) != now[k])
             raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
     setup = scenario.setup(params)
+    check_initial_state(setup.particles)
     dt_max, limit = choose_dt(setup)
     plan = schedule(setup.t_out, dt_max)
     total = sum(n for _, _, n in plan)
@@ -120,6 +131,7 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
                         mass=sorted_by_id(host)["mass"], resume=restart is not None)
     if restart is None:
         writer.write_frame(0, 0.0, sorted_by_id(host), setup.fluid.dim)
+        write_checkpoint(ckpt, host, step=0, time=0.0, parameters=params, meta=meta)
     else:
         writer.truncate_after(start_step)
 
@@ -137,8 +149,8 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
                 t = t_start + (k + 1) * dt
                 solver.step(dt, step)
                 step += 1
-                if step % CHECK_EVERY == 0 or k == n - 1:
-                    solver.check()
+                if step % checkpoint_every == 0 or step % CHECK_EVERY == 0 or k == n - 1:
+                    solver.check()  # before any output, so that no file holds a broken state
                 if step % checkpoint_every == 0:
                     write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
                     writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
