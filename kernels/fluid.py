@@ -5,11 +5,25 @@ switches on (``wp.static``): a term that is off costs nothing at run time.
 
 Notation: n_i = sum_j W_ij is the number density [1/m^d], rho_i = m_i n_i, r_ij = x_i - x_j
 (minimum image), grad W_ij = W'(r_ij) r_ij / r_ij taken at x_i, mu the dynamic viscosity.
+
+Fluctuations (Landau-Lifshitz, seed slide 3) enter through fluctuation-dissipation of the
+discrete operators themselves. The viscous term is a pair friction F_ij = -gamma_ij (v_i - v_j)
+with gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j) >= 0, so the random pair
+force is sqrt(2 kB T gamma_ij / dt) xi_ij (xi_ij three standard normals, xi_ji = -xi_ij): the
+Gibbs state at kB T is stationary and the continuum limit has the random stress of covariance
+2 mu kB T. Likewise the diffusion term is a pair conductance kappa_ij (m_i dC_i/dt =
+-sum_j kappa_ij (C_i - C_j)) and the random flux is sqrt(2 m0 C(1 - C) kappa_ij / dt) xi_ij,
+whose continuum covariance is 2 m0 D C(1 - C) rho. Both are antisymmetric per pair, so total
+momentum and sum_i m_i C_i are conserved exactly by the noise. Random numbers: Philox keyed by
+the run seed and counted by (min id, max id, step, stream) (kernels.philox).
 """
+
+from dataclasses import dataclass
 
 import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image, outside_box, wrap_periodic
+from warpsph.kernels.philox import pair_normals, vec2u
 
 EOS_LINEAR = 0
 EOS_TAIT = 1
@@ -34,6 +48,24 @@ class FluidModel:
     eta2: float  # viscous regulariser eta^2 = 0.01 h^2 [m^2]
     g: wp.vec3  # body force per unit mass [m/s^2]
     wall_dmin: float  # smallest fluid-wall distance used in the wall extrapolation [m]
+    kT: float  # thermal energy kB T [J]
+    diffusivity: float  # solute diffusion coefficient D [m^2/s]
+    solute_mass: float  # molecular mass m0 of the solute [kg] (random diffusion flux)
+    key: vec2u  # Philox key of the run seed
+    axes: wp.vec3  # 1 on the dim active axes, 0 on the others (2D: z)
+
+
+@dataclass(frozen=True)
+class Terms:
+    """Which terms a scenario switches on; each one off is compiled out."""
+
+    eos: int = EOS_LINEAR
+    viscous: bool = True
+    body_force: bool = False
+    walls: bool = False
+    thermal_noise: bool = False  # random stress (kB T > 0)
+    diffusion: bool = False  # advection-diffusion of a concentration C (D > 0)
+    diffusion_noise: bool = False  # random diffusion flux (m0 > 0)
 
 
 @wp.func
@@ -63,11 +95,33 @@ def pressure_acceleration(p_i: float, n_i: float, p_j: float, n_j: float, m_i: f
 
 
 @wp.func
-def viscous_acceleration(mu: float, n_i: float, n_j: float, m_i: float, v_ij: wp.vec3, r_ij: wp.vec3,
-                         grad_w: wp.vec3, eta2: float) -> wp.vec3:
-    """Seed, nonlocal momentum eq., viscous term (Morris 1997 form):
-    (2 mu / (m_i n_i n_j)) (r_ij . grad W_ij) / (r_ij^2 + eta^2) (v_i - v_j)."""
-    return (2.0 * mu / (m_i * n_i * n_j)) * wp.dot(r_ij, grad_w) / (wp.dot(r_ij, r_ij) + eta2) * v_ij
+def pair_friction(mu: float, n_i: float, n_j: float, r_ij: wp.vec3, grad_w: wp.vec3, eta2: float) -> float:
+    """Seed, nonlocal momentum eq., viscous term (Morris 1997 form) as a pair friction [kg/s]:
+    gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j); F_ij = -gamma_ij (v_i - v_j)."""
+    return -2.0 * mu * wp.dot(r_ij, grad_w) / ((wp.dot(r_ij, r_ij) + eta2) * n_i * n_j)
+
+
+@wp.func
+def pair_conductance(diffusivity: float, rho_i: float, rho_j: float, n_i: float, n_j: float, r_ij: wp.vec3,
+                     grad_w: wp.vec3, eta2: float) -> float:
+    """Seed, nonlocal diffusion eq.: kappa_ij = -D (rho_i + rho_j) (r_ij . grad W_ij) / ((r_ij^2 + eta^2)
+    n_i n_j) [kg/s]; m_i dC_i/dt = -sum_j kappa_ij (C_i - C_j)."""
+    return -diffusivity * (rho_i + rho_j) * wp.dot(r_ij, grad_w) / ((wp.dot(r_ij, r_ij) + eta2) * n_i * n_j)
+
+
+@wp.func
+def random_pair_force(gamma: float, kT: float, dt: float, xi: wp.vec4, sign: float, axes: wp.vec3) -> wp.vec3:
+    """Fluctuation-dissipation partner of the pair friction: sqrt(2 kB T gamma / dt) xi_ij [N]
+    along the active axes."""
+    return (sign * wp.sqrt(2.0 * kT * gamma / dt)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
+
+
+@wp.func
+def random_diffusion_flux(kappa: float, solute_mass: float, c_i: float, c_j: float, dt: float, xi: float,
+                          sign: float) -> float:
+    """Random solute mass flux of the pair [kg/s]: sqrt(2 m0 C(1 - C) kappa_ij / dt) xi_ij, C the pair mean."""
+    c = 0.5 * (c_i + c_j)
+    return sign * wp.sqrt(2.0 * solute_mass * wp.max(c * (1.0 - c), 0.0) * kappa / dt) * xi
 
 
 @wp.func
@@ -111,12 +165,15 @@ def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), dt: float, box
     x[i] = wrap_periodic(xi, box)
 
 
-def make_fluid_kernels(*, shape, shape_dq, eos: int, viscous: bool, body_force: bool, walls: bool):
-    """Density and force kernels with only the switched-on terms compiled in.
+def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
+    """Density, force and lattice-moment kernels with only the switched-on terms compiled in.
 
     ``shape``/``shape_dq`` are the smoothing kernel's Warp functions (kernels.smoothing).
-    Returns (number_density_kernel, acceleration_kernel).
+    Returns (number_density, acceleration, viscous_moment).
     """
+    eos = terms.eos
+    viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
+    thermal, diffusion, diffusion_noise = terms.thermal_noise, terms.diffusion, terms.diffusion_noise
 
     @wp.func
     def kernel_value(r: float, m: FluidModel) -> float:
@@ -151,7 +208,8 @@ def make_fluid_kernels(*, shape, shape_dq, eos: int, viscous: bool, body_force: 
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
                      phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
                      wall_normal: wp.array(dtype=wp.vec3), wall_depth: wp.array(dtype=float),
-                     box: Box, m: FluidModel, a: wp.array(dtype=wp.vec3)):
+                     pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
+                     dt: float, step: int, a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
         i = wp.tid()
         if phase_solid[phase[i]] != 0:
             return
@@ -161,6 +219,7 @@ def make_fluid_kernels(*, shape, shape_dq, eos: int, viscous: bool, body_force: 
         pi = p[i]
         mi = mass[i]
         acc = wp.vec3(0.0)
+        flux = float(0.0)  # solute mass rate into i [kg/s]
         if wp.static(body_force):
             acc = m.g
         for j in wp.hash_grid_query(grid, q[i], query_radius):
@@ -190,9 +249,26 @@ def make_fluid_kernels(*, shape, shape_dq, eos: int, viscous: bool, body_force: 
                 pj = p[j]
                 v_ij = vi - v[j]
             acc += pressure_acceleration(pi, ni, pj, nj, mi, grad_w)
+            noise = wp.vec4(0.0)
+            sign = float(0.0)
+            if wp.static(thermal or diffusion_noise):
+                if not solid:  # walls are deterministic
+                    noise = pair_normals(pid[i], pid[j], step, 0, m.key)  # xyz: momentum, w: solute
+                    sign = wp.where(pid[i] < pid[j], 1.0, -1.0)
             if wp.static(viscous):
-                acc += viscous_acceleration(m.mu, ni, nj, mi, v_ij, r_ij, grad_w, m.eta2)
+                gamma = pair_friction(m.mu, ni, nj, r_ij, grad_w, m.eta2)
+                acc -= (gamma / mi) * v_ij
+                if wp.static(thermal):
+                    acc += random_pair_force(gamma, m.kT, dt, noise, sign, m.axes) / mi
+            if wp.static(diffusion):
+                if not solid:  # walls are impermeable
+                    kappa = pair_conductance(m.diffusivity, rho[i], rho[j], ni, nj, r_ij, grad_w, m.eta2)
+                    flux -= kappa * (conc[i] - conc[j])
+                    if wp.static(diffusion_noise):
+                        flux += random_diffusion_flux(kappa, m.solute_mass, conc[i], conc[j], dt, noise[3], sign)
         a[i] = acc
+        if wp.static(diffusion):
+            dcdt[i] = flux / mi
 
     @wp.kernel(module="unique")
     def viscous_moment(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
@@ -219,3 +295,12 @@ def make_fluid_kernels(*, shape, shape_dq, eos: int, viscous: bool, body_force: 
         moment[i] = s / dim
 
     return number_density, acceleration, viscous_moment
+
+
+@wp.kernel
+def advance_concentration(conc: wp.array(dtype=float), dcdt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
+                          phase_solid: wp.array(dtype=wp.int32), dt: float):
+    """Explicit Euler C += dt dC/dt of the fluid particles."""
+    i = wp.tid()
+    if phase_solid[phase[i]] == 0:
+        conc[i] = conc[i] + dt * dcdt[i]

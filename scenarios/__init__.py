@@ -1,9 +1,10 @@
 """Scenario modules (installed as ``warpsph.scenarios``): short set-ups to copy and adapt."""
 
-from warpsph.scenarios.box import BOX
+from warpsph.scenarios.box import BOX_SCENARIO
 from warpsph.scenarios.channel import COUETTE, POISEUILLE
+from warpsph.scenarios.fluctuations import CONCENTRATION_BOX, THERMAL_BOX
 
-SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX)}
+SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX_SCENARIO, THERMAL_BOX, CONCENTRATION_BOX)}
 
 
 def get_scenario(name: str):

@@ -1,37 +1,48 @@
 """A periodic box of fluid with random initial velocities: conservation checks and benchmarks."""
 
+from dataclasses import replace
+
 import numpy as np
 
 from warpsph.params import Param
 from warpsph.scenario import COMMON, Scenario, Setup, lattice
 from warpsph.solver import Domain, FluidConfig
 
-PARAMS = {
+BOX = {  # what every periodic box shares
     **COMMON,
     "n_side": Param(16, "", "particles along each side", low=2, high=4096),
     "dx": Param(1e-3, "m", "particle spacing", low=0.0, low_open=True),
     "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0),
     "rho0": Param(1e3, "kg/m^3", "fluid density", low=0.0, low_open=True),
+}
+
+PARAMS = {
+    **BOX,
     "v_rms": Param(1e-4, "m/s", "rms of the random initial velocity per component", low=0.0),
     "seed": Param(1, "", "seed of the initial velocities", low=0),
     "t_out": Param((0.1,), "s", "output times (the run ends at the last)", low=0.0, low_open=True),
 }
 
 
-def setup(p: dict) -> Setup:
+def periodic_box(p: dict, *, v_max: float, t_out, v=None, **fluid) -> Setup:
+    """A lattice filling a periodic box of n_side^dim particles; ``fluid`` adds FluidConfig fields."""
     dim, dx, n = p["dim"], p["dx"], p["n_side"]
     x = lattice([n] * dim, dx, (0.0, 0.0, 0.0))
-    v = np.zeros_like(x)
-    v[:, :dim] = np.random.default_rng(p["seed"]).normal(0.0, p["v_rms"], (len(x), dim))
-    v[:, :dim] -= v[:, :dim].mean(axis=0)
     side = n * dx
-    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0),
-                    periodic=(True, True, dim == 3))
-    v_max = max(3 * p["v_rms"], 1e-12)
+    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0), periodic=(True, True, dim == 3))
     cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                       sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"],
                       viscous_renormalise=p["viscous_renormalise"])
-    return Setup(particles={"x": x, "v": v}, fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])
+    particles = {"x": x, "v": np.zeros_like(x) if v is None else v}
+    return Setup(particles=particles, fluid=replace(cfg, **fluid), domain=domain, t_out=tuple(t_out), dt=p["dt"])
+
+
+def setup(p: dict) -> Setup:
+    n = p["n_side"] ** p["dim"]
+    v = np.zeros((n, 3))
+    v[:, :p["dim"]] = np.random.default_rng(p["seed"]).normal(0.0, p["v_rms"], (n, p["dim"]))
+    v -= v.mean(axis=0)
+    return periodic_box(p, v_max=max(3 * p["v_rms"], 1e-12), t_out=p["t_out"], v=v)
 
 
 def analyse(p, frames) -> dict:
@@ -42,4 +53,4 @@ def analyse(p, frames) -> dict:
             "momentum": np.einsum("i,tij->tj", mass, g["velocity/value"][:].astype(np.float64))}
 
 
-BOX = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse)
+BOX_SCENARIO = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse)

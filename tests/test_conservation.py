@@ -16,8 +16,8 @@ def test_momentum_conserved_over_1000_steps(dim, n_side, device):
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, device)
     solver.calibrate_mass()
-    solver.initialise()
     dt = min(setup.fluid.dt_limits().values())
+    solver.initialise(dt)
 
     def momentum():
         return (state.mass.numpy()[:, None] * state.v.numpy().astype(np.float64)).sum(axis=0)

@@ -85,7 +85,7 @@ def test_nan_during_a_run_is_caught(device):
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, device)
     solver.calibrate_mass()
-    solver.initialise()
+    solver.initialise(1e-5)
     solver.step(1e-5, 0)
     a = state.a.numpy()
     a[7, 0] = np.inf  # as an overflowing force would leave it

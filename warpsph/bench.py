@@ -37,8 +37,8 @@ def time_box(n_target: int, *, dim: int, device, steps: int, kernel: str = "quin
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, str(device))
     solver.calibrate_mass()
-    solver.initialise()
     dt = min(setup.fluid.dt_limits().values())
+    solver.initialise(dt)
     for k in range(3):  # warm-up: compile and first launches
         solver.step(dt, k)
     wp.synchronize_device(device)

@@ -6,7 +6,7 @@ files, each written to a temporary name and renamed, so the last one is always w
 
 Layout (H5MD 1.1): ``/h5md`` (version, creator), ``/particles/all/<field>/{value,step,time}``
 with ``position`` [m], ``velocity`` [m/s], ``density`` [kg/m^d], ``pressure`` [Pa],
-``number_density`` [1/m^d], ``species`` (phase id), ``id`` (persistent particle id), and
+``number_density`` [1/m^d], ``concentration`` (solute mass fraction), ``species`` (phase id), ``id`` (persistent particle id), and
 ``mass`` [kg] (fixed); ``/particles/all/box``; ``/parameters`` with the run's parameters as JSON
 (SI units), the warpsph version, device and seed; ``/observables`` for scenario results.
 Particles are stored in id order in every frame.
@@ -26,6 +26,7 @@ FRAME_FIELDS = {  # H5MD name -> (state field, unit)
     "density": ("rho", "kg m-d"),
     "pressure": ("p", "Pa"),
     "number_density": ("n", "m-d"),
+    "concentration": ("conc", ""),
     "species": ("phase", ""),
     "id": ("pid", ""),
 }

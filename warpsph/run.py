@@ -120,7 +120,7 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     ckpt = os.path.join(out_dir, f"{scenario.name}.checkpoint.h5")
     solver.calibrate_mass()  # from the initial lattice, also on a restart
     if restart is None:
-        solver.initialise()
+        solver.initialise(plan[0][1])
         start_step = 0
     else:
         for name in PRIMARY:

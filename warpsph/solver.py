@@ -12,6 +12,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels import fluid
+from warpsph.kernels.philox import seed_key
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, make_box
 from warpsph.state import ParticleState
@@ -46,6 +47,16 @@ class FluidConfig:
     walls: bool = False
     phase_solid: tuple = (0,)  # per phase: 1 for a solid (wall) phase
     viscous_renormalise: bool = True  # scale mu so the viscous Laplacian is exact on the initial lattice
+    kT: float = 0.0  # thermal energy kB T [J]; 0 compiles the random stress out
+    diffusivity: float = 0.0  # solute diffusion coefficient D [m^2/s]; 0 compiles diffusion out
+    solute_mass: float = 0.0  # solute molecular mass m0 [kg]; 0 compiles the random flux out
+    seed: int = 0  # run seed: the Philox key of every random number
+
+    def terms(self) -> fluid.Terms:
+        """The compiled-in terms of this configuration."""
+        return fluid.Terms(eos=EOS[self.eos], viscous=self.nu > 0, body_force=any(self.g), walls=self.walls,
+                           thermal_noise=self.kT > 0 and self.nu > 0, diffusion=self.diffusivity > 0,
+                           diffusion_noise=self.diffusivity > 0 and self.solute_mass > 0)
 
     def phase_solid_mask(self, phase: np.ndarray) -> np.ndarray:
         """1 where a particle of ``phase`` is solid."""
@@ -60,6 +71,8 @@ class FluidConfig:
         limits = {"acoustic CFL": CFL_ACOUSTIC * self.h / (self.sound_speed + self.v_max)}
         if self.nu > 0:
             limits["viscous"] = CFL_VISCOUS * self.h**2 / self.nu
+        if self.diffusivity > 0:
+            limits["diffusive"] = CFL_VISCOUS * self.h**2 / self.diffusivity
         g = math.sqrt(sum(c * c for c in self.g))
         if g > 0:
             limits["body force"] = CFL_FORCE * math.sqrt(self.h / g)
@@ -78,6 +91,11 @@ class FluidConfig:
         m.eta2 = 1e-4 * self.h**2
         m.g = wp.vec3(*self.g)
         m.wall_dmin = 0.5 * self.dx
+        m.kT = self.kT
+        m.diffusivity = self.diffusivity
+        m.solute_mass = self.solute_mass
+        m.key = seed_key(self.seed)
+        m.axes = wp.vec3(1.0, 1.0, 1.0 if self.dim == 3 else 0.0)
         return m
 
 
@@ -94,12 +112,11 @@ _KERNEL_CACHE = {}
 
 
 def fluid_kernels(cfg: FluidConfig):
-    """The compiled (density, acceleration) kernels for this configuration's switches."""
+    """The compiled (density, acceleration, viscous moment) kernels for this configuration's terms."""
     k = get_kernel(cfg.kernel)
-    key = (k.name, EOS[cfg.eos], cfg.nu > 0, any(cfg.g), cfg.walls)
+    key = (k.name, cfg.terms())
     if key not in _KERNEL_CACHE:
-        _KERNEL_CACHE[key] = fluid.make_fluid_kernels(
-            shape=k.shape, shape_dq=k.shape_dq, eos=key[1], viscous=key[2], body_force=key[3], walls=key[4])
+        _KERNEL_CACHE[key] = fluid.make_fluid_kernels(shape=k.shape, shape_dq=k.shape_dq, terms=key[1])
     return _KERNEL_CACHE[key]
 
 
@@ -121,6 +138,7 @@ class Solver:
                                   device=self.device)
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
+        self.terms = self.cfg.terms()
         self.density_kernel, self.acceleration_kernel, self.moment_kernel = fluid_kernels(self.cfg)
         self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
 
@@ -132,12 +150,14 @@ class Solver:
                   inputs=[g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid,
                           self.box, self.model, s.n, s.rho, s.p])
 
-    def acceleration(self):
-        """a of the fluid particles from the current n, P, v."""
+    def acceleration(self, dt: float, step: int):
+        """a (and dC/dt) of the fluid particles from the current n, P, v, C; the noise of ``step``
+        is scaled for a step of dt [s]."""
         s, g = self.state, self.grid
         wp.launch(self.acceleration_kernel, dim=s.count, device=self.device,
                   inputs=[g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase,
-                          self.phase_solid, s.wall_normal, s.wall_depth, self.box, self.model, s.a])
+                          self.phase_solid, s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model,
+                          dt, step, s.a, s.dcdt])
 
     def calibrate_mass(self):
         """Set every mass to rho0 / n0, n0 the median fluid number density of the initial lattice,
@@ -160,10 +180,11 @@ class Solver:
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
         return float(np.median(moment.numpy()[fluid_mask]))
 
-    def initialise(self):
-        """Forces at t = 0 (call once on a fresh state; a restart loads ``a`` instead)."""
+    def initialise(self, dt: float):
+        """Forces at t = 0 for a first step of dt [s] (once on a fresh state; a restart loads ``a``).
+        Their noise is that of step -1 (counter 2^32 - 1)."""
         self.number_density()
-        self.acceleration()
+        self.acceleration(dt, -1)
 
     def step(self, dt: float, step: int):
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
@@ -173,8 +194,11 @@ class Solver:
         wp.launch(fluid.drift, dim=s.count, inputs=[s.x, s.v, dt, self.box, s.pid, step, self.fault],
                   device=self.device)
         self.number_density()
-        self.acceleration()
+        self.acceleration(dt, step)
         wp.launch(fluid.kick, dim=s.count, inputs=kick, device=self.device)
+        if self.terms.diffusion:
+            wp.launch(fluid.advance_concentration, dim=s.count, inputs=[s.conc, s.dcdt, s.phase, self.phase_solid, dt],
+                      device=self.device)
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""

@@ -23,12 +23,14 @@ PRIMARY = {
     "pid": (wp.int32, np.int32, 1),
     "wall_normal": (wp.vec3, np.float32, 3),
     "wall_depth": (float, np.float32, 1),  # [m]
+    "conc": (float, np.float32, 1),  # solute mass fraction C
 }
 # derived each step from the primary fields
 DERIVED = {
     "n": (float, np.float32, 1),  # number density [1/m^d]
     "rho": (float, np.float32, 1),  # density [kg/m^d]
     "p": (float, np.float32, 1),  # pressure [Pa]
+    "dcdt": (float, np.float32, 1),  # dC/dt [1/s]
 }
 
 
@@ -45,9 +47,11 @@ class ParticleState:
     pid: wp.array
     wall_normal: wp.array
     wall_depth: wp.array
+    conc: wp.array
     n: wp.array
     rho: wp.array
     p: wp.array
+    dcdt: wp.array
 
     @property
     def count(self) -> int:

@@ -1,0 +1,71 @@
+"""Philox4x32-10 counter-based random numbers (Salmon et al. 2011, Random123) as Warp functions.
+
+output = philox(counter, key): no state in memory, the same bits on every device. warpsph keys
+the noise of pair (i, j) at step k by the run seed and counts it by
+(min(id_i, id_j), max(id_i, id_j), k, stream), so both particles of a pair draw the same
+numbers, whatever the particle order, device or number of ranks.
+"""
+
+import warp as wp
+
+vec4u = wp.types.vector(length=4, dtype=wp.uint32)
+vec2u = wp.types.vector(length=2, dtype=wp.uint32)
+
+PHILOX_M0 = wp.constant(wp.uint64(0xD2511F53))
+PHILOX_M1 = wp.constant(wp.uint64(0xCD9E8D57))
+PHILOX_W0 = wp.constant(wp.uint32(0x9E3779B9))  # golden ratio
+PHILOX_W1 = wp.constant(wp.uint32(0xBB67AE85))  # sqrt(3) - 1
+LOW32 = wp.constant(wp.uint64(0xFFFFFFFF))
+
+
+@wp.func
+def philox_round(c: vec4u, k: vec2u) -> vec4u:
+    """One Philox4x32 round: two 32 x 32 -> 64-bit products, xor with the key."""
+    p0 = PHILOX_M0 * wp.uint64(c[0])
+    p1 = PHILOX_M1 * wp.uint64(c[2])
+    hi0 = wp.uint32(p0 >> wp.uint64(32))
+    lo0 = wp.uint32(p0 & LOW32)
+    hi1 = wp.uint32(p1 >> wp.uint64(32))
+    lo1 = wp.uint32(p1 & LOW32)
+    return vec4u(hi1 ^ c[1] ^ k[0], lo1, hi0 ^ c[3] ^ k[1], lo0)
+
+
+@wp.func
+def philox4x32_10(counter: vec4u, key: vec2u) -> vec4u:
+    """Philox4x32 with 10 rounds: four uniformly distributed 32-bit words."""
+    c = counter
+    k = key
+    for r in range(9):
+        c = philox_round(c, k)
+        k = vec2u(k[0] + PHILOX_W0, k[1] + PHILOX_W1)
+    return philox_round(c, k)
+
+
+@wp.func
+def uniform_open(u: wp.uint32) -> float:
+    """A 32-bit word to a float32 uniform on (0, 1): the top 24 bits, centred in their bin."""
+    return float(u >> wp.uint32(8)) * 5.9604644775390625e-08 + 2.98023223876953125e-08
+
+
+@wp.func
+def normal4(bits: vec4u) -> wp.vec4:
+    """Four independent standard normals from four words (Box-Muller)."""
+    r0 = wp.sqrt(-2.0 * wp.log(uniform_open(bits[0])))
+    t0 = 6.283185307179586 * uniform_open(bits[1])
+    r1 = wp.sqrt(-2.0 * wp.log(uniform_open(bits[2])))
+    t1 = 6.283185307179586 * uniform_open(bits[3])
+    return wp.vec4(r0 * wp.cos(t0), r0 * wp.sin(t0), r1 * wp.cos(t1), r1 * wp.sin(t1))
+
+
+@wp.func
+def pair_normals(id_i: int, id_j: int, step: int, stream: int, key: vec2u) -> wp.vec4:
+    """Four standard normals shared by the pair (i, j) at ``step``: the same for (j, i)."""
+    lo = wp.min(id_i, id_j)
+    hi = wp.max(id_i, id_j)
+    return normal4(philox4x32_10(vec4u(wp.uint32(lo), wp.uint32(hi), wp.uint32(step), wp.uint32(stream)), key))
+
+
+def seed_key(seed: int) -> vec2u:
+    """The Philox key of a 64-bit run seed."""
+    seed = int(seed) & 0xFFFFFFFFFFFFFFFF
+    return vec2u(seed & 0xFFFFFFFF, seed >> 32)
