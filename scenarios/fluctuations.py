@@ -86,7 +86,10 @@ def thermal_analyse(p, frames) -> dict:
         tau = 1.0 / (p["nu"] * (shell * k1) ** 2)
         lags = int(min(len(modes) // 4, max(2, round(tau / dt_frame))))
         corr = time_correlation(modes, lags)
-        nu_fit.append(fit_decay_rate(np.arange(lags + 1) * dt_frame, corr) / (shell * k1) ** 2)
+        try:
+            nu_fit.append(fit_decay_rate(np.arange(lags + 1) * dt_frame, corr) / (shell * k1) ** 2)
+        except ValueError:  # too few frames per decay time to fit: no estimate
+            nu_fit.append(np.nan)
     return {"temperature_over_kT": temperature / p["kT"], "ks_p_value": p_value, "nu_fit": np.array(nu_fit),
             "frames_used": int(keep.sum())}
 

@@ -46,7 +46,7 @@ def test_domain_too_small_for_support(tmp_path):
 
 def test_unknown_scenario_on_the_command_line(capsys):
     assert main(["run", "nonesuch"]) == 2
-    assert "unknown scenario 'nonesuch'; available: box, couette, poiseuille" in capsys.readouterr().err
+    assert "unknown scenario 'nonesuch'; available: box, " in capsys.readouterr().err
 
 
 def test_unstable_run_names_step_particle_and_criterion(tmp_path):

@@ -15,6 +15,8 @@ Particles are stored in id order in every frame.
 import json
 import os
 
+import time as wallclock
+
 import h5py
 import numpy as np
 
@@ -32,6 +34,10 @@ FRAME_FIELDS = {  # H5MD name -> (state field, unit)
 }
 
 
+FLUSH_EVERY = 5.0  # [s] of wall-clock time between flushes of the running file
+BUFFER_FRAMES = 64  # frames queued before they are written
+
+
 def atomic_path(path: str) -> str:
     return path + ".tmp"
 
@@ -43,6 +49,8 @@ class H5MDWriter:
                  resume: bool = False):
         self.path = path
         self.part = path + ".part"
+        self._flushed = wallclock.monotonic()
+        self._queue = []
         if resume and os.path.exists(self.part):
             self.f = h5py.File(self.part, "a")
             return
@@ -81,31 +89,43 @@ class H5MDWriter:
                 g[ds].resize(keep, axis=0)
 
     def write_frame(self, step: int, time: float, host: dict, dim: int):
-        """Append one frame; ``host`` holds state fields sorted by particle id."""
-        for name, (key, _) in FRAME_FIELDS.items():
-            data = host[key]
-            if data.ndim == 2:
-                data = data[:, :dim]
-            g = self.f[f"particles/all/{name}"]
-            if "value" not in g:
-                g.create_dataset("value", data=data[None], maxshape=(None,) + data.shape, chunks=(1,) + data.shape)
-                g.create_dataset("step", data=np.array([step], dtype=np.int64), maxshape=(None,))
-                g.create_dataset("time", data=np.array([time]), maxshape=(None,))
-            else:
+        """Queue one frame (``host``: state fields sorted by particle id); queued frames reach the
+        file every BUFFER_FRAMES frames or FLUSH_EVERY seconds, and at every status change."""
+        frame = {name: host[key][:, :dim] if host[key].ndim == 2 else host[key] for name, (key, _) in FRAME_FIELDS.items()}
+        self._queue.append((step, time, frame))
+        if len(self._queue) >= BUFFER_FRAMES or wallclock.monotonic() - self._flushed > FLUSH_EVERY:
+            self.flush()
+
+    def flush(self):
+        """Write the queued frames and flush the file."""
+        if self._queue:
+            steps = np.array([q[0] for q in self._queue], dtype=np.int64)
+            times = np.array([q[1] for q in self._queue])
+            for name in FRAME_FIELDS:
+                values = np.stack([q[2][name] for q in self._queue])
+                g = self.f[f"particles/all/{name}"]
+                if "value" not in g:
+                    g.create_dataset("value", data=values, maxshape=(None,) + values.shape[1:],
+                                     chunks=(1,) + values.shape[1:])
+                    g.create_dataset("step", data=steps, maxshape=(None,))
+                    g.create_dataset("time", data=times, maxshape=(None,))
+                    continue
                 k = g["step"].shape[0]
-                for ds in ("value", "step", "time"):
-                    g[ds].resize(k + 1, axis=0)
-                g["value"][k] = data
-                g["step"][k] = step
-                g["time"][k] = time
+                for ds, data in (("value", values), ("step", steps), ("time", times)):
+                    g[ds].resize(k + len(steps), axis=0)
+                    g[ds][k:] = data
+            self._queue = []
         self.f.flush()
+        self._flushed = wallclock.monotonic()
 
     def set_status(self, status: str, **attrs):
+        self.flush()
         self.f["parameters"].attrs["status"] = status
         self.f["parameters"].attrs.update(attrs)
         self.f.flush()
 
     def write_observables(self, results: dict):
+        self.flush()
         obs = self.f["observables"]
         for key, value in results.items():
             if key in obs:
@@ -113,8 +133,7 @@ class H5MDWriter:
             obs.create_dataset(key, data=np.asarray(value))
 
     def close(self, complete: bool):
-        if complete:
-            self.set_status("complete")
+        self.set_status("complete" if complete else self.f["parameters"].attrs["status"])
         self.f.close()
         if complete:
             os.replace(self.part, self.path)

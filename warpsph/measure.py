@@ -76,9 +76,16 @@ def time_correlation(modes, max_lag: int) -> np.ndarray:
 
 
 def fit_decay_rate(lags, corr, floor: float = 0.3) -> float:
-    """Rate a of corr ~ exp(-a t) by least squares on log corr over the leading lags with corr > floor."""
+    """Rate a of corr ~ b exp(-a t): least squares on log corr over lags 1, 2, ... while corr > floor.
+
+    Lag 0 is left out and the prefactor b is free: in velocity Verlet the stored velocity carries
+    half of the last random kick, so C(0) differs from the hydrodynamic part by O(lambda dt),
+    which would bias a fit forced through C(0) = 1.
+    """
     lags, corr = np.asarray(lags), np.asarray(corr)
     keep = np.cumprod(corr > floor).astype(bool)
-    keep[0] = True
-    t, c = lags[keep], corr[keep]
-    return float(-np.sum(t * np.log(c)) / np.sum(t * t))  # line through (0, 0): corr(0) = 1
+    keep[0] = False
+    if keep.sum() < 2:
+        raise ValueError("fit_decay_rate: fewer than two lags above the floor; sample the modes more often")
+    slope, _ = np.polyfit(lags[keep], np.log(corr[keep]), 1)
+    return float(-slope)

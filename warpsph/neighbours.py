@@ -59,11 +59,14 @@ class NeighbourGrid:
         self.device = device
         self.grid = wp.HashGrid(*self.dims, device=device)
         self.points = wp.empty(count, dtype=wp.vec3, device=device)
+        self._cells = None
 
     def build(self, x: wp.array):
         """Rebuild the grid from positions x [m]."""
-        wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.lo, self.inv_width, self.points],
-                  device=self.device)
+        if self._cells is None or self._cells[0] is not x:  # launch recorded once per position array
+            self._cells = (x, wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.lo, self.inv_width, self.points],
+                                        device=self.device, record_cmd=True))
+        self._cells[1].launch()
         self.grid.build(self.points, 1.0)
 
 

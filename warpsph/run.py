@@ -30,11 +30,16 @@ def schedule(t_out, dt_max: float):
 
 
 def check_initial_state(particles: dict):
-    """Non-finite initial positions or velocities are bad input."""
+    """Non-finite initial positions or velocities, or a concentration outside [0, 1], are bad input."""
     for name in ("x", "v"):
         bad = np.nonzero(~np.all(np.isfinite(np.asarray(particles[name], dtype=np.float64)), axis=1))[0]
         if len(bad):
             raise ParameterError(f"initial state: particle {bad[0]} has a non-finite {name}")
+    if "conc" in particles:
+        c = np.asarray(particles["conc"], dtype=np.float64)
+        bad = np.nonzero(~((c >= 0.0) & (c <= 1.0)))[0]
+        if len(bad):
+            raise ParameterError(f"initial state: particle {bad[0]} has concentration {c[bad[0]]:g}; allowed: 0 <= C <= 1")
 
 
 def choose_dt(setup) -> tuple:
@@ -175,7 +180,7 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step, wall_time=wall)
     results = {}
     if scenario.analyse is not None:
-        writer.f.flush()
+        writer.flush()
         results = scenario.analyse(params, writer.f)
         writer.write_observables(results)
     writer.close(complete=True)

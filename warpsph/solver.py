@@ -141,23 +141,28 @@ class Solver:
         self.terms = self.cfg.terms()
         self.density_kernel, self.acceleration_kernel, self.moment_kernel = fluid_kernels(self.cfg)
         self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
+        self._step_cmds = None  # recorded launches, made at the first step (after calibration)
+
+    def _density_inputs(self):
+        s, g = self.state, self.grid
+        return [g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid, self.box, self.model,
+                s.n, s.rho, s.p]
+
+    def _acceleration_inputs(self, dt: float, step: int):
+        s, g = self.state, self.grid
+        return [g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid,
+                s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model, dt, step, s.a, s.dcdt]
 
     def number_density(self):
         """n, rho and P of the fluid particles at the current positions (grid rebuilt)."""
-        s, g = self.state, self.grid
-        g.build(s.x)
-        wp.launch(self.density_kernel, dim=s.count, device=self.device,
-                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid,
-                          self.box, self.model, s.n, s.rho, s.p])
+        self.grid.build(self.state.x)
+        wp.launch(self.density_kernel, dim=self.state.count, inputs=self._density_inputs(), device=self.device)
 
     def acceleration(self, dt: float, step: int):
         """a (and dC/dt) of the fluid particles from the current n, P, v, C; the noise of ``step``
         is scaled for a step of dt [s]."""
-        s, g = self.state, self.grid
-        wp.launch(self.acceleration_kernel, dim=s.count, device=self.device,
-                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase,
-                          self.phase_solid, s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model,
-                          dt, step, s.a, s.dcdt])
+        wp.launch(self.acceleration_kernel, dim=self.state.count, inputs=self._acceleration_inputs(dt, step),
+                  device=self.device)
 
     def calibrate_mass(self):
         """Set every mass to rho0 / n0, n0 the median fluid number density of the initial lattice,
@@ -168,6 +173,7 @@ class Solver:
         self.state.mass.fill_(self.cfg.rho0 / n0)
         if self.cfg.viscous_renormalise and self.cfg.nu > 0:
             self.model.mu = self.cfg.rho0 * self.cfg.nu / self.viscous_moment()
+        self._step_cmds = None
 
     def viscous_moment(self) -> float:
         """Median over fluid particles of the viscous operator's second moment (1 when the
@@ -186,19 +192,45 @@ class Solver:
         self.number_density()
         self.acceleration(dt, -1)
 
+    def _record_step(self):
+        """The launches of one step, with their arguments packed once (``dt`` and ``step`` are set
+        per step): on the CPU, packing costs more than a small system's kernels."""
+        s = self.state
+
+        def rec(kernel, inputs):
+            return wp.launch(kernel, dim=s.count, inputs=inputs, device=self.device, record_cmd=True)
+
+        kick = [s.v, s.v_carry, s.a, s.phase, self.phase_solid, 0.0, s.pid, 0, self.fault]
+        self._step_cmds = {
+            "kick": rec(fluid.kick, kick),
+            "drift": rec(fluid.drift, [s.x, s.v, 0.0, self.box, s.pid, 0, self.fault]),
+            "density": rec(self.density_kernel, self._density_inputs()),
+            "acceleration": rec(self.acceleration_kernel, self._acceleration_inputs(0.0, 0)),
+        }
+        if self.terms.diffusion:
+            self._step_cmds["concentration"] = rec(fluid.advance_concentration,
+                                                   [s.conc, s.dcdt, s.phase, self.phase_solid, 0.0])
+
     def step(self, dt: float, step: int):
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
-        s = self.state
-        kick = [s.v, s.v_carry, s.a, s.phase, self.phase_solid, 0.5 * dt, s.pid, step, self.fault]
-        wp.launch(fluid.kick, dim=s.count, inputs=kick, device=self.device)
-        wp.launch(fluid.drift, dim=s.count, inputs=[s.x, s.v, dt, self.box, s.pid, step, self.fault],
-                  device=self.device)
-        self.number_density()
-        self.acceleration(dt, step)
-        wp.launch(fluid.kick, dim=s.count, inputs=kick, device=self.device)
-        if self.terms.diffusion:
-            wp.launch(fluid.advance_concentration, dim=s.count, inputs=[s.conc, s.dcdt, s.phase, self.phase_solid, dt],
-                      device=self.device)
+        if self._step_cmds is None:
+            self._record_step()
+        c = self._step_cmds
+        c["kick"].set_param_by_name("half_dt", 0.5 * dt)
+        c["kick"].set_param_by_name("step", step)
+        c["drift"].set_param_by_name("dt", dt)
+        c["drift"].set_param_by_name("step", step)
+        c["acceleration"].set_param_by_name("dt", dt)
+        c["acceleration"].set_param_by_name("step", step)
+        c["kick"].launch()  # v += dt/2 a
+        c["drift"].launch()  # x += dt v
+        self.grid.build(self.state.x)
+        c["density"].launch()  # n, rho, P
+        c["acceleration"].launch()  # a, dC/dt
+        c["kick"].launch()  # v += dt/2 a
+        if "concentration" in c:
+            c["concentration"].set_param_by_name("dt", dt)
+            c["concentration"].launch()  # C += dt dC/dt
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""
