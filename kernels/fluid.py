@@ -138,31 +138,41 @@ def wall_ghost_velocity_difference(v_i: wp.vec3, v_wall: wp.vec3, d_i: float, d_
 
 @wp.kernel
 def kick(v: wp.array(dtype=wp.vec3), v_carry: wp.array(dtype=wp.vec3), a: wp.array(dtype=wp.vec3),
-         phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32), half_dt: float,
-         pid: wp.array(dtype=wp.int32), step: int, fault: wp.array(dtype=wp.int32)):
+         phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float),
+         clock_step: wp.array(dtype=wp.int32), pid: wp.array(dtype=wp.int32), fault: wp.array(dtype=wp.int32)):
     """Velocity Verlet half kick v += dt/2 a of the fluid particles, with compensated (Kahan)
     summation: ``v_carry`` keeps the rounding error of float32 v, which would otherwise bias
     slow viscous transients made of many small increments."""
     i = wp.tid()
     if phase_solid[phase[i]] != 0:
         return
-    dv = half_dt * a[i] - v_carry[i]
+    dv = 0.5 * clock_dt[0] * a[i] - v_carry[i]
     vi = v[i] + dv
     if not (wp.isfinite(vi[0]) and wp.isfinite(vi[1]) and wp.isfinite(vi[2])):
-        record_fault(fault, step, pid[i], FAULT_NAN)
+        record_fault(fault, clock_step[0], pid[i], FAULT_NAN)
     v_carry[i] = (vi - v[i]) - dv
     v[i] = vi
 
 
 @wp.kernel
-def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), dt: float, box: Box,
-          pid: wp.array(dtype=wp.int32), step: int, fault: wp.array(dtype=wp.int32)):
-    """Velocity Verlet drift x += dt v (walls move with their prescribed velocity), periodic wrap."""
+def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), clock_dt: wp.array(dtype=float),
+          clock_step: wp.array(dtype=wp.int32), box: Box, cell_lo: wp.vec3, cell_inv_width: wp.vec3,
+          q: wp.array(dtype=wp.vec3), pid: wp.array(dtype=wp.int32), fault: wp.array(dtype=wp.int32)):
+    """Velocity Verlet drift x += dt v (walls move with their prescribed velocity), periodic wrap,
+    and the new position in neighbour-grid cell units q = (x - lo) / w."""
     i = wp.tid()
-    xi = x[i] + dt * v[i]
+    xi = x[i] + clock_dt[0] * v[i]
     if outside_box(xi, box):
-        record_fault(fault, step, pid[i], FAULT_LEFT_DOMAIN)
-    x[i] = wrap_periodic(xi, box)
+        record_fault(fault, clock_step[0], pid[i], FAULT_LEFT_DOMAIN)
+    xi = wrap_periodic(xi, box)
+    x[i] = xi
+    q[i] = wp.cw_mul(xi - cell_lo, cell_inv_width)
+
+
+@wp.kernel
+def advance_clock(clock_step: wp.array(dtype=wp.int32)):
+    """The step counter (the noise's counter) moves on by one."""
+    clock_step[0] = clock_step[0] + 1
 
 
 def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
@@ -209,8 +219,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                      phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
                      wall_normal: wp.array(dtype=wp.vec3), wall_depth: wp.array(dtype=float),
                      pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
-                     dt: float, step: int, a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
+                     clock_dt: wp.array(dtype=float), clock_step: wp.array(dtype=wp.int32),
+                     a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
         i = wp.tid()
+        dt = clock_dt[0]
+        step = clock_step[0]
         if phase_solid[phase[i]] != 0:
             return
         xi = x[i]
@@ -299,8 +312,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
 
 @wp.kernel
 def advance_concentration(conc: wp.array(dtype=float), dcdt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
-                          phase_solid: wp.array(dtype=wp.int32), dt: float):
+                          phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float)):
     """Explicit Euler C += dt dC/dt of the fluid particles."""
     i = wp.tid()
     if phase_solid[phase[i]] == 0:
-        conc[i] = conc[i] + dt * dcdt[i]
+        conc[i] = conc[i] + clock_dt[0] * dcdt[i]

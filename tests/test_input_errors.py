@@ -88,7 +88,7 @@ def test_nan_during_a_run_is_caught(device):
     solver.initialise(1e-5)
     solver.step(1e-5, 0)
     a = state.a.numpy()
-    a[7, 0] = np.inf  # as an overflowing force would leave it
+    a[state.pid.numpy() == 7, 0] = np.inf  # as an overflowing force would leave it
     state.a.assign(a)
     solver.step(1e-5, 1)
     with pytest.raises(InstabilityError, match=r"unstable at step 1: particle 7: a position, velocity or "

@@ -1,74 +1,141 @@
-"""Benchmarks: time per step of a periodic fluid box, and the default Poiseuille run.
+"""Benchmarks: time per step of a periodic fluid box against Warp's own SPH example.
 
-Speeds are measured here, never in tests. Absolute times mean something only on a GPU; on the
-CPU (Warp runs each kernel on one thread) compare ratios measured in the same run.
+    warpsph bench [--device cuda] [--dim 3] [--sizes 1e5,1e6] [--variants ...] [--poiseuille]
+
+Every row is measured in the same process on the same device. The baseline is the algorithm of
+``warp/examples/core/example_sph.py`` (its kernels: grid rebuild, density pass, force pass,
+bounds, kick, drift; threads in grid order, no particle reordering, no CUDA graph) on a lattice
+of spacing h/3 (about 113 neighbours inside its support h) with the same N. Speeds are
+reported as ns per particle-step and as ratios to the baseline; absolute times mean something
+only on a GPU (on the CPU Warp runs each kernel on one thread).
 """
 
+import tempfile
 import time
 
 import numpy as np
 import warp as wp
 
+from warpsph.params import resolve
 from warpsph.run import run
 from warpsph.scenario import Setup
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import ParticleState
 
+# name -> (Solver options, scenario overrides)
+VARIANTS = {
+    "plain": ({"reorder_every": 0, "graph": False}, {}),
+    "reorder": ({"reorder_every": 20, "graph": False}, {}),
+    "reorder+graph": ({"reorder_every": 20, "graph": True}, {}),
+    "reorder+graph+half-cells": ({"reorder_every": 20, "graph": True, "cells_per_support": 2}, {}),
+    "noise+graph": ({"reorder_every": 20, "graph": True}, {"kT": 4.11e-21}),
+}
+
 
 def mean_neighbours(setup: Setup) -> float:
-    """Mean number of neighbours within the support on the initial lattice (self excluded)."""
-    x = setup.particles["x"]
-    rc = setup.fluid.support
-    dx = setup.fluid.dx
+    """Neighbours within the support on the initial lattice (self excluded)."""
+    rc, dx, dim = setup.fluid.support, setup.fluid.dx, setup.fluid.dim
     k = int(np.ceil(rc / dx))
-    offsets = np.array(np.meshgrid(*[np.arange(-k, k + 1)] * setup.fluid.dim, indexing="ij")).reshape(setup.fluid.dim, -1).T
+    offsets = np.array(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij")).reshape(dim, -1).T
     r = np.linalg.norm(offsets * dx, axis=1)
-    return float(np.count_nonzero((r < rc) & (r > 0)))
+    return float(np.count_nonzero((r < rc * (1 - 1e-9)) & (r > 0)))
 
 
-def time_box(n_target: int, *, dim: int, device, steps: int, kernel: str = "quintic") -> dict:
-    """Time ``steps`` steps of the periodic box with about n_target particles."""
-    box = get_scenario("box")
-    from warpsph.params import resolve
+def _time(step, steps: int, device) -> float:
+    for _ in range(3):  # warm-up: compilation, graph capture
+        step()
+    wp.synchronize_device(device)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        step()
+    wp.synchronize_device(device)
+    return (time.perf_counter() - t0) / steps
 
-    p = resolve(box.params, {"dim": dim, "n_side": max(4, round(n_target ** (1.0 / dim))), "kernel": kernel})
-    setup = box.setup(p)
+
+def _memory(device) -> int:
+    return wp.get_mempool_used_mem_current(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
+
+
+def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, overrides: dict) -> dict:
+    """One variant on the periodic box (thermal_box when kT is set, else box) of about n_target particles."""
+    name = "thermal_box" if overrides.get("kT") else "box"
+    sc = get_scenario(name)
+    p = resolve(sc.params, {"dim": dim, "n_side": max(6, round(n_target ** (1.0 / dim))), **overrides})
+    setup = sc.setup(p)
+    mem0 = _memory(device)
     state = ParticleState.from_numpy(setup.particles, device)
-    solver = Solver(state, setup.fluid, setup.domain, str(device))
+    solver = Solver(state, setup.fluid, setup.domain, str(device), **options)
     solver.calibrate_mass()
     dt = min(setup.fluid.dt_limits().values())
     solver.initialise(dt)
-    for k in range(3):  # warm-up: compile and first launches
-        solver.step(dt, k)
-    wp.synchronize_device(device)
-    t0 = time.perf_counter()
-    for k in range(steps):
-        solver.step(dt, k)
-    wp.synchronize_device(device)
-    elapsed = (time.perf_counter() - t0) / steps
+    counter = iter(range(10**9))
+    elapsed = _time(lambda: solver.step(dt, next(counter)), steps, device)
     solver.check()
-    nb = mean_neighbours(setup)
-    n = state.count
-    return {"dim": dim, "particles": n, "neighbours": nb, "s_per_step": elapsed,
-            "ns_per_particle_step": elapsed / n * 1e9, "particle_steps_per_s": n / elapsed,
-            "interactions_per_s": 2 * n * nb / elapsed}  # two neighbour passes per step
+    return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
+            "launches": len(solver._step_cmds) if solver._graph is None else 1,
+            "bytes_per_particle": (_memory(device) - mem0) / state.count}
 
 
-def bench(sizes, *, dim: int, device, steps: int, poiseuille: bool, log=print) -> list:
-    """Print and return the box timings; optionally time the default 2D Poiseuille run to t = 1 s."""
+def time_warp_example(n_target: int, *, device, steps: int) -> dict:
+    """Warp's example_sph.py kernels on a 3D lattice of spacing h/3 with about n_target particles."""
+    from warp.examples.core import example_sph as ex
+
+    h = 1.0
+    side = max(6, round(n_target ** (1 / 3)))
+    g = (np.arange(side) + 0.5) * h / 3
+    x0 = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T.astype(np.float32)
+    n = len(x0)
+    mass = 0.01 * h**3
+    mem0 = _memory(device)
+    x = wp.array(x0, dtype=wp.vec3, device=device)
+    v = wp.zeros(n, dtype=wp.vec3, device=device)
+    rho = wp.zeros(n, dtype=float, device=device)
+    a = wp.zeros(n, dtype=wp.vec3, device=device)
+    grid = wp.HashGrid(128, 128, 128, device=device)
+    dens_norm = (315.0 * mass) / (64.0 * np.pi * h**9)
+    press_norm = (-45.0 * mass) / (np.pi * h**6)
+    visc_norm = (45.0 * 0.025 * mass) / (np.pi * h**6)
+    dt, width = 0.01 * h, side * h / 3
+
+    def step():
+        grid.build(x, h)
+        wp.launch(ex.compute_density, dim=n, inputs=[grid.id, x, rho, dens_norm, h], device=device)
+        wp.launch(ex.get_acceleration, dim=n, inputs=[grid.id, x, v, rho, a, 20.0, 1.0, -0.1, press_norm, visc_norm, h],
+                  device=device)
+        wp.launch(ex.apply_bounds, dim=n, inputs=[x, v, -0.95, width, width, width], device=device)
+        wp.launch(ex.kick, dim=n, inputs=[v, a, dt], device=device)
+        wp.launch(ex.drift, dim=n, inputs=[x, v, dt], device=device)
+
+    elapsed = _time(step, steps, device)
+    r = np.linalg.norm(np.array(np.meshgrid(*[np.arange(-4, 5)] * 3, indexing="ij")).reshape(3, -1).T / 3, axis=1)
+    return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
+            "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n}
+
+
+def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print) -> list:
+    """Print and return the timings; optionally time the default 2D Poiseuille run to t = 1 s."""
     device = wp.get_device(device)
-    log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel, support 3 dx")
-    log(f"{'N':>10} {'nbrs':>6} {'ms/step':>10} {'ns/particle-step':>17} {'particle-steps/s':>17} {'interactions/s':>15}")
+    log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
+        f"baseline: Warp's example_sph.py kernels (3D)")
+    log(f"{'variant':<26} {'N':>9} {'nbrs':>5} {'ms/step':>9} {'ns/particle-step':>16} {'interactions/s':>14} "
+        f"{'launches':>8} {'B/particle':>10} {'speed-up':>8}")
     rows = []
     for n in sizes:
-        r = time_box(int(n), dim=dim, device=device, steps=steps)
-        rows.append(r)
-        log(f"{r['particles']:>10d} {r['neighbours']:>6.0f} {r['s_per_step'] * 1e3:>10.3f} "
-            f"{r['ns_per_particle_step']:>17.1f} {r['particle_steps_per_s']:>17.3e} {r['interactions_per_s']:>15.3e}")
+        base = time_warp_example(int(n), device=device, steps=steps) if dim == 3 else None
+        todo = ([("warp example", base)] if base else []) + [(v, None) for v in variants]
+        for name, r in todo:
+            if r is None:
+                options, overrides = VARIANTS[name]
+                r = time_warpsph(int(n), dim=dim, device=device, steps=steps, options=options, overrides=overrides)
+            ns = r["s_per_step"] / r["particles"] * 1e9
+            speedup = (base["s_per_step"] / base["particles"]) / (r["s_per_step"] / r["particles"]) if base else np.nan
+            r.update(variant=name, ns_per_particle_step=ns, speedup=speedup,
+                     interactions_per_s=2 * r["particles"] * r["neighbours"] / r["s_per_step"])
+            rows.append(r)
+            log(f"{name:<26} {r['particles']:>9d} {r['neighbours']:>5.0f} {r['s_per_step'] * 1e3:>9.3f} {ns:>16.2f} "
+                f"{r['interactions_per_s']:>14.3e} {r['launches']:>8d} {r['bytes_per_particle']:>10.0f} {speedup:>8.2f}")
     if poiseuille:
-        import tempfile
-
         with tempfile.TemporaryDirectory() as out:
             res = run(get_scenario("poiseuille"), {}, out_dir=out, device=str(device), quiet=True, log=lambda *_: None)
         log(f"default 2D Poiseuille to t = 1 s: {res.steps} steps in {res.wall_time:.2f} s "

@@ -1,4 +1,4 @@
-"""The ``warpsph`` command line: run, list, bench."""
+"""The ``warpsph`` command line: run, list, bench, validate."""
 
 import argparse
 import sys
@@ -34,7 +34,15 @@ def cmd_bench(args) -> int:
     from warpsph.bench import bench
 
     sizes = [int(float(s)) for s in args.sizes.split(",")]
-    bench(sizes, dim=args.dim, device=args.device, steps=args.steps, poiseuille=args.poiseuille)
+    bench(sizes, dim=args.dim, device=args.device, steps=args.steps, variants=args.variants.split(","),
+          poiseuille=args.poiseuille)
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from warpsph.studies import run_study
+
+    run_study(args.study, args.out, args.device or "cpu")
     return 0
 
 
@@ -56,8 +64,15 @@ def main(argv=None) -> int:
     p.add_argument("--dim", type=int, default=3, choices=(2, 3))
     p.add_argument("--sizes", default="1e4,1e5", help="comma-separated particle counts")
     p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--variants", default="plain,reorder,reorder+graph",
+                   help="comma-separated: plain, reorder, reorder+graph, reorder+graph+half-cells, noise+graph")
     p.add_argument("--poiseuille", action="store_true", help="also time the default 2D Poiseuille run")
     p.set_defaults(func=cmd_bench)
+    p = sub.add_parser("validate", help="run a validation study and draw its chart")
+    p.add_argument("study", help="channel-convergence, fdt-timestep, ...")
+    p.add_argument("--out", default="docs/figures", help="folder for the PNG (default: docs/figures)")
+    p.add_argument("--device", default=None)
+    p.set_defaults(func=cmd_validate)
     args = parser.parse_args(argv)
     import warp as wp
 

@@ -145,17 +145,21 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     step, t = 0, 0.0
     try:
         for t_start, dt, n in plan:
-            for k in range(n):
-                if step < start_step:
-                    step += 1
+            k = 0
+            while k < n:
+                if step < start_step:  # a restart skips what the checkpoint already holds
+                    jump = min(n - k, start_step - step)
+                    step, k = step + jump, k + jump
                     continue
                 if stop_step is not None and step >= stop_step:
                     raise StopIteration
-                t = t_start + (k + 1) * dt
-                solver.step(dt, step)
-                step += 1
-                if step % checkpoint_every == 0 or step % CHECK_EVERY == 0 or k == n - 1:
-                    solver.check()  # before any output, so that no file holds a broken state
+                chunk = min(n - k, CHECK_EVERY - step % CHECK_EVERY, checkpoint_every - step % checkpoint_every)
+                if stop_step is not None:
+                    chunk = min(chunk, stop_step - step)
+                solver.advance(dt, step, chunk)
+                step, k = step + chunk, k + chunk
+                t = t_start + k * dt
+                solver.check()  # before any output, so that no file holds a broken state
                 if step % checkpoint_every == 0:
                     write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
                     writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)

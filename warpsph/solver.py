@@ -5,7 +5,7 @@ pressure, viscosity, walls and body force; v += dt/2 a. The viscous force uses t
 velocity. The acceleration is part of the state, so a restart continues bit for bit.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 import math
 
 import numpy as np
@@ -122,12 +122,21 @@ def fluid_kernels(cfg: FluidConfig):
 
 @dataclass
 class Solver:
-    """Kick-drift-kick integrator over a ``ParticleState``."""
+    """Kick-drift-kick integrator over a ``ParticleState``.
+
+    ``reorder_every`` sorts the particles into the grid's cell order every that many steps (0:
+    never), persistent ids carried along. On a CUDA device the whole step is captured once as a
+    CUDA graph and replayed; the time step and the step counter live in device arrays so the
+    graph stays valid.
+    """
 
     state: ParticleState
     cfg: FluidConfig
     domain: Domain
     device: str
+    reorder_every: int = 20
+    graph: bool = True  # capture the step as a CUDA graph (CUDA devices only)
+    cells_per_support: int = 1  # neighbour-grid cells per support radius (1 or 2)
     grid: NeighbourGrid = field(init=False)
 
     def __post_init__(self):
@@ -135,33 +144,46 @@ class Solver:
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
                                   support=self.cfg.support, count=self.state.count, dim=self.cfg.dim,
-                                  device=self.device)
+                                  device=self.device, cells_per_support=self.cells_per_support)
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
         self.density_kernel, self.acceleration_kernel, self.moment_kernel = fluid_kernels(self.cfg)
         self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
+        self.clock_dt = wp.zeros(1, dtype=float, device=self.device)  # dt of the step [s]
+        self.clock_step = wp.zeros(1, dtype=wp.int32, device=self.device)  # index of the step
+        self._clock = (None, None)  # host copy of (dt, step)
         self._step_cmds = None  # recorded launches, made at the first step (after calibration)
+        self._graph = None
+        self.graph = self.graph and wp.get_device(self.device).is_cuda
 
     def _density_inputs(self):
         s, g = self.state, self.grid
         return [g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid, self.box, self.model,
                 s.n, s.rho, s.p]
 
-    def _acceleration_inputs(self, dt: float, step: int):
+    def _acceleration_inputs(self):
         s, g = self.state, self.grid
         return [g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid,
-                s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model, dt, step, s.a, s.dcdt]
+                s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step,
+                s.a, s.dcdt]
+
+    def set_clock(self, dt: float, step: int):
+        """dt [s] and index of the next step, in the device clock."""
+        if self._clock != (dt, step):
+            self.clock_dt.fill_(dt)
+            self.clock_step.fill_(step)
+            self._clock = (dt, step)
 
     def number_density(self):
         """n, rho and P of the fluid particles at the current positions (grid rebuilt)."""
         self.grid.build(self.state.x)
         wp.launch(self.density_kernel, dim=self.state.count, inputs=self._density_inputs(), device=self.device)
 
-    def acceleration(self, dt: float, step: int):
-        """a (and dC/dt) of the fluid particles from the current n, P, v, C; the noise of ``step``
-        is scaled for a step of dt [s]."""
-        wp.launch(self.acceleration_kernel, dim=self.state.count, inputs=self._acceleration_inputs(dt, step),
+    def acceleration(self):
+        """a (and dC/dt) of the fluid particles from the current n, P, v, C, with the noise of the
+        clock's step scaled for its dt."""
+        wp.launch(self.acceleration_kernel, dim=self.state.count, inputs=self._acceleration_inputs(),
                   device=self.device)
 
     def calibrate_mass(self):
@@ -173,7 +195,7 @@ class Solver:
         self.state.mass.fill_(self.cfg.rho0 / n0)
         if self.cfg.viscous_renormalise and self.cfg.nu > 0:
             self.model.mu = self.cfg.rho0 * self.cfg.nu / self.viscous_moment()
-        self._step_cmds = None
+        self._step_cmds = self._graph = None
 
     def viscous_moment(self) -> float:
         """Median over fluid particles of the viscous operator's second moment (1 when the
@@ -189,48 +211,60 @@ class Solver:
     def initialise(self, dt: float):
         """Forces at t = 0 for a first step of dt [s] (once on a fresh state; a restart loads ``a``).
         Their noise is that of step -1 (counter 2^32 - 1)."""
+        self.set_clock(dt, -1)
         self.number_density()
-        self.acceleration(dt, -1)
+        self.acceleration()
 
     def _record_step(self):
-        """The launches of one step, with their arguments packed once (``dt`` and ``step`` are set
-        per step): on the CPU, packing costs more than a small system's kernels."""
-        s = self.state
+        """The launches of one step, arguments packed once (on the CPU packing costs more than a
+        small system's kernels); on CUDA also captured as a graph."""
+        s, g = self.state, self.grid
 
-        def rec(kernel, inputs):
-            return wp.launch(kernel, dim=s.count, inputs=inputs, device=self.device, record_cmd=True)
+        def rec(kernel, inputs, dim=s.count):
+            return wp.launch(kernel, dim=dim, inputs=inputs, device=self.device, record_cmd=True)
 
-        kick = [s.v, s.v_carry, s.a, s.phase, self.phase_solid, 0.0, s.pid, 0, self.fault]
-        self._step_cmds = {
-            "kick": rec(fluid.kick, kick),
-            "drift": rec(fluid.drift, [s.x, s.v, 0.0, self.box, s.pid, 0, self.fault]),
-            "density": rec(self.density_kernel, self._density_inputs()),
-            "acceleration": rec(self.acceleration_kernel, self._acceleration_inputs(0.0, 0)),
-        }
+        kick = rec(fluid.kick, [s.v, s.v_carry, s.a, s.phase, self.phase_solid, self.clock_dt, self.clock_step,
+                                s.pid, self.fault])
+        drift = rec(fluid.drift, [s.x, s.v, self.clock_dt, self.clock_step, self.box, g.lo, g.inv_width, g.points,
+                                  s.pid, self.fault])
+        density = rec(self.density_kernel, self._density_inputs())
+        acceleration = rec(self.acceleration_kernel, self._acceleration_inputs())
+        steps = [kick.launch, drift.launch, g.build_from_cells, density.launch, acceleration.launch, kick.launch]
         if self.terms.diffusion:
-            self._step_cmds["concentration"] = rec(fluid.advance_concentration,
-                                                   [s.conc, s.dcdt, s.phase, self.phase_solid, 0.0])
+            steps.append(rec(fluid.advance_concentration, [s.conc, s.dcdt, s.phase, self.phase_solid,
+                                                           self.clock_dt]).launch)
+        steps.append(rec(fluid.advance_clock, [self.clock_step], dim=1).launch)
+        self._step_cmds = steps
+        if self.graph:
+            with wp.ScopedCapture(device=self.device) as capture:
+                for launch in steps:
+                    launch()
+            self._graph = capture.graph
+
+    def sort_by_cell(self):
+        """Reorder all particle arrays into cell order (ids carried along)."""
+        s = self.state
+        self.grid.build(s.x)
+        self.grid.sort_by_cell([getattr(s, f.name) for f in fields(s)])
+
+    def advance(self, dt: float, first_step: int, count: int):
+        """Take ``count`` steps of dt [s], numbered from ``first_step``."""
+        if self._step_cmds is None:
+            self._record_step()
+        self.set_clock(dt, first_step)
+        for step in range(first_step, first_step + count):
+            if self.reorder_every and step % self.reorder_every == 0:
+                self.sort_by_cell()
+            if self._graph is not None:
+                wp.capture_launch(self._graph)
+            else:
+                for launch in self._step_cmds:
+                    launch()
+        self._clock = (dt, first_step + count)
 
     def step(self, dt: float, step: int):
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
-        if self._step_cmds is None:
-            self._record_step()
-        c = self._step_cmds
-        c["kick"].set_param_by_name("half_dt", 0.5 * dt)
-        c["kick"].set_param_by_name("step", step)
-        c["drift"].set_param_by_name("dt", dt)
-        c["drift"].set_param_by_name("step", step)
-        c["acceleration"].set_param_by_name("dt", dt)
-        c["acceleration"].set_param_by_name("step", step)
-        c["kick"].launch()  # v += dt/2 a
-        c["drift"].launch()  # x += dt v
-        self.grid.build(self.state.x)
-        c["density"].launch()  # n, rho, P
-        c["acceleration"].launch()  # a, dC/dt
-        c["kick"].launch()  # v += dt/2 a
-        if "concentration" in c:
-            c["concentration"].set_param_by_name("dt", dt)
-            c["concentration"].launch()  # C += dt dC/dt
+        self.advance(dt, step, 1)
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""
