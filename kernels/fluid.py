@@ -30,8 +30,11 @@ EOS_TAIT = 1
 
 FAULT_NAN = 1
 FAULT_LEFT_DOMAIN = 2
+FAULT_STALE_LIST = 3
 FAULT_NAMES = {FAULT_NAN: "a position, velocity or acceleration is not finite",
-               FAULT_LEFT_DOMAIN: "a particle left the domain along a non-periodic axis"}
+               FAULT_LEFT_DOMAIN: "a particle left the domain along a non-periodic axis",
+               FAULT_STALE_LIST: "a particle moved more than half the Verlet skin between list builds "
+                                 "(the time-step limits were broken, or raise the skin)"}
 
 
 @wp.struct
@@ -156,17 +159,18 @@ def kick(v: wp.array(dtype=wp.vec3), v_carry: wp.array(dtype=wp.vec3), a: wp.arr
 
 @wp.kernel
 def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), clock_dt: wp.array(dtype=float),
-          clock_step: wp.array(dtype=wp.int32), box: Box, cell_lo: wp.vec3, cell_inv_width: wp.vec3,
-          q: wp.array(dtype=wp.vec3), pid: wp.array(dtype=wp.int32), fault: wp.array(dtype=wp.int32)):
-    """Velocity Verlet drift x += dt v (walls move with their prescribed velocity), periodic wrap,
-    and the new position in neighbour-grid cell units q = (x - lo) / w."""
+          clock_step: wp.array(dtype=wp.int32), box: Box, x_built: wp.array(dtype=wp.vec3), half_skin: float,
+          pid: wp.array(dtype=wp.int32), fault: wp.array(dtype=wp.int32)):
+    """Velocity Verlet drift x += dt v (walls move with their prescribed velocity), periodic wrap;
+    the Verlet list stays valid while no particle has moved half the skin since it was built."""
     i = wp.tid()
     xi = x[i] + clock_dt[0] * v[i]
     if outside_box(xi, box):
         record_fault(fault, clock_step[0], pid[i], FAULT_LEFT_DOMAIN)
     xi = wrap_periodic(xi, box)
+    if wp.length(minimum_image(xi - x_built[i], box)) > half_skin:
+        record_fault(fault, clock_step[0], pid[i], FAULT_STALE_LIST)
     x[i] = xi
-    q[i] = wp.cw_mul(xi - cell_lo, cell_inv_width)
 
 
 @wp.kernel
@@ -194,7 +198,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         return (m.w_norm / (m.support * r) * wp.static(shape_dq)(r / m.support)) * r_ij
 
     @wp.kernel(module="unique")
-    def number_density(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
+    def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                        x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel,
                        n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float)):
@@ -203,9 +207,9 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         if phase_solid[phase[i]] != 0:
             return
         xi = x[i]
-        s = float(0.0)
-        for j in wp.hash_grid_query(grid, q[i], query_radius):
-            r = wp.length(minimum_image(xi - x[j], box))
+        s = kernel_value(0.0, m)  # self
+        for k in range(nbr_count[i]):
+            r = wp.length(minimum_image(xi - x[nbr[k, i]], box))
             if r < m.support:
                 s += kernel_value(r, m)
         n[i] = s
@@ -213,7 +217,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         p[i] = pressure_from_density(rho[i], m, wp.static(eos))
 
     @wp.kernel(module="unique")
-    def acceleration(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
+    def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                      x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
                      phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
@@ -235,9 +239,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         flux = float(0.0)  # solute mass rate into i [kg/s]
         if wp.static(body_force):
             acc = m.g
-        for j in wp.hash_grid_query(grid, q[i], query_radius):
-            if j == i:
-                continue
+        for k in range(nbr_count[i]):
+            j = nbr[k, i]
             r_ij = minimum_image(xi - x[j], box)
             r = wp.length(r_ij)
             if r >= m.support:
@@ -284,7 +287,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             dcdt[i] = flux / mi
 
     @wp.kernel(module="unique")
-    def viscous_moment(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
+    def viscous_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                        x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, dim: float,
                        moment: wp.array(dtype=float)):
@@ -295,10 +298,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             return
         xi = x[i]
         s = float(0.0)
-        for j in wp.hash_grid_query(grid, q[i], query_radius):
+        for k in range(nbr_count[i]):
+            j = nbr[k, i]
             r_ij = minimum_image(xi - x[j], box)
             r = wp.length(r_ij)
-            if j == i or r >= m.support:
+            if r >= m.support:
                 continue
             r2 = r * r
             nj = n[i]

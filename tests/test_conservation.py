@@ -9,7 +9,7 @@ from warpsph.solver import Solver
 from warpsph.state import ParticleState
 
 
-@pytest.mark.parametrize("dim,n_side", [(2, 16), (3, 6)])
+@pytest.mark.parametrize("dim,n_side", [(2, 16), (3, 7)])
 def test_momentum_conserved_over_1000_steps(dim, n_side, device):
     box = get_scenario("box")
     setup = box.setup(resolve(box.params, {"dim": dim, "n_side": n_side, "v_rms": 1e-3, "nu": 1e-4}))

@@ -40,12 +40,12 @@ def test_noise_conserves_momentum_and_solute_mass(device):
     assert np.std(state.conc.numpy()) > 0.01  # the noise did act: std(C) -> sqrt(C(1-C)/N_m) = 0.0145
 
 
-@pytest.mark.parametrize("dim,n_side", [(2, 16), (3, 6)])
+@pytest.mark.parametrize("dim,n_side", [(2, 16), (3, 7)])
 def test_equipartition_and_gaussian_velocities(dim, n_side, tmp_path):
     res = run_scenario("thermal_box", tmp_path, dim=dim, n_side=n_side).results
     # statistical error of m<v_a^2>/kT per component: sqrt(2 / samples), samples = N frames, the
     # frames spaced beyond the particle velocity correlation time (8 steps); the tolerance 3% is
-    # over four times it (2D: 0.6%, 3D: 0.7%)
+    # over four times it (2D: 0.6%, 3D: 0.5%)
     se = np.sqrt(2.0 / (n_side**dim * res["frames_used"]))
     assert 4 * se < 0.03
     assert np.all(np.abs(res["temperature_over_kT"] - 1.0) < 0.03), res["temperature_over_kT"]

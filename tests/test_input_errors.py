@@ -39,7 +39,7 @@ def test_bad_parameter_is_named(tmp_path, overrides, message):
 
 
 def test_domain_too_small_for_support(tmp_path):
-    with pytest.raises(ValueError, match=r"periodic length along axis x is 0.005 m; it must be at least 2 support radii"):
+    with pytest.raises(ValueError, match=r"periodic length along axis x is 0.005 m; it must be at least 2 search radii"):
         run(get_scenario("box"), {"n_side": "5"}, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
     assert not os.listdir(tmp_path)
 

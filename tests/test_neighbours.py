@@ -5,7 +5,7 @@ import pytest
 import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image
-from warpsph.neighbours import NeighbourGrid, make_box
+from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 
 MAX_NEIGHBOURS = 256
 
@@ -48,7 +48,7 @@ def test_hash_grid_matches_brute_force(dim, periodic, device):
         x[:, 2] = lo[2]
     radius = 0.23
     per = tuple(p and a < dim for a, p in enumerate(periodic))
-    grid = NeighbourGrid(lo=lo, hi=hi, periodic=per, support=radius, count=n, dim=dim, device=device)
+    grid = NeighbourGrid(lo=lo, hi=hi, periodic=per, radius=radius, count=n, dim=dim, device=device)
     xw = wp.array(x, dtype=wp.vec3, device=device)
     grid.build(xw)
     out = wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.int32, device=device)
@@ -64,9 +64,15 @@ def test_hash_grid_matches_brute_force(dim, periodic, device):
         assert set(found) == expected[i], f"particle {i}"
     if any(per):
         assert sum(len(e) for e in expected[:40]) > 0  # the face particles do have wrapped neighbours
+    # the Verlet list built from the grid holds the same sets
+    nl = VerletList(grid, make_box(lo, hi, per), n, capacity=4)  # too small: it must grow
+    assert nl.build(xw, wp.zeros_like(xw))
+    nbr, cnt = nl.nbr.numpy(), nl.count.numpy()
+    for i in range(n):
+        assert set(nbr[:cnt[i], i].tolist()) == expected[i], f"particle {i} (Verlet list)"
 
 
 def test_periodic_length_below_two_radii_is_rejected():
-    with pytest.raises(ValueError, match="axis x .* at least 2 support radii"):
-        NeighbourGrid(lo=(0, 0, 0), hi=(0.3, 1, 0), periodic=(True, False, False), support=0.2, count=1, dim=2,
+    with pytest.raises(ValueError, match="axis x .* at least 2 search radii"):
+        NeighbourGrid(lo=(0, 0, 0), hi=(0.3, 1, 0), periodic=(True, False, False), radius=0.2, count=1, dim=2,
                       device="cpu")

@@ -25,11 +25,10 @@ from warpsph.state import ParticleState
 
 # name -> (Solver options, scenario overrides)
 VARIANTS = {
-    "plain": ({"reorder_every": 0, "graph": False}, {}),
-    "reorder": ({"reorder_every": 20, "graph": False}, {}),
-    "reorder+graph": ({"reorder_every": 20, "graph": True}, {}),
-    "reorder+graph+half-cells": ({"reorder_every": 20, "graph": True, "cells_per_support": 2}, {}),
-    "noise+graph": ({"reorder_every": 20, "graph": True}, {"kT": 4.11e-21}),
+    "plain": ({"reorder": False, "graph": False}, {}),
+    "reorder": ({"reorder": True, "graph": False}, {}),
+    "reorder+graph": ({"reorder": True, "graph": True}, {}),
+    "noise+graph": ({"reorder": True, "graph": True}, {"kT": 4.11e-21}),
 }
 
 
@@ -61,7 +60,7 @@ def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, 
     """One variant on the periodic box (thermal_box when kT is set, else box) of about n_target particles."""
     name = "thermal_box" if overrides.get("kT") else "box"
     sc = get_scenario(name)
-    p = resolve(sc.params, {"dim": dim, "n_side": max(6, round(n_target ** (1.0 / dim))), **overrides})
+    p = resolve(sc.params, {"dim": dim, "n_side": max(7, round(n_target ** (1.0 / dim))), **overrides})
     setup = sc.setup(p)
     mem0 = _memory(device)
     state = ParticleState.from_numpy(setup.particles, device)
@@ -82,7 +81,7 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
     from warp.examples.core import example_sph as ex
 
     h = 1.0
-    side = max(6, round(n_target ** (1 / 3)))
+    side = max(7, round(n_target ** (1 / 3)))
     g = (np.arange(side) + 0.5) * h / 3
     x0 = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T.astype(np.float32)
     n = len(x0)

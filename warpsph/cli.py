@@ -65,7 +65,7 @@ def main(argv=None) -> int:
     p.add_argument("--sizes", default="1e4,1e5", help="comma-separated particle counts")
     p.add_argument("--steps", type=int, default=20)
     p.add_argument("--variants", default="plain,reorder,reorder+graph",
-                   help="comma-separated: plain, reorder, reorder+graph, reorder+graph+half-cells, noise+graph")
+                   help="comma-separated: plain, reorder, reorder+graph, noise+graph")
     p.add_argument("--poiseuille", action="store_true", help="also time the default 2D Poiseuille run")
     p.set_defaults(func=cmd_bench)
     p = sub.add_parser("validate", help="run a validation study and draw its chart")

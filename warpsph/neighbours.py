@@ -1,13 +1,18 @@
-"""Neighbour search on ``wp.HashGrid`` with periodic axes.
+"""Neighbour search: ``wp.HashGrid`` with periodic axes, and Verlet lists built from it.
 
 The grid is built on positions in *cell units*, ``q_a = (x_a - lo_a) / w_a``, with one cell
-width ``w_a >= r_c`` per axis chosen so that every periodic length is a whole number of cells,
-``L_a = dims_a * w_a``. HashGrid wraps cell indices modulo its dimensions, so a query near one
-periodic face visits the cells at the opposite face; the pair distance is then taken as the
-minimum image (``kernels.geometry.minimum_image``). Non-periodic axes get ``w_a = r_c`` and
-enough cells that the wrap never aliases a real neighbour. Queries use the radius
-``r_c / min_a w_a`` cells; with ``cells_per_support = 1`` they visit at most 3 cells per axis,
-with 2 (cells of half the support: fewer candidates, more cells) at most 5.
+width ``w_a >= r`` (r the search radius) per axis chosen so that every periodic length is a
+whole number of cells, ``L_a = dims_a * w_a``. HashGrid wraps cell indices modulo its
+dimensions, so a query near one periodic face visits the cells at the opposite face; the pair
+distance is then taken as the minimum image (``kernels.geometry.minimum_image``). Non-periodic
+axes get ``w_a = r`` and enough cells that the wrap never aliases a real neighbour. Queries use
+the radius ``r / min_a w_a`` (at most one cell), so they visit at most 3 cells per axis.
+
+The SPH passes do not query the grid: they walk a Verlet list of every particle within
+``r_c + skin``, built from the grid every few steps, with particles sorted into cell order at
+each build. The list is valid while no particle has moved more than skin / 2 since the build
+(checked in the drift). Lists are stored column-major, ``nbr[k, i]``, so that the threads of a
+warp read their k-th neighbours from one cache line.
 """
 
 import math
@@ -16,7 +21,7 @@ from typing import Any
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.geometry import Box
+from warpsph.kernels.geometry import Box, minimum_image
 
 
 @wp.kernel
@@ -33,42 +38,55 @@ def gather(src: wp.array(dtype=Any), order: wp.array(dtype=wp.int32), dst: wp.ar
 
 
 @wp.kernel
-def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3,
-                     q: wp.array(dtype=wp.vec3)):
+def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3, q: wp.array(dtype=wp.vec3)):
     """q_i = (x_i - lo) / w, per axis."""
     i = wp.tid()
     q[i] = wp.cw_mul(x[i] - lo, inv_width)
 
 
+@wp.kernel
+def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
+                      box: Box, radius: float, nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+                      x_built: wp.array(dtype=wp.vec3), longest: wp.array(dtype=wp.int32)):
+    """Every j != i with |r_ij| < radius (minimum image), in the grid's query order."""
+    i = wp.tid()
+    xi = x[i]
+    capacity = nbr.shape[0]
+    c = int(0)
+    for j in wp.hash_grid_query(grid, q[i], query_radius):
+        if j != i and wp.length(minimum_image(xi - x[j], box)) < radius:
+            if c < capacity:
+                nbr[c, i] = j
+            c += 1
+    nbr_count[i] = c
+    x_built[i] = xi
+    wp.atomic_max(longest, 0, c)
+
+
 class NeighbourGrid:
-    """Hash grid over particle positions with periodic axes.
+    """Hash grid over particle positions with periodic axes; ``radius`` is the search radius [m]."""
 
-    Args:
-        lo, hi: box corners [m]; periodic: one bool per axis; support: kernel support r_c [m].
-    """
-
-    def __init__(self, *, lo, hi, periodic, support: float, count: int, dim: int, device, cells_per_support: int = 1):
+    def __init__(self, *, lo, hi, periodic, radius: float, count: int, dim: int, device):
         lo = np.asarray(lo, dtype=np.float64)
         hi = np.asarray(hi, dtype=np.float64)
         length = hi - lo
-        cell = support / cells_per_support  # smallest cell width
         width = np.empty(3)
         dims = np.empty(3, dtype=int)
         for a in range(3):
             if a >= dim:
-                width[a], dims[a] = cell, 1
+                width[a], dims[a] = radius, 1
             elif periodic[a]:
-                if length[a] < 2 * support * (1 - 1e-12):
+                dims[a] = int(math.floor(length[a] / radius * (1 + 1e-12)))
+                if dims[a] < 2:
                     raise ValueError(
                         f"the periodic length along axis {'xyz'[a]} is {length[a]:.6g} m; it must be "
-                        f"at least 2 support radii ({2 * support:.6g} m) for minimum-image pairs")
-                dims[a] = int(math.floor(length[a] / cell * (1 + 1e-12)))
+                        f"at least 2 search radii ({2 * radius:.6g} m: support + skin) for minimum-image pairs")
                 width[a] = length[a] / dims[a]
             else:
-                width[a] = cell
-                dims[a] = int(math.ceil(length[a] / cell)) + 2 * cells_per_support + 1
-        self.support = float(support)
-        self.query_radius = float(support / width[:dim].min())
+                width[a] = radius
+                dims[a] = int(math.ceil(length[a] / radius)) + 3
+        self.radius = float(radius)
+        self.query_radius = float(radius / width[:dim].min())
         self.inv_width = wp.vec3(*(1.0 / width))
         self.lo = wp.vec3(*lo)
         self.dims = tuple(int(d) for d in dims)
@@ -83,10 +101,6 @@ class NeighbourGrid:
         """Rebuild the grid from positions x [m]."""
         wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.lo, self.inv_width, self.points],
                   device=self.device)
-        self.build_from_cells()
-
-    def build_from_cells(self):
-        """Rebuild the grid from ``points``, the positions in cell units (the drift writes them)."""
         self.grid.build(self.points, 1.0)
 
     def sort_by_cell(self, arrays):
@@ -98,6 +112,32 @@ class NeighbourGrid:
             scratch = self._scratch[a.dtype]
             wp.launch(gather, dim=n, inputs=[a, self._order, scratch], device=self.device)
             wp.copy(a, scratch)
+
+
+class VerletList:
+    """Neighbours within ``radius`` of every particle; the capacity grows to fit the longest list."""
+
+    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32):
+        self.grid, self.box, self.device = grid, box, grid.device
+        self.count = wp.zeros(count, dtype=wp.int32, device=self.device)
+        self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
+        self.nbr = wp.zeros((capacity, count), dtype=wp.int32, device=self.device)
+
+    def build(self, x: wp.array, x_built: wp.array) -> bool:
+        """Rebuild from positions x [m], copied to ``x_built``; True when the list was reallocated
+        (launches that hold it must be recorded again)."""
+        self.grid.build(x)
+        grown = False
+        while True:
+            self._longest.zero_()
+            wp.launch(build_verlet_list, dim=x.shape[0], device=self.device,
+                      inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x, self.box,
+                              self.grid.radius, self.nbr, self.count, x_built, self._longest])
+            longest = int(self._longest.numpy()[0])
+            if longest <= self.nbr.shape[0]:
+                return grown
+            self.nbr = wp.zeros((int(longest * 1.1) + 1, x.shape[0]), dtype=wp.int32, device=self.device)
+            grown = True
 
 
 def make_box(lo, hi, periodic) -> Box:

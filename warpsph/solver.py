@@ -14,7 +14,7 @@ import warp as wp
 from warpsph.kernels import fluid
 from warpsph.kernels.philox import seed_key
 from warpsph.kernels.smoothing import get_kernel
-from warpsph.neighbours import NeighbourGrid, make_box
+from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.state import ParticleState
 
 EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
@@ -124,27 +124,29 @@ def fluid_kernels(cfg: FluidConfig):
 class Solver:
     """Kick-drift-kick integrator over a ``ParticleState``.
 
-    ``reorder_every`` sorts the particles into the grid's cell order every that many steps (0:
-    never), persistent ids carried along. On a CUDA device the whole step is captured once as a
-    CUDA graph and replayed; the time step and the step counter live in device arrays so the
-    graph stays valid.
+    The SPH passes walk a Verlet list of radius r_c (1 + skin), rebuilt every few steps (as
+    often as v_max dt allows a quarter of the skin); at each build the particles are sorted into
+    cell order (``reorder``), persistent ids carried along. On a CUDA device the step is
+    captured once as a CUDA graph and replayed; the time step and the step counter live in
+    device arrays so the graph stays valid.
     """
 
     state: ParticleState
     cfg: FluidConfig
     domain: Domain
     device: str
-    reorder_every: int = 20
+    reorder: bool = True
     graph: bool = True  # capture the step as a CUDA graph (CUDA devices only)
-    cells_per_support: int = 1  # neighbour-grid cells per support radius (1 or 2)
+    skin: float = 0.1  # Verlet skin / support radius
     grid: NeighbourGrid = field(init=False)
 
     def __post_init__(self):
         self.model = self.cfg.model()
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
-                                  support=self.cfg.support, count=self.state.count, dim=self.cfg.dim,
-                                  device=self.device, cells_per_support=self.cells_per_support)
+                                  radius=self.cfg.support * (1 + self.skin), count=self.state.count,
+                                  dim=self.cfg.dim, device=self.device)
+        self.verlet = VerletList(self.grid, self.box, self.state.count)
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
@@ -158,15 +160,28 @@ class Solver:
         self.graph = self.graph and wp.get_device(self.device).is_cuda
 
     def _density_inputs(self):
-        s, g = self.state, self.grid
-        return [g.grid.id, g.points, g.query_radius, s.x, s.mass, s.phase, self.phase_solid, self.box, self.model,
-                s.n, s.rho, s.p]
+        s, nl = self.state, self.verlet
+        return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.box, self.model, s.n, s.rho, s.p]
 
     def _acceleration_inputs(self):
-        s, g = self.state, self.grid
-        return [g.grid.id, g.points, g.query_radius, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid,
-                s.wall_normal, s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step,
-                s.a, s.dcdt]
+        s, nl = self.state, self.verlet
+        return [nl.nbr, nl.count, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
+                s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, s.a, s.dcdt]
+
+    def build_neighbours(self, *, sort: bool, from_built: bool = False):
+        """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
+        at the positions of the last build (``from_built``: a restart rebuilds the same list)."""
+        s = self.state
+        if sort:
+            self.grid.build(s.x)
+            self.grid.sort_by_cell([getattr(s, f.name) for f in fields(s)])
+        if self.verlet.build(s.x_built if from_built else s.x, s.x_built):
+            self._step_cmds = self._graph = None
+
+    def list_every(self, dt: float) -> int:
+        """Steps between list builds: particles at v_max cover a quarter of the skin."""
+        reach = self.cfg.v_max * dt
+        return int(np.clip(0.25 * self.skin * self.cfg.support / max(reach, 1e-300), 1, 50))
 
     def set_clock(self, dt: float, step: int):
         """dt [s] and index of the next step, in the device clock."""
@@ -176,8 +191,7 @@ class Solver:
             self._clock = (dt, step)
 
     def number_density(self):
-        """n, rho and P of the fluid particles at the current positions (grid rebuilt)."""
-        self.grid.build(self.state.x)
+        """n, rho and P of the fluid particles at the current positions and Verlet list."""
         wp.launch(self.density_kernel, dim=self.state.count, inputs=self._density_inputs(), device=self.device)
 
     def acceleration(self):
@@ -189,6 +203,7 @@ class Solver:
     def calibrate_mass(self):
         """Set every mass to rho0 / n0, n0 the median fluid number density of the initial lattice,
         so that the initial state is at rest at rho0 whatever the kernel's lattice-sum error."""
+        self.build_neighbours(sort=self.reorder)
         self.number_density()
         fluid_n = self.state.n.numpy()[self.cfg.phase_solid_mask(self.state.phase.numpy()) == 0]
         n0 = float(np.median(fluid_n))
@@ -200,10 +215,10 @@ class Solver:
     def viscous_moment(self) -> float:
         """Median over fluid particles of the viscous operator's second moment (1 when the
         particles' quadrature is exact; its error is the seed's C2 (Delta/h) term on a lattice)."""
-        s, g = self.state, self.grid
+        s = self.state
         moment = wp.zeros(s.count, dtype=float, device=self.device)
         wp.launch(self.moment_kernel, dim=s.count, device=self.device,
-                  inputs=[g.grid.id, g.points, g.query_radius, s.x, s.n, s.phase, self.phase_solid, self.box,
+                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.phase, self.phase_solid, self.box,
                           self.model, float(self.cfg.dim), moment])
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
         return float(np.median(moment.numpy()[fluid_mask]))
@@ -218,48 +233,42 @@ class Solver:
     def _record_step(self):
         """The launches of one step, arguments packed once (on the CPU packing costs more than a
         small system's kernels); on CUDA also captured as a graph."""
-        s, g = self.state, self.grid
+        s = self.state
 
         def rec(kernel, inputs, dim=s.count):
             return wp.launch(kernel, dim=dim, inputs=inputs, device=self.device, record_cmd=True)
 
         kick = rec(fluid.kick, [s.v, s.v_carry, s.a, s.phase, self.phase_solid, self.clock_dt, self.clock_step,
                                 s.pid, self.fault])
-        drift = rec(fluid.drift, [s.x, s.v, self.clock_dt, self.clock_step, self.box, g.lo, g.inv_width, g.points,
-                                  s.pid, self.fault])
+        drift = rec(fluid.drift, [s.x, s.v, self.clock_dt, self.clock_step, self.box, s.x_built,
+                                  0.5 * self.skin * self.cfg.support, s.pid, self.fault])
         density = rec(self.density_kernel, self._density_inputs())
         acceleration = rec(self.acceleration_kernel, self._acceleration_inputs())
-        steps = [kick.launch, drift.launch, g.build_from_cells, density.launch, acceleration.launch, kick.launch]
+        steps = [kick, drift, density, acceleration, kick]
         if self.terms.diffusion:
-            steps.append(rec(fluid.advance_concentration, [s.conc, s.dcdt, s.phase, self.phase_solid,
-                                                           self.clock_dt]).launch)
-        steps.append(rec(fluid.advance_clock, [self.clock_step], dim=1).launch)
+            steps.append(rec(fluid.advance_concentration, [s.conc, s.dcdt, s.phase, self.phase_solid, self.clock_dt]))
+        steps.append(rec(fluid.advance_clock, [self.clock_step], dim=1))
         self._step_cmds = steps
         if self.graph:
             with wp.ScopedCapture(device=self.device) as capture:
-                for launch in steps:
-                    launch()
+                for cmd in steps:
+                    cmd.launch()
             self._graph = capture.graph
-
-    def sort_by_cell(self):
-        """Reorder all particle arrays into cell order (ids carried along)."""
-        s = self.state
-        self.grid.build(s.x)
-        self.grid.sort_by_cell([getattr(s, f.name) for f in fields(s)])
 
     def advance(self, dt: float, first_step: int, count: int):
         """Take ``count`` steps of dt [s], numbered from ``first_step``."""
-        if self._step_cmds is None:
-            self._record_step()
+        every = self.list_every(dt)
         self.set_clock(dt, first_step)
         for step in range(first_step, first_step + count):
-            if self.reorder_every and step % self.reorder_every == 0:
-                self.sort_by_cell()
+            if step % every == 0:
+                self.build_neighbours(sort=self.reorder)
+            if self._step_cmds is None:
+                self._record_step()
             if self._graph is not None:
                 wp.capture_launch(self._graph)
             else:
-                for launch in self._step_cmds:
-                    launch()
+                for cmd in self._step_cmds:
+                    cmd.launch()
         self._clock = (dt, first_step + count)
 
     def step(self, dt: float, step: int):

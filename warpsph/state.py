@@ -24,6 +24,7 @@ PRIMARY = {
     "wall_normal": (wp.vec3, np.float32, 3),
     "wall_depth": (float, np.float32, 1),  # [m]
     "conc": (float, np.float32, 1),  # solute mass fraction C
+    "x_built": (wp.vec3, np.float32, 3),  # positions at the last Verlet-list build [m]
 }
 # derived each step from the primary fields
 DERIVED = {
@@ -48,6 +49,7 @@ class ParticleState:
     wall_normal: wp.array
     wall_depth: wp.array
     conc: wp.array
+    x_built: wp.array
     n: wp.array
     rho: wp.array
     p: wp.array
