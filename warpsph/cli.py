@@ -1,4 +1,4 @@
-"""The ``warpsph`` command line: run, list, bench, validate."""
+"""The ``warpsph`` command line: run, list, info, render, bench, validate."""
 
 import argparse
 import sys
@@ -12,8 +12,15 @@ def cmd_run(args) -> int:
 
     scenario = get_scenario(args.scenario)
     overrides = parse_assignments(args.set)
-    res = run(scenario, overrides, out_dir=args.out, device=args.device, restart=args.restart, quiet=args.quiet)
+    res = run(scenario, overrides, out_dir=args.out, device=args.device, restart=args.restart, quiet=args.quiet,
+              checkpoint_every=args.checkpoint_every)
     print(f"wrote {res.path}")
+    if args.movie:
+        from warpsph.render import render
+
+        movie = res.path[:-3] + ".mp4"
+        render(res.path, movie, **scenario.view)
+        print(f"wrote {movie}")
     for key, value in res.results.items():
         print(f"{key}: {value}")
     return 0
@@ -39,6 +46,26 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_render(args) -> int:
+    from warpsph.render import render
+
+    try:
+        w, h = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise ParameterError(f"--size {args.size!r}: expected WIDTHxHEIGHT, e.g. 1280x720") from None
+    written = render(args.run, args.out, color=args.color, size=(w, h), fps=args.fps, frames=args.frames,
+                     camera=args.camera)
+    print(f"wrote {args.out} ({len(written) if not args.out.endswith(('.mp4', '.gif')) else 1} file(s))")
+    return 0
+
+
+def cmd_info(args) -> int:
+    from warpsph.info import describe
+
+    print(describe(args.run))
+    return 0
+
+
 def cmd_validate(args) -> int:
     from warpsph.studies import run_study
 
@@ -56,7 +83,21 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="runs", help="output folder (default: runs)")
     p.add_argument("--restart", default=None, help="continue from this checkpoint file")
     p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.add_argument("--checkpoint-every", type=int, default=1000, help="steps between checkpoints (default 1000)")
+    p.add_argument("--movie", action="store_true", help="render NAME.mp4 at the end (the scenario's default view)")
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("render", help="render a run's frames to a movie or PNGs, off-screen")
+    p.add_argument("run", help="the run's H5MD file")
+    p.add_argument("--out", default="movie.mp4", help="movie.mp4, movie.gif or a folder for PNG frames")
+    p.add_argument("--color", default="velocity", help="velocity, phase, density, concentration or pressure")
+    p.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT in pixels")
+    p.add_argument("--fps", type=int, default=10)
+    p.add_argument("--frames", default=None, help="START:STOP, frame indices (default: all)")
+    p.add_argument("--camera", default=None, help="xy, xz, yz or iso (default: xy in 2D, iso in 3D)")
+    p.set_defaults(func=cmd_render)
+    p = sub.add_parser("info", help="what a run file holds and whether it is complete")
+    p.add_argument("run")
+    p.set_defaults(func=cmd_info)
     p = sub.add_parser("list", help="scenarios and their parameters")
     p.set_defaults(func=cmd_list)
     p = sub.add_parser("bench", help="time steps of a periodic box")
@@ -79,7 +120,7 @@ def main(argv=None) -> int:
     wp.config.quiet = True  # no kernel-compilation chatter; errors still print
     try:
         return args.func(args)
-    except (ParameterError, ValueError) as exc:
+    except (ParameterError, ValueError, RuntimeError) as exc:
         print(f"warpsph: error: {exc}", file=sys.stderr)
         return 2
 

@@ -9,7 +9,8 @@ with ``position`` [m], ``velocity`` [m/s], ``density`` [kg/m^d], ``pressure`` [P
 ``number_density`` [1/m^d], ``concentration`` (solute mass fraction), ``species`` (phase id), ``id`` (persistent particle id), and
 ``mass`` [kg] (fixed); ``/particles/all/box``; ``/parameters`` with the run's parameters as JSON
 (SI units), the warpsph version, device and seed; ``/observables`` for scenario results.
-Particles are stored in id order in every frame.
+Particles are stored in id order in every frame. A complete run also gets ``NAME.xdmf``, an
+XDMF index of the same datasets that ParaView opens as a time series.
 """
 
 import json
@@ -137,6 +138,56 @@ class H5MDWriter:
         self.f.close()
         if complete:
             os.replace(self.part, self.path)
+            write_xdmf(self.path)
+
+
+XDMF_TYPES = {"position": None, "velocity": "Vector", "density": "Scalar", "pressure": "Scalar",
+              "number_density": "Scalar", "concentration": "Scalar", "species": "Scalar", "id": "Scalar"}
+
+
+def write_xdmf(h5_path: str) -> str:
+    """Write ``NAME.xdmf`` beside ``NAME.h5``: the run as an XDMF time series of point clouds with
+    every per-particle field, for ParaView and VTK's ``vtkXdmfReader``. Returns its path."""
+    with h5py.File(h5_path, "r") as f:
+        g = f["particles/all"]
+        times = g["position/time"][:]
+        n, dim = g["position/value"].shape[1:]
+        fields = {name: g[f"{name}/value"] for name in FRAME_FIELDS if f"{name}/value" in g}
+        shapes = {name: ds.shape for name, ds in fields.items()}
+        dtypes = {name: ("Int", 4) if ds.dtype.kind == "i" else ("Float", ds.dtype.itemsize) for name, ds in fields.items()}
+    h5 = os.path.basename(h5_path)
+
+    def slab(name, k):
+        shape = shapes[name]
+        comps = shape[2] if len(shape) == 3 else 1
+        number, size = dtypes[name]
+        dims = f"{n} {comps}" if comps > 1 else f"{n}"
+        full = " ".join(map(str, shape))
+        start = f"{k} 0 0" if comps > 1 else f"{k} 0"
+        stride = "1 1 1" if comps > 1 else "1 1"
+        count = f"1 {n} {comps}" if comps > 1 else f"1 {n}"
+        rank = len(shape)
+        return (f'<DataItem ItemType="HyperSlab" Dimensions="{dims}" Type="HyperSlab">'
+                f'<DataItem Dimensions="3 {rank}" Format="XML">{start} {stride} {count}</DataItem>'
+                f'<DataItem Dimensions="{full}" NumberType="{number}" Precision="{size}" Format="HDF">'
+                f'{h5}:/particles/all/{name}/value</DataItem></DataItem>')
+
+    grids = []
+    for k, t in enumerate(times):
+        attrs = "".join(f'<Attribute Name="{name}" AttributeType="{XDMF_TYPES[name]}" Center="Node">{slab(name, k)}</Attribute>'
+                        for name in fields if name != "position")
+        grids.append(f'<Grid Name="frame{k}" GridType="Uniform"><Time Value="{float(t)!r}"/>'
+                     f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>'
+                     f'<Geometry GeometryType="{"XYZ" if dim == 3 else "XY"}">{slab("position", k)}</Geometry>'
+                     f"{attrs}</Grid>\n")
+    text = ('<?xml version="1.0" ?>\n<Xdmf Version="2.0"><Domain>'
+            '<Grid Name="particles" GridType="Collection" CollectionType="Temporal">\n'
+            + "".join(grids) + "</Grid></Domain></Xdmf>\n")
+    path = os.path.splitext(h5_path)[0] + ".xdmf"
+    with open(atomic_path(path), "w") as out:
+        out.write(text)
+    os.replace(atomic_path(path), path)
+    return path
 
 
 def write_checkpoint(path: str, host: dict, *, step: int, time: float, parameters: dict, meta: dict):

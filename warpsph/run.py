@@ -115,8 +115,9 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     plan = schedule(setup.t_out, dt_max)
     total = sum(n for _, _, n in plan)
     device = wp.get_device(device)
-    meta = {"version": __version__, "device": str(device), "scenario": scenario.name,
-            "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0))}
+    meta = {"version": __version__, "device": str(device), "device_name": device.name, "scenario": scenario.name,
+            "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0)),
+            "phase_solid": json.dumps(list(setup.fluid.phase_solid))}
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, str(device))
     log(f"{scenario.name}: {state.count} particles, dt = {plan[0][1]:.4g} s "

@@ -1,0 +1,112 @@
+"""Results people can look at: rendered frames, the XDMF sidecar, `warpsph info`, bad input."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from warpsph.cli import main
+from warpsph.info import describe
+from warpsph.render import RenderError, render
+from warpsph.run import run
+from warpsph.scenarios import get_scenario
+
+QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}
+
+
+@pytest.fixture(scope="module")
+def channel_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    return run(get_scenario("couette"), {"n_across": "20", "t_out": "0.05,0.1,0.2"}, out_dir=str(out), **QUIET)
+
+
+def test_render_png_frames_are_drawn_and_change(channel_run, tmp_path):
+    from PIL import Image  # installed with imageio
+
+    files = render(channel_run.path, str(tmp_path / "frames"), size=(320, 240))
+    assert len(files) == 4
+    images = [np.asarray(Image.open(f).convert("RGB"), dtype=np.int16) for f in files]
+    for img in images:
+        assert img.shape == (240, 320, 3)
+        assert img.std() > 10  # not blank
+    # the flow develops, and the time label changes: every frame differs from the one before
+    for a, b in zip(images, images[1:]):
+        assert np.abs(a - b).sum() > 1000
+
+
+def test_render_movie_and_gif(channel_run, tmp_path):
+    for name in ("m.mp4", "m.gif"):
+        render(channel_run.path, str(tmp_path / name), size=(320, 240))
+        assert (tmp_path / name).stat().st_size > 1000
+
+
+def test_xdmf_opens_in_vtk_with_every_field(channel_run):
+    import vtk
+
+    reader = vtk.vtkXdmfReader()
+    reader.SetFileName(channel_run.path[:-3] + ".xdmf")
+    reader.UpdateInformation()
+    times = reader.GetOutputInformation(0).Get(vtk.vtkStreamingDemandDrivenPipeline.TIME_STEPS())
+    assert np.allclose(times, [0.0, 0.05, 0.1, 0.2])
+    with h5py.File(channel_run.path) as f:
+        v_last = f["particles/all/velocity/value"][-1]
+    n = len(v_last)
+    for t in times:
+        reader.UpdateTimeStep(t)
+        grid = reader.GetOutputDataObject(0)
+        assert grid.GetNumberOfPoints() == n
+        data = grid.GetPointData()
+        names = {data.GetArrayName(i) for i in range(data.GetNumberOfArrays())}
+        assert {"velocity", "density", "pressure", "species", "id", "concentration"} <= names
+    vtk_v = np.array([data.GetArray("velocity").GetTuple(i)[:2] for i in range(n)])
+    assert np.allclose(vtk_v, v_last)  # the last frame's values, particle by particle
+
+
+def test_info_of_a_run_killed_mid_way_names_its_checkpoint(tmp_path):
+    cmd = [sys.executable, "-m", "warpsph.cli", "run", "poiseuille", "--device", "cpu", "--out", str(tmp_path),
+           "--set", "n_across=40", "--checkpoint-every", "200", "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    part = tmp_path / "poiseuille.h5.part"
+    ckpt = tmp_path / "poiseuille.checkpoint.h5"  # whole at every moment: written, then renamed
+    deadline = time.time() + 300
+    try:
+        while time.time() < deadline:
+            time.sleep(0.5)
+            if ckpt.exists():
+                with h5py.File(ckpt, "r") as f:
+                    if f.attrs["step"] >= 200:
+                        break
+        else:
+            pytest.fail("no checkpoint within 300 s")
+        time.sleep(0.5)  # the run file's status is set just after the checkpoint is renamed
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    text = describe(str(part))
+    assert "status:     interrupted" in text
+    assert f"--restart {tmp_path / 'poiseuille.checkpoint.h5'}" in text and "checkpoint at step" in text
+    assert not (tmp_path / "poiseuille.h5").exists()
+
+
+def test_bad_render_input(channel_run, tmp_path, capsys):
+    with pytest.raises(RenderError, match="no such file"):
+        render(str(tmp_path / "missing.h5"), str(tmp_path / "f"))
+    plain = tmp_path / "plain.h5"
+    with h5py.File(plain, "w") as f:
+        f["x"] = 1
+    with pytest.raises(RenderError, match="not an H5MD particle file"):
+        render(str(plain), str(tmp_path / "f"))
+    (tmp_path / "text.h5").write_text("hello")
+    with pytest.raises(RenderError, match="not an HDF5 file"):
+        render(str(tmp_path / "text.h5"), str(tmp_path / "f"))
+    with pytest.raises(RenderError, match=r"--color 'vorticity' is not a field; allowed: velocity, density"):
+        render(channel_run.path, str(tmp_path / "f"), color="vorticity")
+    with pytest.raises(RenderError, match=r"--frames '2:9' is outside the run: it has frames 0 to 3"):
+        render(channel_run.path, str(tmp_path / "f"), frames="2:9")
+    assert main(["render", channel_run.path, "--size", "big"]) == 2
+    assert "--size 'big': expected WIDTHxHEIGHT" in capsys.readouterr().err

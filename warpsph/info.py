@@ -1,0 +1,46 @@
+"""``warpsph info RUN.h5``: what a run file holds, and whether the run completed."""
+
+import json
+import os
+
+from warpsph.render import open_run
+
+STATUS = {
+    "complete": "complete",
+    "running": "interrupted (the process stopped while the run was going)",
+    "stopped": "stopped on request before the end",
+    "unstable": "stopped: unstable",
+}
+
+
+def describe(path: str) -> str:
+    """A few lines on the run in ``path`` (an ``.h5`` or ``.h5.part`` file)."""
+    with open_run(path) as f:
+        prm = f["parameters"].attrs
+        g = f["particles/all"]
+        times = g["position/time"][:]
+        status = str(prm.get("status", "unknown"))
+        lines = [
+            f"file:       {os.path.abspath(path)}",
+            f"scenario:   {prm.get('scenario', '?')}  (warpsph {prm.get('version', '?')}, "
+            f"H5MD {'.'.join(map(str, f['h5md'].attrs['version']))})",
+            f"device:     {prm.get('device', '?')} {prm.get('device_name', '')}".rstrip(),
+            f"particles:  {g['position/value'].shape[1]} in {int(g['box'].attrs['dimension'])}D",
+            f"frames:     {len(times)}, t = {times[0]:.6g} to {times[-1]:.6g} s" if len(times) else "frames:     none",
+            f"status:     {STATUS.get(status, status)}",
+        ]
+        if status == "unstable":
+            lines.append(f"            {prm.get('error', '')}")
+        if status != "complete":
+            ckpt = prm.get("checkpoint")
+            if ckpt:
+                lines.append(f"continue:   warpsph run {prm.get('scenario', 'SCENARIO')} --restart {ckpt} "
+                             f"(checkpoint at step {int(prm.get('checkpoint_step', 0))})")
+            else:
+                lines.append("continue:   no checkpoint was written")
+        if "wall_time" in prm:
+            lines.append(f"wall time:  {float(prm['wall_time']):.2f} s")
+        lines.append("parameters: " + json.dumps(json.loads(prm["json"]), sort_keys=True))
+        if len(f["observables"]):
+            lines.append("observables: " + ", ".join(sorted(f["observables"])))
+    return "\n".join(lines)
