@@ -112,6 +112,32 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
             "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n}
 
 
+def bench_render(n: int = 100_000, frames: int = int(__import__("os").environ.get("WARPSPH_RENDER_FRAMES", 100)), size=(1280, 720), log=print) -> float:
+    """Seconds to render ``frames`` frames of ``n`` particles (3D, moving) to an MP4 of ``size``."""
+    from warpsph.io import H5MDWriter
+    from warpsph.render import render
+    from warpsph.solver import Domain
+
+    rng = np.random.default_rng(0)
+    x0 = rng.uniform(0, 1, (n, 3)).astype(np.float32)
+    with tempfile.TemporaryDirectory() as out:
+        path = f"{out}/synthetic.h5"
+        w = H5MDWriter(path, parameters={}, meta={"version": "bench", "scenario": "synthetic"},
+                       domain=Domain((0, 0, 0), (1, 1, 1), (True, True, True)), dim=3, mass=np.ones(n, np.float32))
+        for k in range(frames):
+            v = np.stack([np.sin(2 * np.pi * (x0[:, 1] + 0.01 * k))] * 3, axis=1).astype(np.float32)
+            host = {"x": (x0 + 0.001 * k * v) % 1, "v": v, "rho": np.ones(n, np.float32), "p": np.zeros(n, np.float32),
+                    "n": np.ones(n, np.float32), "conc": np.zeros(n, np.float32), "phase": np.zeros(n, np.int32),
+                    "pid": np.arange(n, dtype=np.int32)}
+            w.write_frame(k, 0.01 * k, host, 3)
+        w.close(complete=True)
+        t0 = time.perf_counter()
+        render(path, f"{out}/movie.mp4", size=size)
+        elapsed = time.perf_counter() - t0
+    log(f"render: {frames} frames of {n} particles at {size[0]}x{size[1]} to MP4 in {elapsed:.1f} s")
+    return elapsed
+
+
 def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print) -> list:
     """Print and return the timings; optionally time the default 2D Poiseuille run to t = 1 s."""
     device = wp.get_device(device)

@@ -38,8 +38,11 @@ def cmd_list(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from warpsph.bench import bench
+    from warpsph.bench import bench, bench_render
 
+    if args.render:
+        bench_render()
+        return 0
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     bench(sizes, dim=args.dim, device=args.device, steps=args.steps, variants=args.variants.split(","),
           poiseuille=args.poiseuille)
@@ -108,6 +111,7 @@ def main(argv=None) -> int:
     p.add_argument("--variants", default="plain,reorder,reorder+graph",
                    help="comma-separated: plain, reorder, reorder+graph, noise+graph")
     p.add_argument("--poiseuille", action="store_true", help="also time the default 2D Poiseuille run")
+    p.add_argument("--render", action="store_true", help="time rendering 100 frames of 1e5 particles at 1280x720 instead")
     p.set_defaults(func=cmd_bench)
     p = sub.add_parser("validate", help="run a validation study and draw its chart")
     p.add_argument("study", help="channel-convergence, fdt-timestep, ...")

@@ -149,10 +149,10 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
         if wall is not None:
             wall.points = points(k)[is_solid]
         label.SetText(2, f"{scenario}  t = {times[k]:.4g} s")
-        plotter.render()  # before every screenshot: a stale frame otherwise
         if out.endswith((".mp4", ".gif")):
-            plotter.write_frame()
+            plotter.write_frame()  # renders the scene itself
         else:
+            plotter.render()  # before every screenshot: a stale frame otherwise
             name = os.path.join(out, f"frame_{k:05d}.png")
             plotter.screenshot(name)
             written.append(name)
