@@ -24,6 +24,7 @@ EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
 CFL_ACOUSTIC = 0.25
 CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
+SORT_EVERY = 4  # Verlet-list builds per sort into cell order (particles move < skin between builds)
 
 
 class InstabilityError(RuntimeError):
@@ -125,8 +126,8 @@ class Solver:
     """Kick-drift-kick integrator over a ``ParticleState``.
 
     The SPH passes walk a Verlet list of radius r_c (1 + skin), rebuilt every few steps (as
-    often as v_max dt allows a quarter of the skin); at each build the particles are sorted into
-    cell order (``reorder``), persistent ids carried along. On a CUDA device the step is
+    often as v_max dt allows 0.4 of the skin); at every SORT_EVERY-th build the particles are
+    sorted into cell order (``reorder``), persistent ids carried along. On a CUDA device the step is
     captured once as a CUDA graph and replayed; the time step and the step counter live in
     device arrays so the graph stays valid.
     """
@@ -179,9 +180,10 @@ class Solver:
             self._step_cmds = self._graph = None
 
     def list_every(self, dt: float) -> int:
-        """Steps between list builds: particles at v_max cover a quarter of the skin."""
+        """Steps between list builds: particles at v_max cover 0.4 of the skin (the drift stops the
+        run at 0.5)."""
         reach = self.cfg.v_max * dt
-        return int(np.clip(0.25 * self.skin * self.cfg.support / max(reach, 1e-300), 1, 50))
+        return int(np.clip(0.4 * self.skin * self.cfg.support / max(reach, 1e-300), 1, 50))
 
     def set_clock(self, dt: float, step: int):
         """dt [s] and index of the next step, in the device clock."""
@@ -260,8 +262,8 @@ class Solver:
         every = self.list_every(dt)
         self.set_clock(dt, first_step)
         for step in range(first_step, first_step + count):
-            if step % every == 0:
-                self.build_neighbours(sort=self.reorder)
+            if step % every == 0:  # a new list; every SORT_EVERY-th also sorts into cell order
+                self.build_neighbours(sort=self.reorder and (step // every) % SORT_EVERY == 0)
             if self._step_cmds is None:
                 self._record_step()
             if self._graph is not None:
