@@ -103,6 +103,10 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a crash).
     """
     params = resolve(scenario.params, overrides)
+    if scenario.runner is not None:
+        t0 = wallclock.perf_counter()
+        path, results = scenario.runner(params, out_dir=out_dir, device=device, log=log)
+        return RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {})
     if restart is not None:
         arrays, start_step, _, saved = read_checkpoint(restart)
         now = json.loads(json.dumps(params))

@@ -22,14 +22,16 @@ class Setup:
 
 @dataclass
 class Scenario:
-    """A named set-up: ``setup(params) -> Setup``; ``analyse(params, frames) -> dict`` of results."""
+    """A named set-up: ``setup(params) -> Setup``; ``analyse(params, frames) -> dict`` of results.
+    A problem that is not a particle flow (nonlocal diffusion) brings its own ``runner``."""
 
     name: str
     doc: str
     params: dict  # name -> Param
-    setup: Callable
+    setup: Callable | None  # None for a scenario with its own runner
     analyse: Callable | None = None
     view: dict = field(default_factory=dict)  # default camera for movies
+    runner: Callable | None = None  # runner(params, out_dir=, device=, log=) -> (path, results), bypassing run()
 
 
 def lattice(counts, spacing: float, origin) -> np.ndarray:
