@@ -121,3 +121,67 @@ def run_study(name: str, out: str, device: str, log=print) -> dict:
     table = STUDIES[name](out, device, log)
     log(f"{name}: done in {time.perf_counter() - t0:.0f} s; chart in {out}")
     return table
+
+
+def nonlocal_errors(out: str, device: str, log=print) -> dict:
+    """The seed's error decomposition for nonlocal diffusion: error against h at fixed Delta/h,
+    against Delta/h at fixed h, against the disorder chi (two kernels), and against wall-clock time."""
+    from warpsph.scenarios.nonlocal_diffusion import PARAMS, error
+
+    def err(**kw):
+        r = error(resolve(PARAMS, kw), device)
+        return r["l2_error"], r["wall_time"]
+
+    table = {}
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 4, figsize=(20, 4.2))
+    ns = [10, 20, 40, 80]
+    for case, geometry, marker in (("dirichlet", "square", "o-"), ("dirichlet", "strip", "s-"),
+                                   ("neumann", "strip", "^-"), ("mixed", "strip", "v-")):
+        sizes = ns[:3] if geometry == "square" else ns
+        e = [err(case=case, geometry=geometry, n_across=n)[0] for n in sizes]
+        order = -np.polyfit(np.log(sizes), np.log(e), 1)[0]
+        table[f"{case}_{geometry}_h"] = {"n": sizes, "error": e, "order": order}
+        log(f"{case} on the {geometry}, h/dx = 1.5: errors {np.array2string(np.array(e), precision=3)}, order {order:.2f}")
+        ax[0].loglog(1.5 / np.array(sizes), e, marker, label=f"{case}, {geometry}: order {order:.2f}")
+    ax[0].set(xlabel="h", ylabel="relative L2 error", title="integral error: h at fixed Delta/h = 2/3")
+    ax[0].legend(fontsize=8)
+    h = 0.075  # fixed; Delta/h from 1/3 to 5/4
+    ratios = np.array([3.0, 2.25, 1.5, 1.2, 1.0, 0.8])
+    for kernel, marker in (("quintic", "o-"), ("wendland_c2", "s--")):
+        e = np.array([err(case="dirichlet", geometry="strip", n_across=round(r / h), h_over_dx=r, kernel=kernel)[0]
+                      for r in ratios])
+        # the integral error C1 h^2 is the same at every Delta/h: the quadrature part is what the
+        # error adds over its value at the finest Delta/h
+        extra = np.abs(e[1:] - e[0])
+        keep = extra > 1e-3 * e[0]
+        slope = np.polyfit(np.log(1 / ratios[1:][keep]), np.log(extra[keep]), 1)[0] if keep.sum() > 1 else np.nan
+        table[f"quadrature_{kernel}"] = {"delta_over_h": (1 / ratios).tolist(), "error": e.tolist(), "slope": slope}
+        log(f"quadrature, {kernel}: h = {h}, Delta/h = {np.round(1 / ratios, 3)}: errors {np.array2string(e, precision=3)}; "
+            f"slope of the excess over Delta/h = 1/3: {slope:.2f}")
+        ax[1].loglog(1 / ratios, e, marker, label=f"{kernel}: excess slope {slope:.2f}")
+    ax[1].set(xlabel="Delta / h", ylabel="relative L2 error", title=f"quadrature error: Delta/h at fixed h = {h}")
+    ax[1].legend(fontsize=8)
+    chis = [0.0, 0.05, 0.1, 0.2, 0.3]
+    for kernel, marker in (("quintic", "o-"), ("wendland_c2", "s--")):
+        e = [float(np.mean([err(case="dirichlet", geometry="square", n_across=20, kernel=kernel, chi=c, seed=s)[0]
+                            for s in (1, 2, 3)])) for c in chis]
+        table[f"anisotropy_{kernel}"] = {"chi": chis, "error": e}
+        log(f"anisotropy, {kernel}, square 20 across, h/dx = 1.5: chi {chis}: errors {np.array2string(np.array(e), precision=3)}")
+        ax[2].plot(chis, e, marker, label=kernel)
+    ax[2].set(xlabel="chi (displacement / Delta)", ylabel="relative L2 error (mean of 3 seeds)", yscale="log",
+              title="anisotropy error: particle disorder")
+    ax[2].legend()
+    for kernel, marker in (("quintic", "o-"), ("wendland_c2", "s--")):
+        pts = [err(case="dirichlet", geometry="square", n_across=n, kernel=kernel) for n in (10, 20, 40, 60)]
+        table[f"speed_{kernel}"] = {"n": [10, 20, 40, 60], "error": [p[0] for p in pts], "wall_s": [p[1] for p in pts]}
+        log(f"accuracy/time, {kernel}: " + ", ".join(f"{n}: {p[0]:.2e} in {p[1]:.2f} s" for n, p in zip((10, 20, 40, 60), pts)))
+        ax[3].loglog([p[1] for p in pts], [p[0] for p in pts], marker, label=f"{kernel} (10, 20, 40, 60 across)")
+    ax[3].set(xlabel="wall-clock time on this CPU [s]", ylabel="relative L2 error",
+              title="2D Dirichlet: accuracy against time")
+    ax[3].legend(fontsize=8)
+    save(fig, f"{out}/nonlocal_errors.png")
+    return table
+
+
+STUDIES["nonlocal-errors"] = nonlocal_errors
