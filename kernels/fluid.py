@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image, outside_box, wrap_periodic
+from warpsph.kernels.multiphase import SHAPES, pairwise_force
 from warpsph.kernels.philox import pair_normals, vec2u
 
 EOS_LINEAR = 0
@@ -56,6 +57,8 @@ class FluidModel:
     solute_mass: float  # molecular mass m0 of the solute [kg] (random diffusion flux)
     key: vec2u  # Philox key of the run seed
     axes: wp.vec3  # 1 on the dim active axes, 0 on the others (2D: z)
+    h_int: float  # pairwise-force cut-off [m]
+    p_background: float  # background pressure added by the equation of state [Pa]
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,7 @@ class Terms:
     thermal_noise: bool = False  # random stress (kB T > 0)
     diffusion: bool = False  # advection-diffusion of a concentration C (D > 0)
     diffusion_noise: bool = False  # random diffusion flux (m0 > 0)
+    pairwise: str = ""  # pairwise-force shape ("cosine", "gaussian"); "" for none
 
 
 @wp.func
@@ -84,10 +88,11 @@ def record_fault(fault: wp.array(dtype=wp.int32), step: int, particle: int, code
 
 @wp.func
 def pressure_from_density(rho: float, m: FluidModel, eos: int) -> float:
-    """Weakly compressible equation of state: linear c^2 (rho - rho0) or Tait B((rho/rho0)^gamma - 1)."""
+    """Weakly compressible equation of state: linear c^2 (rho - rho0) or Tait B((rho/rho0)^gamma - 1),
+    plus the background pressure."""
     if eos == EOS_TAIT:
-        return m.rho0 * m.c2 / m.tait_gamma * (wp.pow(rho / m.rho0, m.tait_gamma) - 1.0)
-    return m.c2 * (rho - m.rho0)
+        return m.rho0 * m.c2 / m.tait_gamma * (wp.pow(rho / m.rho0, m.tait_gamma) - 1.0) + m.p_background
+    return m.c2 * (rho - m.rho0) + m.p_background
 
 
 @wp.func
@@ -188,6 +193,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     eos = terms.eos
     viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
     thermal, diffusion, diffusion_noise = terms.thermal_noise, terms.diffusion, terms.diffusion_noise
+    pairwise = bool(terms.pairwise)
+    phi = SHAPES[terms.pairwise or "cosine"]
 
     @wp.func
     def kernel_value(r: float, m: FluidModel) -> float:
@@ -224,7 +231,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                      wall_normal: wp.array(dtype=wp.vec3), wall_depth: wp.array(dtype=float),
                      pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
                      clock_dt: wp.array(dtype=float), clock_step: wp.array(dtype=wp.int32),
-                     a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
+                     strength: wp.array2d(dtype=float), a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
         i = wp.tid()
         dt = clock_dt[0]
         step = clock_step[0]
@@ -246,6 +253,9 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             if r >= m.support:
                 continue
             grad_w = kernel_gradient(r_ij, r, m)
+            if wp.static(pairwise):
+                if r < m.h_int:
+                    acc += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r) / mi
             pj = float(0.0)
             nj = float(0.0)
             v_ij = wp.vec3(0.0)
@@ -311,7 +321,30 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             s -= wp.dot(r_ij, kernel_gradient(r_ij, r, m)) * r2 / ((r2 + m.eta2) * nj)
         moment[i] = s / dim
 
-    return number_density, acceleration, viscous_moment
+    @wp.kernel(module="unique")
+    def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+                    x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), p: wp.array(dtype=float),
+                    phase: wp.array(dtype=wp.int32), strength: wp.array2d(dtype=float), box: Box, m: FluidModel,
+                    virial: wp.array(dtype=wp.vec3)):
+        # seed, slide 20 (Hardy/Irving-Kirkwood): diagonal of (1/2) sum_j r_ij (x) F_ij over the SPH
+        # pressure and pairwise forces on i [J]; fluid particles only
+        i = wp.tid()
+        xi = x[i]
+        w = wp.vec3(0.0)
+        for k in range(nbr_count[i]):
+            j = nbr[k, i]
+            r_ij = minimum_image(xi - x[j], box)
+            r = wp.length(r_ij)
+            if r >= m.support:
+                continue
+            f = -(p[j] / (n[j] * n[j]) + p[i] / (n[i] * n[i])) * kernel_gradient(r_ij, r, m)
+            if wp.static(pairwise):
+                if r < m.h_int:
+                    f += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r)
+            w += 0.5 * wp.cw_mul(r_ij, f)
+        virial[i] = w
+
+    return number_density, acceleration, viscous_moment, pair_virial
 
 
 @wp.kernel

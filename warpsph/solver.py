@@ -15,6 +15,7 @@ from warpsph.kernels import fluid
 from warpsph.kernels.philox import seed_key
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
+from warpsph.params import ParameterError
 from warpsph.state import ParticleState
 
 EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
@@ -52,12 +53,30 @@ class FluidConfig:
     diffusivity: float = 0.0  # solute diffusion coefficient D [m^2/s]; 0 compiles diffusion out
     solute_mass: float = 0.0  # solute molecular mass m0 [kg]; 0 compiles the random flux out
     seed: int = 0  # run seed: the Philox key of every random number
+    pairwise_shape: str = ""  # pairwise force (PF-SPH): "cosine" or "gaussian"; "" for none
+    strength: tuple = ((0.0,),)  # s_ab [N], one row and column per phase
+    h_int: float = 0.0  # pairwise-force cut-off [m], at most the support
+    p_background: float = 0.0  # background pressure of the equation of state [Pa]
+
+    def check(self):
+        """Bad multiphase input: a cut-off beyond the neighbour search, a phase pair without s_ab."""
+        if self.pairwise_shape:
+            if not 0 < self.h_int <= self.support * (1 + 1e-9):
+                raise ParameterError(f"interaction cut-off h_int = {self.h_int:.4g} m is larger than the neighbour-search "
+                                     f"radius (the kernel support {self.support:.4g} m) or not positive; "
+                                     f"allowed: 0 < h_int <= {self.support:.4g} m")
+            s = np.asarray(self.strength, dtype=float)
+            phases = len(self.phase_solid)
+            if s.shape != (phases, phases) or not np.all(np.isfinite(s)):
+                raise ParameterError(f"pairwise strengths: a {phases} x {phases} matrix of s_ab is needed, one per pair "
+                                     f"of the {phases} phases; got shape {s.shape}")
 
     def terms(self) -> fluid.Terms:
         """The compiled-in terms of this configuration."""
         return fluid.Terms(eos=EOS[self.eos], viscous=self.nu > 0, body_force=any(self.g), walls=self.walls,
                            thermal_noise=self.kT > 0 and self.nu > 0, diffusion=self.diffusivity > 0,
-                           diffusion_noise=self.diffusivity > 0 and self.solute_mass > 0)
+                           diffusion_noise=self.diffusivity > 0 and self.solute_mass > 0,
+                           pairwise=self.pairwise_shape)
 
     def phase_solid_mask(self, phase: np.ndarray) -> np.ndarray:
         """1 where a particle of ``phase`` is solid."""
@@ -97,6 +116,8 @@ class FluidConfig:
         m.solute_mass = self.solute_mass
         m.key = seed_key(self.seed)
         m.axes = wp.vec3(1.0, 1.0, 1.0 if self.dim == 3 else 0.0)
+        m.h_int = self.h_int
+        m.p_background = self.p_background
         return m
 
 
@@ -151,7 +172,9 @@ class Solver:
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
-        self.density_kernel, self.acceleration_kernel, self.moment_kernel = fluid_kernels(self.cfg)
+        self.cfg.check()
+        self.density_kernel, self.acceleration_kernel, self.moment_kernel, self.virial_kernel = fluid_kernels(self.cfg)
+        self.strength = wp.array(np.asarray(self.cfg.strength, dtype=np.float32), dtype=float, device=self.device)
         self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
         self.clock_dt = wp.zeros(1, dtype=float, device=self.device)  # dt of the step [s]
         self.clock_step = wp.zeros(1, dtype=wp.int32, device=self.device)  # index of the step
@@ -167,7 +190,8 @@ class Solver:
     def _acceleration_inputs(self):
         s, nl = self.state, self.verlet
         return [nl.nbr, nl.count, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
-                s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, s.a, s.dcdt]
+                s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, self.strength, s.a,
+                s.dcdt]
 
     def build_neighbours(self, *, sort: bool, from_built: bool = False):
         """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
@@ -276,6 +300,20 @@ class Solver:
     def step(self, dt: float, step: int):
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
         self.advance(dt, step, 1)
+
+    def pressure_tensor(self) -> np.ndarray:
+        """Diagonal of the virial pressure tensor of the whole box [Pa]: (sum_i m v v + (1/2) sum_ij r F) / V,
+        V the box volume (area in 2D), over the SPH pressure and pairwise forces (Irving-Kirkwood)."""
+        s = self.state
+        virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
+        wp.launch(self.virial_kernel, dim=s.count, device=self.device,
+                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.p, s.phase, self.strength, self.box, self.model,
+                          virial])
+        v = s.v.numpy().astype(np.float64)
+        kinetic = (s.mass.numpy()[:, None] * v * v).sum(axis=0)
+        length = np.asarray(self.domain.hi) - np.asarray(self.domain.lo)
+        volume = float(np.prod(length[:self.cfg.dim]))
+        return (kinetic + virial.numpy().astype(np.float64).sum(axis=0))[:self.cfg.dim] / volume
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""

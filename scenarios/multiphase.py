@@ -1,0 +1,60 @@
+"""Two fluids with pairwise-force surface tension (PF-SPH; seed slides 16-22).
+
+``slab``: a periodic 2D/3D box with a band of fluid a across the middle (|y - L_y/2| < L_y/4) in
+fluid b: two flat interfaces normal to y, the Kirkwood-Buff set-up sigma = (L_y/2)<P_yy - P_xx>.
+Strengths s_ab come from sigma and theta0 (warpsph.multiphase); the equation of state carries a
+background pressure equal and opposite to the bulk pressure of the pairwise force, so the
+initial lattice starts near equilibrium.
+"""
+
+import math
+
+import numpy as np
+
+from warpsph.kernels.smoothing import get_kernel
+from warpsph.multiphase import pairwise_strengths
+from warpsph.params import Param
+from warpsph.scenario import COMMON, Scenario, Setup, lattice
+from warpsph.solver import Domain, FluidConfig
+
+FLUID_A, FLUID_B, SOLID = 0, 1, 2
+
+PARAMS = {
+    **COMMON,
+    "n_x": Param(24, "", "particles along x (and z in 3D)", low=4, high=4096),
+    "n_y": Param(48, "", "particles along y, across the interfaces", low=8, high=4096),
+    "dx": Param(1e-5, "m", "particle spacing", low=0.0, low_open=True),
+    "rho0": Param(1e3, "kg/m^3", "density of both fluids", low=0.0, low_open=True),
+    "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
+    "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the a-b interface", low=0.0),
+    "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
+                    high=179.999),
+    "shape": Param("cosine", "", "pairwise-force shape function", choices=("cosine", "gaussian")),
+    "h_int_over_dx": Param(3.0, "", "pairwise-force cut-off / particle spacing", low=1.0, high=6.0),
+    "t_out": Param((1e-3,), "s", "output times (the run ends at the last)", low=0.0, low_open=True),
+}
+
+
+def slab_setup(p: dict) -> Setup:
+    dim, dx = p["dim"], p["dx"]
+    counts = [p["n_x"], p["n_y"]] + ([p["n_x"]] if dim == 3 else [])
+    x = lattice(counts, dx, (0.0, 0.0, 0.0))
+    side_y = p["n_y"] * dx
+    phase = np.where(np.abs(x[:, 1] - side_y / 2) < side_y / 4, FLUID_A, FLUID_B)
+    n = 1.0 / dx**dim
+    h_int = p["h_int_over_dx"] * dx
+    forces = pairwise_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=h_int, dim=dim,
+                                shape=p["shape"])
+    # capillary velocity sqrt(|p_int| / rho) bounds the flow speed; Mach from the common parameter
+    v_max = math.sqrt(abs(forces.bulk_pressure) / p["rho0"])
+    side_x = p["n_x"] * dx
+    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side_x, side_y, side_x if dim == 3 else 0.0),
+                    periodic=(True, True, dim == 3))
+    cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
+                      sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"], phase_solid=(0, 0, 1),
+                      viscous_renormalise=p["viscous_renormalise"], pairwise_shape=p["shape"],
+                      strength=tuple(map(tuple, forces.s)), h_int=h_int, p_background=-forces.bulk_pressure)
+    return Setup(particles={"x": x, "phase": phase}, fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])
+
+
+SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup)
