@@ -21,6 +21,8 @@ FLUID_A, FLUID_B, SOLID = 0, 1, 2
 
 PARAMS = {
     **COMMON,
+    "h_over_dx": Param(1.5, "", "smoothing length / particle spacing (support 4.5 dx with the quintic spline)",
+                       low=0.8, high=3.0),
     "n_x": Param(24, "", "particles along x (and z in 3D)", low=4, high=4096),
     "n_y": Param(48, "", "particles along y, across the interfaces", low=8, high=4096),
     "dx": Param(1e-5, "m", "particle spacing", low=0.0, low_open=True),
@@ -30,7 +32,8 @@ PARAMS = {
     "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
                     high=179.999),
     "shape": Param("cosine", "", "pairwise-force shape function", choices=("cosine", "gaussian")),
-    "h_int_over_dx": Param(3.0, "", "pairwise-force cut-off / particle spacing", low=1.0, high=6.0),
+    "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing (the lattice sums of the "
+                           "pairwise energy match the seed's integrals to 1% at 4.5, 21% low at 3)", low=1.0, high=9.0),
     "t_out": Param((1e-3,), "s", "output times (the run ends at the last)", low=0.0, low_open=True),
 }
 
