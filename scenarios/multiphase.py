@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 
-from warpsph.kernels.smoothing import get_kernel
 from warpsph.multiphase import pairwise_strengths
 from warpsph.params import Param
 from warpsph.scenario import COMMON, Scenario, Setup, lattice

@@ -77,7 +77,6 @@ def test_lattice_sum_approaches_one(device):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_gradient_is_odd_and_the_derivative_of_w(name, device):
-    k = KERNELS[name]
     q = np.linspace(0.01, 0.99, 197)
     f, df = evaluate(name, q, device)
     step = 1e-3

@@ -1,6 +1,5 @@
 """Results people can look at: rendered frames, the XDMF sidecar, `warpsph info`, bad input."""
 
-import os
 import signal
 import subprocess
 import sys

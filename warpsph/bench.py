@@ -112,7 +112,7 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
             "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n}
 
 
-def bench_render(n: int = 100_000, frames: int = int(__import__("os").environ.get("WARPSPH_RENDER_FRAMES", 100)), size=(1280, 720), log=print) -> float:
+def bench_render(n: int = 100_000, frames: int = 100, size=(1280, 720), log=print) -> float:
     """Seconds to render ``frames`` frames of ``n`` particles (3D, moving) to an MP4 of ``size``."""
     from warpsph.io import H5MDWriter
     from warpsph.render import render

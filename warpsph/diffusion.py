@@ -13,7 +13,7 @@ import time
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, NEUMANN, euler_step, make_nonlocal_kernels
+from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, euler_step, make_nonlocal_kernels
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError

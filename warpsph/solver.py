@@ -1,7 +1,8 @@
 """Velocity Verlet (kick-drift-kick) time stepping of weakly compressible SPH.
 
-One step: v += dt/2 a; x += dt v; rebuild the neighbour grid; n, rho, P by summation; a from
-pressure, viscosity, walls and body force; v += dt/2 a. The viscous force uses the half-step
+One step: v += dt/2 a; x += dt v; n, rho, P by summation; a from pressure, viscosity, walls,
+body force, pairwise forces and random stresses; v += dt/2 a; C += dt dC/dt. Both passes walk a
+Verlet list rebuilt from the HashGrid every few steps. The viscous force uses the half-step
 velocity. The acceleration is part of the state, so a restart continues bit for bit.
 """
 

@@ -8,6 +8,7 @@ Each study returns its table (a dict of lists) and writes one PNG; ``STUDIES`` l
 import tempfile
 import time
 
+import h5py
 import numpy as np
 
 from warpsph.analytic import couette_startup, poiseuille_startup
@@ -32,8 +33,6 @@ def channel_convergence(out: str, device: str, log=print) -> dict:
             with tempfile.TemporaryDirectory() as tmp:
                 res = run(sc, {"n_across": n}, out_dir=tmp, device=device, quiet=True, log=lambda *_: None)
                 if n == 40:
-                    import h5py
-
                     with h5py.File(res.path) as f:
                         g = f["particles/all"]
                         p = resolve(sc.params, {})
