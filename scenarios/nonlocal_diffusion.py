@@ -72,7 +72,10 @@ def build(p: dict):
     x[inside, :dim] += rng.uniform(-p["chi"] * dx, p["chi"] * dx, (inside.sum(), dim))
     k0 = p["k"]
     kind = np.where(inside, INTERIOR, DIRICHLET)
-    normal = np.zeros_like(x)
+    normal = np.zeros_like(x)  # outward: +-1 along every axis on which the particle is outside
+    for a in range(dim):
+        if bounded[a]:
+            normal[:, a] = np.where(x[:, a] < 0, -1.0, np.where(x[:, a] > 1, 1.0, 0.0))
     flux = np.zeros(len(x))
     k = np.full(len(x), k0)
     xb = [x[:, a] for a in range(dim)]
@@ -94,7 +97,6 @@ def build(p: dict):
     elif case == "mixed":
         decay_rate = math.pi**2 * k0 / 4
         kind = np.where(inside, INTERIOR, np.where(x[:, 0] < 0, DIRICHLET, NEUMANN))
-        normal[:, 0] = 1.0
         g_decay = np.sin(math.pi * x[:, 0] / 2)
         c0, t_end = g_decay, 1.0 / decay_rate
         exact = lambda y, t: np.exp(-decay_rate * t) * np.sin(math.pi * y[:, 0] / 2)  # noqa: E731
@@ -105,7 +107,6 @@ def build(p: dict):
     else:  # flux
         q = p["flux"]
         kind = np.where(inside, INTERIOR, np.where(x[:, 0] < 0, DIRICHLET, NEUMANN))
-        normal[:, 0] = 1.0
         flux[:] = q
         g_steady = q * x[:, 0]
         exact = lambda y, t: q * y[:, 0]  # noqa: E731

@@ -32,6 +32,8 @@ def schedule(t_out, dt_max: float):
 def check_initial_state(particles: dict):
     """Non-finite initial positions or velocities, or a concentration outside [0, 1], are bad input."""
     for name in ("x", "v"):
+        if name not in particles:
+            continue
         bad = np.nonzero(~np.all(np.isfinite(np.asarray(particles[name], dtype=np.float64)), axis=1))[0]
         if len(bad):
             raise ParameterError(f"initial state: particle {bad[0]} has a non-finite {name}")

@@ -136,7 +136,7 @@ def nonlocal_errors(out: str, device: str, log=print) -> dict:
     fig, ax = plt.subplots(1, 4, figsize=(20, 4.2))
     ns = [10, 20, 40, 80]
     for case, geometry, marker in (("dirichlet", "square", "o-"), ("dirichlet", "strip", "s-"),
-                                   ("neumann", "strip", "^-"), ("mixed", "strip", "v-")):
+                                   ("neumann", "strip", "^-"), ("neumann", "square", "^--"), ("mixed", "strip", "v-")):
         sizes = ns[:3] if geometry == "square" else ns
         e = [err(case=case, geometry=geometry, n_across=n)[0] for n in sizes]
         order = -np.polyfit(np.log(sizes), np.log(e), 1)[0]
