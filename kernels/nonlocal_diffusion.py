@@ -10,10 +10,10 @@ the integrand flips). Discretised with the particles' volumes V_j:
 
 the Brookshaw form, which tends to div(k grad c). Particles of the Dirichlet layer Gamma_d carry
 c = g. The Neumann layer Gamma_n is outside the integral; the imposed normal derivative
-dc/dn = f enters as the source term, which here is the missing part of the integral with c on
-Gamma_n extrapolated from x_i, c_j = c_i + (t_i + f_j n_j) . (x_j - x_i), with t_i the tangential
-part of the corrected SPH gradient of c at x_i (faces normal to the axes). Without t_i (Gamma_n simply out of the integral
-when f = 0) the error is first order in h wherever c varies along the face.
+dc/dn = f enters as the source term, the missing part of the integral with c on Gamma_n taken
+from the mirror image across the face (x_m), c_j = c(x_m) + f n . (x_j - x_m): an even
+reflection, second order along and across the face. With f = 0 on a lattice aligned with the
+face the mirror is a particle; with disorder it is the particle of the mirrored lattice site.
 """
 
 import warp as wp
@@ -32,7 +32,7 @@ def nonlocal_pair_weight(r_ij: wp.vec3, grad_w: wp.vec3, k_i: float, k_j: float,
 
 
 def make_nonlocal_kernels(*, shape, shape_dq):
-    """(diffusion_rate, corrected_gradient, operator_moment) kernels for one smoothing kernel."""
+    """(diffusion_rate, operator_moment) kernels for one smoothing kernel."""
 
     @wp.func
     def kernel_gradient(r_ij: wp.vec3, r: float, support: float, w_norm: float) -> wp.vec3:
@@ -41,9 +41,9 @@ def make_nonlocal_kernels(*, shape, shape_dq):
     @wp.kernel(module="unique")
     def diffusion_rate(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                        x: wp.array(dtype=wp.vec3), kind: wp.array(dtype=wp.int32), k: wp.array(dtype=float),
-                       c: wp.array(dtype=float), normal: wp.array(dtype=wp.vec3), flux: wp.array(dtype=float),
-                       source: wp.array(dtype=float), grad_c: wp.array(dtype=wp.vec3), box: Box, support: float,
-                       w_norm: float, volume: float, scale: float, dcdt: wp.array(dtype=float)):
+                       c: wp.array(dtype=float), mirror: wp.array(dtype=wp.int32), offset: wp.array(dtype=float),
+                       source: wp.array(dtype=float), box: Box, support: float, w_norm: float, volume: float,
+                       scale: float, dcdt: wp.array(dtype=float)):
         # seed, nonlocal boundary-value problem: dc/dt = L c + f (Neumann source) + s(x)
         i = wp.tid()
         if kind[i] != INTERIOR:
@@ -58,43 +58,11 @@ def make_nonlocal_kernels(*, shape, shape_dq):
                 continue
             w = scale * nonlocal_pair_weight(r_ij, kernel_gradient(r_ij, r, support, w_norm), k[i], k[j], volume)
             if kind[j] == NEUMANN:
-                # c_j = c_i + (tangential grad c_i + f n) . (x_j - x_i); ``normal`` is +-1 on each axis
-                # on which j lies outside (two at an edge), so the tangential part keeps the others
-                nj = normal[j]
-                along = wp.vec3(1.0 - wp.abs(nj[0]), 1.0 - wp.abs(nj[1]), 1.0 - wp.abs(nj[2]))
-                g = wp.cw_mul(grad_c[i], along) + (flux[j] / wp.length(nj)) * nj
-                rate += w * wp.dot(g, r_ij)
+                # mirror ghost: c_j = c(mirror of x_j across the face) + f (x_j - x_mirror) . n
+                rate += w * (c[i] - (c[mirror[j]] + offset[j]))
             else:
                 rate += w * (c[i] - c[j])
         dcdt[i] = rate
-
-    @wp.kernel(module="unique")
-    def corrected_gradient(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
-                           x: wp.array(dtype=wp.vec3), kind: wp.array(dtype=wp.int32), c: wp.array(dtype=float),
-                           box: Box, support: float, w_norm: float, volume: float, dim: int,
-                           grad_c: wp.array(dtype=wp.vec3)):
-        # grad c_i = B_i^-1 sum_j V_j (c_j - c_i) grad W_ij, B_i = sum_j V_j (x_j - x_i) (x) grad W_ij over
-        # Omega and Gamma_d: exact for linear c even where the support is cut by Gamma_n
-        i = wp.tid()
-        if kind[i] != INTERIOR:
-            return
-        xi = x[i]
-        b = wp.mat33(0.0)
-        g = wp.vec3(0.0)
-        for m in range(nbr_count[i]):
-            j = nbr[m, i]
-            if kind[j] == NEUMANN:
-                continue
-            r_ij = minimum_image(xi - x[j], box)
-            r = wp.length(r_ij)
-            if r >= support:
-                continue
-            gw = volume * kernel_gradient(r_ij, r, support, w_norm)
-            b += wp.outer(gw, -r_ij)
-            g += (c[j] - c[i]) * gw
-        if dim == 2:
-            b[2, 2] = 1.0
-        grad_c[i] = wp.inverse(b) * g
 
     @wp.kernel(module="unique")
     def operator_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
@@ -112,7 +80,7 @@ def make_nonlocal_kernels(*, shape, shape_dq):
                 s -= volume * wp.dot(r_ij, kernel_gradient(r_ij, r, support, w_norm))
         moment[i] = s / dim
 
-    return diffusion_rate, corrected_gradient, operator_moment
+    return diffusion_rate, operator_moment
 
 
 @wp.kernel

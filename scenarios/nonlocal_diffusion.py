@@ -68,15 +68,21 @@ def build(p: dict):
     for a in range(dim):
         x[:, a] = grids[a].ravel()
     inside = np.all([(x[:, a] > 0) & (x[:, a] < 1) for a in range(dim) if bounded[a]], axis=0)
+    # mirror image of every particle across the faces it lies beyond (lattice sites, before disorder)
+    site = np.rint(x[:, :dim] / dx - 0.5).astype(int)
+    mirrored = site.copy()
+    for a in range(dim):
+        if bounded[a]:
+            mirrored[:, a] = np.where(site[:, a] < 0, -1 - site[:, a], np.where(site[:, a] >= n, 2 * n - 1 - site[:, a],
+                                                                               site[:, a]))
+    index = {tuple(s): i for i, s in enumerate(site)}
+    mirror = np.array([index[tuple(m)] for m in mirrored], dtype=np.int32)
+    gap = (site - mirrored) * dx  # x_j - x_mirror on the lattice
     rng = np.random.default_rng(p["seed"])
     x[inside, :dim] += rng.uniform(-p["chi"] * dx, p["chi"] * dx, (inside.sum(), dim))
     k0 = p["k"]
     kind = np.where(inside, INTERIOR, DIRICHLET)
-    normal = np.zeros_like(x)  # outward: +-1 along every axis on which the particle is outside
-    for a in range(dim):
-        if bounded[a]:
-            normal[:, a] = np.where(x[:, a] < 0, -1.0, np.where(x[:, a] > 1, 1.0, 0.0))
-    flux = np.zeros(len(x))
+    offset = np.zeros(len(x))
     k = np.full(len(x), k0)
     xb = [x[:, a] for a in range(dim)]
     nb = sum(bounded)
@@ -107,14 +113,14 @@ def build(p: dict):
     else:  # flux
         q = p["flux"]
         kind = np.where(inside, INTERIOR, np.where(x[:, 0] < 0, DIRICHLET, NEUMANN))
-        flux[:] = q
+        offset = q * gap[:, 0]  # dc/dn = q on the face x = 1, outward normal +x
         g_steady = q * x[:, 0]
         exact = lambda y, t: q * y[:, 0]  # noqa: E731
     lo = tuple([-layers * dx if bounded[a] else 0.0 for a in range(dim)] + [0.0] * (3 - dim))
     hi = tuple([1 + layers * dx if bounded[a] else n_y * dx for a in range(dim)] + [0.0] * (3 - dim))
     periodic = tuple([not bounded[a] for a in range(dim)] + [False] * (3 - dim))
     problem = DiffusionProblem(x=x, kind=kind.astype(np.int32), k=k, c0=c0, g_steady=g_steady, g_decay=g_decay,
-                               decay_rate=decay_rate, normal=normal, flux=flux, source=np.zeros(len(x)), dx=dx, h=h,
+                               decay_rate=decay_rate, mirror=mirror, offset=offset, source=np.zeros(len(x)), dx=dx, h=h,
                                kernel=p["kernel"], dim=dim, lo=lo, hi=hi, periodic=periodic, layer=layers * dx)
     return problem, exact, t_end
 

@@ -13,11 +13,12 @@ def l2(**kw):
     return error(resolve(PARAMS, kw), "cpu")["l2_error"]
 
 
-# (case, geometry, bound): measured at 20 across, h/dx = 1.5, quintic: 4.0e-3, 5.9e-3, 1.1e-3,
-# 9.6e-5, 2.4e-5, 8.3e-3; the bounds are 1.5x those, so a wrong boundary treatment or operator
-# (first order near a layer: ~5e-2 here) fails
-CASES = [("dirichlet", "strip", 6e-3), ("neumann", "strip", 9e-3), ("mixed", "strip", 1.7e-3),
-         ("variable_k", "strip", 1.5e-4), ("flux", "strip", 4e-5), ("dirichlet", "square", 1.25e-2)]
+# (case, geometry, bound): measured at 20 across, h/dx = 1.5, quintic: 4.0e-3, 3.8e-3, 8.5e-4,
+# 9.6e-5, 2.4e-5, 8.3e-3, 7.8e-3; the bounds are 1.5x those, so a wrong boundary treatment
+# (Neumann ghosts without the mirror: 6.5e-2 on the square) or operator fails
+CASES = [("dirichlet", "strip", 6e-3), ("neumann", "strip", 6e-3), ("mixed", "strip", 1.3e-3),
+         ("variable_k", "strip", 1.5e-4), ("flux", "strip", 4e-5), ("dirichlet", "square", 1.25e-2),
+         ("neumann", "square", 1.2e-2)]
 
 
 @pytest.mark.parametrize("case, geometry, bound", CASES)
@@ -27,12 +28,14 @@ def test_analytic_cases(case, geometry, bound):
     assert e < bound
 
 
-def test_dirichlet_converges_at_second_order_in_h():
-    # fixed Delta/h = 2/3, square: the seed's integral error C1 h^2 (measured orders 2.10, 2.14)
+@pytest.mark.parametrize("case", ["dirichlet", "neumann"])
+def test_square_converges_at_second_order_in_h(case):
+    # fixed Delta/h = 2/3: the seed's integral error C1 h^2 (measured orders: Dirichlet 2.10, 2.14;
+    # Neumann with mirror ghosts 2.05, 2.10)
     n = np.array([10, 20, 40])
-    e = np.array([l2(case="dirichlet", geometry="square", n_across=k) for k in n])
+    e = np.array([l2(case=case, geometry="square", n_across=k) for k in n])
     order = -np.polyfit(np.log(n), np.log(e), 1)[0]
-    print(f"\nDirichlet square: errors {e}, order {order:.2f}")
+    print(f"\n{case} square: errors {e}, order {order:.2f}")
     assert 1.8 <= order <= 2.2
 
 

@@ -1,8 +1,9 @@
 """Nonlocal diffusion problems with Dirichlet and Neumann volume constraints (kernels.nonlocal_diffusion).
 
 A ``DiffusionProblem`` holds fixed particles: the interior Omega, a Dirichlet layer Gamma_d with
-c = g(x, t) = g_steady(x) + exp(-lambda t) g_decay(x), and a Neumann layer Gamma_n with an
-imposed normal derivative f(x) along the outward normal, each layer as thick as the support.
+c = g(x, t) = g_steady(x) + exp(-lambda t) g_decay(x), and a Neumann layer Gamma_n whose values
+are mirror images of the interior plus the imposed normal derivative's share, each layer as thick
+as the support.
 ``solve`` integrates dc/dt = L c + s by explicit Euler (dt below the diffusive limit) to a time
 or to a steady state and returns the interior field.
 """
@@ -13,7 +14,7 @@ import time
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, NEUMANN, euler_step, make_nonlocal_kernels
+from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, euler_step, make_nonlocal_kernels
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
@@ -33,8 +34,8 @@ class DiffusionProblem:
     g_steady: np.ndarray  # Dirichlet values: g = g_steady + exp(-decay_rate t) g_decay
     g_decay: np.ndarray
     decay_rate: float  # lambda [1/s]
-    normal: np.ndarray  # Neumann layer: +-1 along each axis on which the particle is outside Omega
-    flux: np.ndarray  # imposed dc/dn on the Neumann layer [1/m]
+    mirror: np.ndarray  # Neumann layer: index of the particle at the mirror image across the face (else 0)
+    offset: np.ndarray  # Neumann layer: f n . (x_j - x_mirror), the imposed flux's share of c_j
     source: np.ndarray  # s(x) [1/s]
     dx: float  # particle spacing Delta [m]
     h: float  # smoothing length [m]
@@ -79,7 +80,7 @@ def solve(p: DiffusionProblem, *, device, t_end: float | None = None, steady_tol
                          device=device)
     verlet = VerletList(grid, box, n)
     verlet.build(x, wp.empty_like(x))
-    rate_kernel, gradient_kernel, moment_kernel = make_nonlocal_kernels(shape=kern.shape, shape_dq=kern.shape_dq)
+    rate_kernel, moment_kernel = make_nonlocal_kernels(shape=kern.shape, shape_dq=kern.shape_dq)
     volume = p.dx**p.dim
     w_norm = kern.norm(p.dim, p.h)
     scale = 1.0
@@ -91,14 +92,9 @@ def solve(p: DiffusionProblem, *, device, t_end: float | None = None, steady_tol
     kind = arr(p.kind, wp.int32)
     c = arr(np.where(p.kind == DIRICHLET, p.g_steady + p.g_decay, p.c0))
     dcdt = wp.zeros(n, dtype=float, device=device)
-    grad_c = wp.zeros(n, dtype=wp.vec3, device=device)
-    gradient = None
-    if np.any(p.kind == NEUMANN):  # the tangential gradient completes the Neumann ghosts
-        gradient = wp.launch(gradient_kernel, dim=n, device=device, record_cmd=True,
-                             inputs=[verlet.nbr, verlet.count, x, kind, c, box, support, w_norm, volume, p.dim, grad_c])
     rate = wp.launch(rate_kernel, dim=n, device=device, record_cmd=True,
-                     inputs=[verlet.nbr, verlet.count, x, kind, arr(p.k), c, arr(p.normal, wp.vec3), arr(p.flux),
-                             arr(p.source), grad_c, box, support, w_norm, volume, scale, dcdt])
+                     inputs=[verlet.nbr, verlet.count, x, kind, arr(p.k), c, arr(p.mirror, wp.int32), arr(p.offset),
+                             arr(p.source), box, support, w_norm, volume, scale, dcdt])
     dt = dt if dt > 0 else limit
     if t_end is not None:
         steps = max(1, int(np.ceil(t_end / dt * (1 - 1e-12))))
@@ -113,8 +109,6 @@ def solve(p: DiffusionProblem, *, device, t_end: float | None = None, steady_tol
     k = 0
     residuals = []
     for k in range(1, steps + 1):
-        if gradient is not None:
-            gradient.launch()
         rate.launch()
         step.set_param_by_name("t_new", k * dt)
         step.launch()
