@@ -188,7 +188,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     """Density, force and lattice-moment kernels with only the switched-on terms compiled in.
 
     ``shape``/``shape_dq`` are the smoothing kernel's Warp functions (kernels.smoothing).
-    Returns (number_density, acceleration, viscous_moment).
+    Returns (number_density, acceleration, viscous_moment, pair_virial).
     """
     eos = terms.eos
     viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
@@ -232,6 +232,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                      pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
                      clock_dt: wp.array(dtype=float), clock_step: wp.array(dtype=wp.int32),
                      strength: wp.array2d(dtype=float), a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
+        # seed, SPH discretization: dv_i/dt = -sum_j (T_j/n_j^2 + T_i/n_i^2) . grad W_ij / m_i (pressure,
+        # viscous and random stress) + pairwise forces + g; dC_i/dt from the nonlocal diffusion equation
         i = wp.tid()
         dt = clock_dt[0]
         step = clock_step[0]
