@@ -9,9 +9,10 @@ from warpsph.state import ParticleState
 import pytest
 
 
-def test_kirkwood_buff_surface_tension_of_the_slab():
+def slab_sigma(shape: str):
+    """Kirkwood-Buff sigma of the slab once it has settled, and its standard error."""
     sc = get_scenario("slab")
-    p = resolve(sc.params, {})
+    p = resolve(sc.params, {"shape": shape})
     setup = sc.setup(p)
     state = ParticleState.from_numpy(setup.particles, "cpu")
     solver = Solver(state, setup.fluid, setup.domain, "cpu")
@@ -26,14 +27,25 @@ def test_kirkwood_buff_surface_tension_of_the_slab():
             pn, pt = solver.pressure_tensor()[[1, 0]]
             samples.append(0.5 * side_y * (pn - pt))  # two interfaces: sigma = (L_y / 2) <P_N - P_T>
     solver.check()
-    sigma = np.mean(samples)
-    se = np.std(samples) / np.sqrt(len(samples))
-    print(f"\nKirkwood-Buff sigma / prescribed: {sigma / p['sigma']:.4f} +- {se / p['sigma']:.4f}")
-    # measured 1.095 +- 0.003 once the mean pressure has settled (1.01 in the first 2000 steps; at
-    # h_int = 3 dx, 0.79: the seed's quadrature error). The issue asks for 5%, not met yet: the
-    # strengths come from the continuum integrals, the particles see lattice sums. This bound
-    # (15%) still fails a wrong sign, factor or missing pressure term in the stress.
-    assert abs(sigma / p["sigma"] - 1.0) < 0.15 and se < 0.01 * p["sigma"]
+    sigma = np.mean(samples) / p["sigma"]
+    se = np.std(samples) / np.sqrt(len(samples)) / p["sigma"]
+    print(f"\n{shape}: Kirkwood-Buff sigma / prescribed = {sigma:.4f} +- {se:.4f}")
+    return sigma, se
+
+
+def test_kirkwood_buff_surface_tension_gaussian_shape():
+    # the issue's 5%: measured 0.970 (h_int = 4.5 dx, 2D 24 x 48)
+    sigma, se = slab_sigma("gaussian")
+    assert abs(sigma - 1.0) < 0.05 and se < 0.01
+
+
+def test_kirkwood_buff_surface_tension_cosine_shape():
+    # measured 1.10 once the mean pressure has settled (1.01 in the first 2000 steps; 0.79 at
+    # h_int = 3 dx: the seed's quadrature error): the cosine shape orders the particles at the
+    # interface (see the slab-shapes chart), which the continuum relation does not hold. The
+    # bound (15%) still fails a wrong sign, factor or missing pressure term in the stress.
+    sigma, se = slab_sigma("cosine")
+    assert abs(sigma - 1.0) < 0.15 and se < 0.01
 
 
 def test_cut_off_beyond_the_search_radius_is_rejected():

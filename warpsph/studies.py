@@ -184,3 +184,49 @@ def nonlocal_errors(out: str, device: str, log=print) -> dict:
 
 
 STUDIES["nonlocal-errors"] = nonlocal_errors
+
+
+def slab_shapes(out: str, device: str, log=print) -> dict:
+    """PF-SPH slab with the cosine and the gaussian shape: the particle number density across the
+    interfaces (density deficit), the Kirkwood-Buff sigma against time, and the cost per step."""
+    sc = get_scenario("slab")
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
+    table = {}
+    for shape, colour in (("cosine", "C0"), ("gaussian", "C1")):
+        p = resolve(sc.params, {"shape": shape})
+        setup = sc.setup(p)
+        state = ParticleState.from_numpy(setup.particles, device)
+        solver = Solver(state, setup.fluid, setup.domain, device)
+        solver.calibrate_mass()
+        dt = min(setup.fluid.dt_limits().values())
+        solver.initialise(dt)
+        side_y = p["n_y"] * p["dx"]
+        steps, sigma = [], []
+        t0 = time.perf_counter()
+        for step in range(4000):
+            solver.step(dt, step)
+            if step % 50 == 0:
+                pn, pt = solver.pressure_tensor()[[1, 0]]
+                steps.append(step)
+                sigma.append(0.5 * side_y * (pn - pt) / p["sigma"])
+        wall = time.perf_counter() - t0
+        solver.check()
+        y = state.x.numpy()[:, 1] / p["dx"]
+        n = state.n.numpy() * p["dx"] ** 2
+        ax[0].plot(y, n, ".", ms=2, color=colour, label=f"{shape}")
+        ax[1].plot(steps, sigma, color=colour, label=f"{shape}: {np.mean(sigma[-30:]):.3f} ({wall / 4000 * 1e3:.2f} ms/step)")
+        table[shape] = {"sigma_over_prescribed": float(np.mean(sigma[-30:])), "n_min": float(n.min()),
+                        "n_max": float(n.max()), "ms_per_step": wall / 4000 * 1e3}
+        log(f"{shape}: sigma_KB / sigma = {np.mean(sigma[-30:]):.4f}; n dx^2 from {n.min():.4f} to {n.max():.4f}; "
+            f"{wall / 4000 * 1e3:.2f} ms/step on {device}")
+    ax[0].set(xlabel="y / dx", ylabel="n dx^2 (1 in the bulk)", title="number density across the two interfaces")
+    ax[0].legend()
+    ax[1].axhspan(0.95, 1.05, color="g", alpha=0.15)
+    ax[1].set(xlabel="step", ylabel="Kirkwood-Buff sigma / prescribed", title="surface tension (2D slab, h_int = 4.5 dx)")
+    ax[1].legend()
+    save(fig, f"{out}/slab_shapes.png")
+    return table
+
+
+STUDIES["slab-shapes"] = slab_shapes
