@@ -59,4 +59,17 @@ def slab_setup(p: dict) -> Setup:
     return Setup(particles={"x": x, "phase": phase}, fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])
 
 
+def drop_setup(p: dict) -> Setup:
+    """A square of fluid a (side 2 R, R = drop_radius) in the middle of the box, in fluid b."""
+    s = slab_setup(p)
+    x = s.particles["x"]
+    centre = np.array([p["n_x"], p["n_y"], p["n_x"]])[:p["dim"]] * p["dx"] / 2
+    inside = np.all(np.abs(x[:, :p["dim"]] - centre) < p["drop_radius"] * math.sqrt(math.pi) / 2, axis=1)
+    s.particles["phase"] = np.where(inside, FLUID_A, FLUID_B)  # the square has the area of the circle
+    return s
+
+
 SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup)
+DROP = Scenario("drop", "a square of fluid a relaxing to a circular (2D) or spherical drop in fluid b",
+                {**PARAMS, "drop_radius": Param(1.2e-4, "m", "radius of the drop once round", low=0.0, low_open=True)},
+                drop_setup)
