@@ -68,7 +68,7 @@ def test_xdmf_opens_in_vtk_with_every_field(channel_run):
 
 def test_info_of_a_run_killed_mid_way_names_its_checkpoint(tmp_path):
     cmd = [sys.executable, "-m", "warpsph.cli", "run", "poiseuille", "--device", "cpu", "--out", str(tmp_path),
-           "--set", "n_across=40", "--checkpoint-every", "200", "--quiet"]
+           "--set", "n_across=40", "--set", "mach=0.2", "--checkpoint-every", "200", "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     part = tmp_path / "poiseuille.h5.part"
     ckpt = tmp_path / "poiseuille.checkpoint.h5"  # whole at every moment: written, then renamed
@@ -88,8 +88,13 @@ def test_info_of_a_run_killed_mid_way_names_its_checkpoint(tmp_path):
         proc.wait()
     text = describe(str(part))
     assert "status:     interrupted" in text
-    assert f"--restart {tmp_path / 'poiseuille.checkpoint.h5'}" in text and "checkpoint at step" in text
-    assert not (tmp_path / "poiseuille.h5").exists()
+    # the command it gives sets what differs from the defaults (n_across = 40 is the default)
+    assert f"warpsph run poiseuille --set mach=0.2 --restart {tmp_path / 'poiseuille.checkpoint.h5'}" in text
+    assert "checkpoint at step" in text and not (tmp_path / "poiseuille.h5").exists()
+    command = next(line for line in text.splitlines() if line.startswith("continue:")).split()[2:]
+    command = command[:command.index("(checkpoint")] + ["--out", str(tmp_path), "--device", "cpu", "--quiet"]
+    assert main(command) == 0  # and it does continue to the end
+    assert "status:     complete" in describe(str(tmp_path / "poiseuille.h5"))
 
 
 def test_bad_render_input(channel_run, tmp_path, capsys):

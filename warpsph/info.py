@@ -13,6 +13,21 @@ STATUS = {
 }
 
 
+def changed_parameters(scenario: str, values: dict) -> dict:
+    """The parameters that differ from the scenario's defaults, as --set strings."""
+    from warpsph.scenarios import SCENARIOS
+
+    if scenario not in SCENARIOS:
+        return {}
+    out = {}
+    for name, param in SCENARIOS[scenario].params.items():
+        default = json.loads(json.dumps(param.default))
+        if name in values and values[name] != default:
+            v = values[name]
+            out[name] = ",".join(map(repr, v)) if isinstance(v, list) else str(v)
+    return out
+
+
 def describe(path: str) -> str:
     """A few lines on the run in ``path`` (an ``.h5`` or ``.h5.part`` file)."""
     with open_run(path) as f:
@@ -34,7 +49,9 @@ def describe(path: str) -> str:
         if status != "complete":
             ckpt = prm.get("checkpoint")
             if ckpt:
-                lines.append(f"continue:   warpsph run {prm.get('scenario', 'SCENARIO')} --restart {ckpt} "
+                sets = "".join(f" --set {k}={v}" for k, v in changed_parameters(str(prm.get("scenario", "")),
+                                                                              json.loads(prm["json"])).items())
+                lines.append(f"continue:   warpsph run {prm.get('scenario', 'SCENARIO')}{sets} --restart {ckpt} "
                              f"(checkpoint at step {int(prm.get('checkpoint_step', 0))})")
             else:
                 lines.append("continue:   no checkpoint was written")
