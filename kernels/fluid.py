@@ -326,15 +326,19 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     @wp.kernel(module="unique")
     def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                     x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), p: wp.array(dtype=float),
-                    phase: wp.array(dtype=wp.int32), strength: wp.array2d(dtype=float), box: Box, m: FluidModel,
-                    virial: wp.array(dtype=wp.vec3)):
+                    phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
+                    strength: wp.array2d(dtype=float), box: Box, m: FluidModel, virial: wp.array(dtype=wp.vec3)):
         # seed, slide 20 (Hardy/Irving-Kirkwood): diagonal of (1/2) sum_j r_ij (x) F_ij over the SPH
-        # pressure and pairwise forces on i [J]; fluid particles only
+        # pressure and pairwise forces between fluid particles [J]
         i = wp.tid()
+        if phase_solid[phase[i]] != 0:
+            return
         xi = x[i]
         w = wp.vec3(0.0)
         for k in range(nbr_count[i]):
             j = nbr[k, i]
+            if phase_solid[phase[j]] != 0:
+                continue
             r_ij = minimum_image(xi - x[j], box)
             r = wp.length(r_ij)
             if r >= m.support:

@@ -72,7 +72,7 @@ def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, 
     elapsed = _time(lambda: solver.step(dt, next(counter)), steps, device)
     solver.check()
     return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
-            "launches": len(solver._step_cmds) if solver._graph is None else 1,
+            "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count}
 
 

@@ -210,6 +210,13 @@ class Solver:
         reach = self.cfg.v_max * dt
         return int(np.clip(0.4 * self.skin * self.cfg.support / max(reach, 1e-300), 1, 50))
 
+    @property
+    def launches_per_step(self) -> int:
+        """Kernel launches of one step (1 when it is a captured CUDA graph)."""
+        if self._step_cmds is None:
+            self._record_step()
+        return 1 if self._graph is not None else len(self._step_cmds)
+
     def set_clock(self, dt: float, step: int):
         """dt [s] and index of the next step, in the device clock."""
         if self._clock != (dt, step):
@@ -303,15 +310,16 @@ class Solver:
         self.advance(dt, step, 1)
 
     def pressure_tensor(self) -> np.ndarray:
-        """Diagonal of the virial pressure tensor of the whole box [Pa]: (sum_i m v v + (1/2) sum_ij r F) / V,
+        """Diagonal of the virial pressure tensor of the fluid [Pa]: (sum_i m v v + (1/2) sum_ij r F) / V,
         V the box volume (area in 2D), over the SPH pressure and pairwise forces (Irving-Kirkwood)."""
         s = self.state
         virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
         wp.launch(self.virial_kernel, dim=s.count, device=self.device,
-                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.p, s.phase, self.strength, self.box, self.model,
-                          virial])
+                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.p, s.phase, self.phase_solid, self.strength,
+                          self.box, self.model, virial])
         v = s.v.numpy().astype(np.float64)
-        kinetic = (s.mass.numpy()[:, None] * v * v).sum(axis=0)
+        fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
+        kinetic = (s.mass.numpy()[fluid_mask, None] * v[fluid_mask] ** 2).sum(axis=0)
         length = np.asarray(self.domain.hi) - np.asarray(self.domain.lo)
         volume = float(np.prod(length[:self.cfg.dim]))
         return (kinetic + virial.numpy().astype(np.float64).sum(axis=0))[:self.cfg.dim] / volume
