@@ -5,6 +5,10 @@ fluid b: two flat interfaces normal to y, the Kirkwood-Buff set-up sigma = (L_y/
 Strengths s_ab come from sigma and theta0 (warpsph.multiphase); the equation of state carries a
 background pressure equal and opposite to the bulk pressure of the pairwise force, so the
 initial lattice starts near equilibrium.
+
+``drop``: a square (cube) of fluid a relaxing to a circular (spherical) drop in fluid b, periodic.
+``wall_drop``: a block of fluid a on the bottom of two solid walls (fluid b elsewhere), periodic
+along x (and z), spreading or beading up to the static contact angle theta0.
 """
 
 import math
@@ -59,6 +63,38 @@ def slab_setup(p: dict) -> Setup:
     return Setup(particles={"x": x, "phase": phase}, fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])
 
 
+def wall_drop_setup(p: dict) -> Setup:
+    """Fluid between solid walls at y = 0 and y = H (ceil(r_c / dx) layers each); fluid a starts as
+    a block of width w = R sqrt(pi) and height w / 2 (the area of a half-disk of radius R,
+    R = drop_radius; in 3D the volume of a half-ball) centred on the bottom wall."""
+    s = slab_setup(p)
+    dim, dx = p["dim"], p["dx"]
+    layers = math.ceil(s.fluid.support / dx)
+    counts = [p["n_x"], p["n_y"]] + ([p["n_x"]] if dim == 3 else [])
+    fluid = lattice(counts, dx, (0.0, 0.0, 0.0))
+    wall_counts = [p["n_x"], layers] + ([p["n_x"]] if dim == 3 else [])
+    height = p["n_y"] * dx
+    bottom = lattice(wall_counts, dx, (0.0, -layers * dx, 0.0))
+    top = lattice(wall_counts, dx, (0.0, height, 0.0))
+    x = np.concatenate([fluid, bottom, top])
+    # (2w)^(d-1) w = the area of a half-disk (2D) or the volume of a half-ball (3D) of radius R
+    half_width = p["drop_radius"] * (math.sqrt(math.pi) / 2 if dim == 2 else (math.pi / 6) ** (1 / 3))
+    lateral = [0, 2][:dim - 1]
+    in_block = (np.all(np.abs(fluid[:, lateral] - p["n_x"] * dx / 2) < half_width, axis=1)
+                & (fluid[:, 1] < half_width))
+    phase = np.concatenate([np.where(in_block, FLUID_A, FLUID_B), np.full(len(bottom) + len(top), SOLID)])
+    normal = np.zeros_like(x)
+    normal[len(fluid):len(fluid) + len(bottom), 1] = 1.0
+    normal[len(fluid) + len(bottom):, 1] = -1.0
+    depth = np.concatenate([np.zeros(len(fluid)), -bottom[:, 1], top[:, 1] - height])
+    side = p["n_x"] * dx
+    s.domain = Domain(lo=(0.0, -layers * dx, 0.0), hi=(side, height + layers * dx, side if dim == 3 else 0.0),
+                      periodic=(True, False, dim == 3))
+    s.fluid.walls = True
+    s.particles = {"x": x, "phase": phase, "wall_normal": normal, "wall_depth": depth}
+    return s
+
+
 def drop_setup(p: dict) -> Setup:
     """A square of fluid a (side 2 R, R = drop_radius) in the middle of the box, in fluid b."""
     s = slab_setup(p)
@@ -69,7 +105,13 @@ def drop_setup(p: dict) -> Setup:
     return s
 
 
+WALL_DROP_PARAMS = {**PARAMS, "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
+                    "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
+                    "drop_radius": Param(1.2e-4, "m", "radius of the half-disk (half-ball) of the drop's area (volume)",
+                                         low=0.0, low_open=True)}
 SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup)
 DROP = Scenario("drop", "a square of fluid a relaxing to a circular (2D) or spherical drop in fluid b",
                 {**PARAMS, "drop_radius": Param(1.2e-4, "m", "radius of the drop once round", low=0.0, low_open=True)},
                 drop_setup)
+WALL_DROP = Scenario("wall_drop", "a block of fluid a on a solid wall settling to the static contact angle theta0",
+                     WALL_DROP_PARAMS, wall_drop_setup)

@@ -99,3 +99,42 @@ def interfacial_tension(s: np.ndarray, n: np.ndarray, h_int: float, dim: int, sh
     T = -c * np.outer(n, n) * s * lam
     d = np.diag(T)
     return d[:, None] + d[None, :] - 2 * T
+
+
+def interface_points(x: np.ndarray, phase: np.ndarray, a: int, b: int, dx: float) -> np.ndarray:
+    """Midpoints of the nearest-neighbour pairs (closer than 1.5 dx) of a particle of phase a and
+    one of phase b: points on the a-b interface (no periodic images)."""
+    xa, xb = x[phase == a], x[phase == b]
+    points = []
+    for start in range(0, len(xa), 512):  # blocks bound the memory of the pair table
+        d = xa[start:start + 512, None, :] - xb[None, :, :]
+        i, j = np.nonzero(np.sum(d * d, axis=-1) < (1.5 * dx) ** 2)
+        points.append(xa[start + i] - 0.5 * d[i, j])
+    return np.concatenate(points) if points else np.zeros((0, x.shape[1]))
+
+
+def fit_circle(points: np.ndarray) -> tuple:
+    """Least-squares circle (sphere) through points (Kasa's algebraic fit): |x|^2 = 2 c.x + k,
+    R^2 = k + |c|^2. Returns (centre, radius)."""
+    a = np.column_stack([2 * points, np.ones(len(points))])
+    sol, *_ = np.linalg.lstsq(a, np.sum(points**2, axis=1), rcond=None)
+    centre = sol[:-1]
+    return centre, float(np.sqrt(sol[-1] + centre @ centre))
+
+
+def contact_angle(x: np.ndarray, phase: np.ndarray, a: int, b: int, dx: float, wall_y: float, exclude: float,
+                  period: float) -> float:
+    """Static contact angle [degrees] of a drop of phase a on the wall y = wall_y: a circle (sphere,
+    x of shape (N, 3) in 3D) fitted to the a-b interface points higher than wall_y + exclude (the
+    layer next to the wall, where the wall forces bend the interface, is left out), cut with the
+    wall plane: cos(theta) = (wall_y - y_c) / R, measured inside fluid a. The lateral axes are
+    periodic with ``period`` [m]; the drop must not span it."""
+    x = x.copy()
+    for axis in [0, 2][:x.shape[1] - 1]:  # the drop away from the periodic seam
+        x[:, axis] = (x[:, axis] - x[phase == a, axis].mean() + 0.5 * period) % period
+    pts = interface_points(x, phase, a, b, dx)
+    pts = pts[pts[:, 1] > wall_y + exclude]
+    if len(pts) < 8:
+        raise ValueError(f"only {len(pts)} interface points above the wall layer: the drop has spread flat or left")
+    centre, radius = fit_circle(pts)
+    return math.degrees(math.acos(np.clip((wall_y - centre[1]) / radius, -1.0, 1.0)))
