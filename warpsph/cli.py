@@ -3,17 +3,23 @@
 import argparse
 import sys
 
+import numpy as np
+
 from warpsph.params import ParameterError, parse_assignments
 
 
 def cmd_run(args) -> int:
+    from warpsph.parallel import launched_ranks
     from warpsph.run import run
     from warpsph.scenarios import get_scenario
 
     scenario = get_scenario(args.scenario)
     overrides = parse_assignments(args.set)
+    split = None if args.split_axis is None else "xyz".index(args.split_axis)
+    if args.ranks is not None or args.ensemble is not None or launched_ranks():
+        return cmd_run_ranks(args, scenario, overrides, split)
     res = run(scenario, overrides, out_dir=args.out, device=args.device, restart=args.restart, quiet=args.quiet,
-              checkpoint_every=args.checkpoint_every)
+              checkpoint_every=args.checkpoint_every, stop_step=args.stop_step)
     print(f"wrote {res.path}")
     if args.movie:
         from warpsph.render import render
@@ -23,6 +29,43 @@ def cmd_run(args) -> int:
         print(f"wrote {movie}")
     for key, value in res.results.items():
         print(f"{key}: {value}")
+    return 0
+
+
+def cmd_run_ranks(args, scenario, overrides, split) -> int:
+    """``run --ranks N`` (re-launched under mpirun when not started by it), ``--ensemble N``, or a
+    run started by ``mpirun -n N warpsph run ...``: one run over the ranks, or N realisations."""
+    from warpsph import parallel
+
+    if args.ranks is not None and args.ranks < 1:
+        raise ParameterError(f"--ranks {args.ranks}: allowed: an integer >= 1")
+    if args.ranks is not None and not parallel.launched_ranks():
+        return parallel.relaunch(args.ranks, args.argv)
+    comm = parallel.world()
+    if args.ranks is not None and args.ranks != comm.Get_size():
+        raise ParameterError(f"--ranks {args.ranks} under an mpirun of {comm.Get_size()} ranks; allowed: "
+                             f"--ranks {comm.Get_size()} or no --ranks")
+    if args.ensemble is not None:
+        if args.restart or args.stop_step is not None or args.movie:
+            raise ParameterError("--ensemble runs whole realisations: no --restart, --stop-step or --movie")
+        summary = parallel.ensemble(scenario, overrides, comm=comm, realisations=args.ensemble, out_dir=args.out,
+                                    device=args.device, quiet=args.quiet)
+        for key, (mean, err) in (summary or {}).items():
+            print(f"{key}: {np.array2string(np.asarray(mean), precision=5)} +- "
+                  f"{np.array2string(np.asarray(err), precision=2)}")
+        return 0
+    res = parallel.run_distributed(scenario, overrides, comm=comm, out_dir=args.out, device=args.device,
+                                   restart=args.restart, quiet=args.quiet, checkpoint_every=args.checkpoint_every,
+                                   stop_step=args.stop_step, split_axis=split)
+    if comm.Get_rank() == 0:
+        print(f"wrote {res.path}")
+        if args.movie:
+            from warpsph.render import render
+
+            render(res.path, res.path[:-3] + ".mp4", **scenario.view)
+            print(f"wrote {res.path[:-3]}.mp4")
+        for key, value in res.results.items():
+            print(f"{key}: {value}")
     return 0
 
 
@@ -88,6 +131,15 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--checkpoint-every", type=int, default=1000, help="steps between checkpoints (default 1000)")
     p.add_argument("--movie", action="store_true", help="render NAME.mp4 at the end (the scenario's default view)")
+    p.add_argument("--stop-step", type=int, default=None,
+                   help="stop after this step, resumable from the checkpoint (e.g. a job's time limit)")
+    p.add_argument("--ranks", type=int, default=None,
+                   help="MPI ranks, one slab of the domain each (re-launches under mpirun -n N)")
+    p.add_argument("--split-axis", choices=("x", "y", "z"), default=None,
+                   help="axis cut into slabs with --ranks (default: the longest)")
+    p.add_argument("--ensemble", type=int, default=None, metavar="N",
+                   help="N independent realisations (seeds seed, seed+1, ...) over the ranks; writes "
+                        "NAME.ensemble.h5 with the mean and standard error of the results")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("render", help="render a run's frames to a movie or PNGs, off-screen")
     p.add_argument("run", help="the run's H5MD file")
@@ -118,7 +170,9 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="docs/figures", help="folder for the PNG (default: docs/figures)")
     p.add_argument("--device", default=None)
     p.set_defaults(func=cmd_validate)
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
+    args.argv = argv
     import warp as wp
 
     wp.config.quiet = True  # no kernel-compilation chatter; errors still print
