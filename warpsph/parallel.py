@@ -69,15 +69,16 @@ def launched_ranks() -> int:
 
 def mpirun_command(ranks: int) -> list:
     """``mpirun -n ranks`` with what OpenMPI needs in a container: --oversubscribe (more ranks
-    than cores), --allow-run-as-root when root, and the shared-memory transport without
-    cross-memory attach (often forbidden in containers)."""
+    than cores), ranks that yield the core while they wait (other processes share it),
+    --allow-run-as-root when root, and the shared-memory transport without cross-memory attach
+    (often forbidden in containers)."""
     launcher = shutil.which("mpirun") or shutil.which("mpiexec")
     if launcher is None:
         raise ParameterError(f"--ranks {ranks}: no mpirun or mpiexec on PATH; install MPI "
                              "(Debian: apt-get install openmpi-bin libopenmpi-dev) and mpi4py")
     cmd = [launcher, "-n", str(ranks)]
     if "Open MPI" in subprocess.run([launcher, "--version"], capture_output=True, text=True).stdout:
-        cmd += ["--oversubscribe", "--mca", "btl_vader_single_copy_mechanism", "none"]
+        cmd += ["--oversubscribe", "--mca", "mpi_yield_when_idle", "1", "--mca", "btl_vader_single_copy_mechanism", "none"]
         if os.geteuid() == 0:
             cmd.append("--allow-run-as-root")
     return cmd
@@ -197,7 +198,7 @@ def pack(host: dict, names, rows=slice(None)) -> np.ndarray:
     cols = []
     for name in names:
         a = np.asarray(host[name][rows])
-        a = a.reshape(len(a), -1)
+        a = a.reshape(len(a), FIELDS[name][2])
         cols.append(a.view(np.float32) if a.dtype == np.int32 else a.astype(np.float32, copy=False))
     return np.ascontiguousarray(np.concatenate(cols, axis=1))
 
@@ -335,22 +336,26 @@ class SlabSolver:
         self.solver.build_neighbours(sort=False, from_built=key == "x_built")
         self._scratch = {}
 
+    def _rows(self, name: str, d: int) -> np.ndarray:
+        """Host copy of field ``name`` at the rows sent in direction d (on the CPU straight from the
+        arrays, which are host memory; on a GPU gathered there first)."""
+        rows, _ = self.send[d]
+        src = getattr(self.state, name)
+        if not wp.get_device(self.device).is_cuda:
+            return src.numpy()[rows.numpy()]
+        if (name, d) not in self._scratch:
+            self._scratch[name, d] = wp.empty(rows.shape[0], dtype=src.dtype, device=self.device)
+        if rows.shape[0]:
+            wp.launch(gather, dim=rows.shape[0], inputs=[src, rows, self._scratch[name, d]], device=self.device)
+        return self._scratch[name, d].numpy()
+
     def forward(self, names):
         """Refresh the halo copies' ``names`` from their owners (positions shifted across the seam)."""
         for d in (0, 1):
-            rows, shift = self.send[d]
-            host = {}
-            for name in names:
-                src = getattr(self.state, name)
-                if (name, d) not in self._scratch:
-                    self._scratch[name, d] = wp.empty(rows.shape[0], dtype=src.dtype, device=self.device)
-                if rows.shape[0]:
-                    wp.launch(gather, dim=rows.shape[0], inputs=[src, rows, self._scratch[name, d]], device=self.device)
-                host[name] = self._scratch[name, d].numpy()
-            buf = pack(host, names)
+            buf = pack({name: self._rows(name, d) for name in names}, names)
             if "x" in names:
                 col = width_of(names[:names.index("x")])
-                buf[:, col:col + 3] += shift
+                buf[:, col:col + 3] += self.send[d][1]
             offset, count = self.recv[d]
             got = unpack(self._sendrecv(buf, d, width_of(names), count), names)
             for name in names if count else ():
