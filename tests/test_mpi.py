@@ -84,7 +84,7 @@ def test_random_stresses_do_not_depend_on_the_rank_count(tmp_path):
 @pytest.fixture(scope="module")
 def box_runs(tmp_path_factory):
     """A box with migrations on 2 ranks: uninterrupted; stopped at step 67 (between list builds);
-    resumed on 2 ranks; resumed on 1 rank."""
+    resumed on 2 ranks; resumed on 1 rank; and a 1-rank run stopped at 67 resumed on 2 ranks."""
     root = tmp_path_factory.mktemp("box")
     mpi_run("box", BOX, root / "full")
     mpi_run("box", BOX, root / "half", "--stop-step", "67")
@@ -92,6 +92,8 @@ def box_runs(tmp_path_factory):
     shutil.copytree(root / "half", root / "resumed2")
     mpi_run("box", BOX, root / "resumed2", "--restart", str(root / "resumed2" / "box.checkpoint.h5"))
     resumed1 = run(get_scenario("box"), BOX, out_dir=str(root / "resumed1"), restart=str(ckpt), **QUIET)
+    run(get_scenario("box"), BOX, out_dir=str(root / "one_half"), stop_step=67, **QUIET)
+    mpi_run("box", BOX, root / "one_half", "--restart", str(root / "one_half" / "box.checkpoint.h5"))
     return root, resumed1
 
 
@@ -131,6 +133,14 @@ def test_restart_from_two_ranks_on_one_and_two_ranks(box_runs):
     assert relative(frames(full, "velocity")[-1], half[-1]) > 1e-3  # it did move on after the stop
 
 
+def test_restart_from_one_rank_on_two_ranks(box_runs):
+    root, _ = box_runs
+    d = relative(frames(str(root / "full" / "box.h5"), "velocity")[-1],
+                 frames(str(root / "one_half" / "box.h5"), "velocity")[-1])
+    print(f"\nrestart of a 1-rank checkpoint on 2 ranks: velocity max|d|/max = {d:.1e}")
+    assert d < 1e-4  # float32 rounding amplified by the flow, as above
+
+
 def test_ensemble_of_thermal_boxes(tmp_path):
     overrides = {"n_side": "8", "frames": "50"}
     out = mpi_run("thermal_box", overrides, tmp_path, "--ensemble", "4", launcher=False)  # --ranks 2 re-launches
@@ -159,5 +169,5 @@ def test_too_many_ranks_is_a_clear_error():
         plan_slabs(setup.domain, 2, support, 3, axis=0)
     with pytest.raises(ParameterError, match=r"--ranks 20: .*non-periodic.*allowed: --ranks <= 13"):
         plan_slabs(setup.domain, 2, support, 20, axis=1)
-    with pytest.raises(ParameterError, match=r"--split-axis 2: allowed: one of x, y"):
+    with pytest.raises(ParameterError, match=r"--split-axis z: allowed: one of x, y"):
         plan_slabs(setup.domain, 2, support, 2, axis=2)
