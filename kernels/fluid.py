@@ -73,6 +73,7 @@ class Terms:
     diffusion: bool = False  # advection-diffusion of a concentration C (D > 0)
     diffusion_noise: bool = False  # random diffusion flux (m0 > 0)
     pairwise: str = ""  # pairwise-force shape ("cosine", "gaussian"); "" for none
+    phase_viscosity: bool = False  # phases of different viscosity (density ratio != 1)
 
 
 @wp.func
@@ -87,12 +88,13 @@ def record_fault(fault: wp.array(dtype=wp.int32), step: int, particle: int, code
 # --- operators -------------------------------------------------------------------------------
 
 @wp.func
-def pressure_from_density(rho: float, m: FluidModel, eos: int) -> float:
-    """Weakly compressible equation of state: linear c^2 (rho - rho0) or Tait B((rho/rho0)^gamma - 1),
+def pressure_from_density(rho_ratio: float, m: FluidModel, eos: int) -> float:
+    """Weakly compressible equation of state of a phase at rho / rho0_k = rho_ratio, with the bulk
+    modulus K = rho0 c^2 of every phase: linear K (rho_ratio - 1) or Tait (K / gamma)(rho_ratio^gamma - 1),
     plus the background pressure."""
     if eos == EOS_TAIT:
-        return m.rho0 * m.c2 / m.tait_gamma * (wp.pow(rho / m.rho0, m.tait_gamma) - 1.0) + m.p_background
-    return m.c2 * (rho - m.rho0) + m.p_background
+        return m.rho0 * m.c2 / m.tait_gamma * (wp.pow(rho_ratio, m.tait_gamma) - 1.0) + m.p_background
+    return m.rho0 * m.c2 * (rho_ratio - 1.0) + m.p_background
 
 
 @wp.func
@@ -107,6 +109,12 @@ def pair_friction(mu: float, n_i: float, n_j: float, r_ij: wp.vec3, grad_w: wp.v
     """Seed, nonlocal momentum eq., viscous term (Morris 1997 form) as a pair friction [kg/s]:
     gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j); F_ij = -gamma_ij (v_i - v_j)."""
     return -2.0 * mu * wp.dot(r_ij, grad_w) / ((wp.dot(r_ij, r_ij) + eta2) * n_i * n_j)
+
+
+@wp.func
+def pair_viscosity(mu_i: float, mu_j: float) -> float:
+    """Harmonic mean 2 mu_i mu_j / (mu_i + mu_j) [Pa s]: the interface viscosity of two phases (Morris 2000)."""
+    return 2.0 * mu_i * mu_j / (mu_i + mu_j)
 
 
 @wp.func
@@ -193,6 +201,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     eos = terms.eos
     viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
     thermal, diffusion, diffusion_noise = terms.thermal_noise, terms.diffusion, terms.diffusion_noise
+    phase_viscosity = terms.phase_viscosity
     pairwise = bool(terms.pairwise)
     phi = SHAPES[terms.pairwise or "cosine"]
 
@@ -207,8 +216,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     @wp.kernel(module="unique")
     def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                        x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
-                       phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel,
-                       n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float)):
+                       phase_solid: wp.array(dtype=wp.int32), phase_rho0: wp.array(dtype=float), box: Box,
+                       m: FluidModel, n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float)):
         # seed, SPH discretization: n_i = sum_j W(r_i - r_j), rho_i = m_i n_i, P_i = P(rho_i)
         i = wp.tid()
         if phase_solid[phase[i]] != 0:
@@ -221,7 +230,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                 s += kernel_value(r, m)
         n[i] = s
         rho[i] = mass[i] * s
-        p[i] = pressure_from_density(rho[i], m, wp.static(eos))
+        p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
     @wp.kernel(module="unique")
     def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
@@ -231,7 +240,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                      wall_normal: wp.array(dtype=wp.vec3), wall_depth: wp.array(dtype=float),
                      pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
                      clock_dt: wp.array(dtype=float), clock_step: wp.array(dtype=wp.int32),
-                     strength: wp.array2d(dtype=float), a: wp.array(dtype=wp.vec3), dcdt: wp.array(dtype=float)):
+                     strength: wp.array2d(dtype=float), phase_mu: wp.array(dtype=float), a: wp.array(dtype=wp.vec3),
+                     dcdt: wp.array(dtype=float)):
         # seed, SPH discretization: dv_i/dt = -sum_j (T_j/n_j^2 + T_i/n_i^2) . grad W_ij / m_i (pressure,
         # viscous and random stress) + pairwise forces + g; dC_i/dt from the nonlocal diffusion equation
         i = wp.tid()
@@ -284,7 +294,12 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                     noise = pair_normals(pid[i], pid[j], step, 0, m.key)  # xyz: momentum, w: solute
                     sign = wp.where(pid[i] < pid[j], 1.0, -1.0)
             if wp.static(viscous):
-                gamma = pair_friction(m.mu, ni, nj, r_ij, grad_w, m.eta2)
+                mu = m.mu
+                if wp.static(phase_viscosity):
+                    mu = phase_mu[phase[i]]
+                    if not solid:
+                        mu = pair_viscosity(mu, phase_mu[phase[j]])
+                gamma = pair_friction(mu, ni, nj, r_ij, grad_w, m.eta2)
                 acc -= (gamma / mi) * v_ij
                 if wp.static(thermal):
                     acc += random_pair_force(gamma, m.kT, dt, noise, sign, m.axes) / mi

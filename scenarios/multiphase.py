@@ -29,7 +29,9 @@ PARAMS = {
     "n_x": Param(24, "", "particles along x (and z in 3D)", low=4, high=4096),
     "n_y": Param(48, "", "particles along y, across the interfaces", low=8, high=4096),
     "dx": Param(1e-5, "m", "particle spacing", low=0.0, low_open=True),
-    "rho0": Param(1e3, "kg/m^3", "density of both fluids", low=0.0, low_open=True),
+    "rho0": Param(1e3, "kg/m^3", "density of fluid a", low=0.0, low_open=True),
+    "density_ratio": Param(1.0, "", "density of fluid b / density of fluid a (same kinematic viscosity)",
+                           low=1e-3, high=1e3),
     "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
     "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the a-b interface", low=0.0),
     "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
@@ -51,15 +53,18 @@ def slab_setup(p: dict) -> Setup:
     h_int = p["h_int_over_dx"] * dx
     forces = pairwise_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=h_int, dim=dim,
                                 shape=p["shape"])
-    # capillary velocity sqrt(|p_int| / rho) bounds the flow speed; Mach from the common parameter
-    v_max = math.sqrt(abs(forces.bulk_pressure) / p["rho0"])
+    # capillary velocity sqrt(|p_int| / rho) of the lighter fluid bounds the flow speed; Mach from the
+    # common parameter
+    rho_b = p["rho0"] * p["density_ratio"]
+    v_max = math.sqrt(abs(forces.bulk_pressure) / min(p["rho0"], rho_b))
     side_x = p["n_x"] * dx
     domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side_x, side_y, side_x if dim == 3 else 0.0),
                     periodic=(True, True, dim == 3))
     cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                       sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"], phase_solid=(0, 0, 1),
                       viscous_renormalise=p["viscous_renormalise"], pairwise_shape=p["shape"],
-                      strength=tuple(map(tuple, forces.s)), h_int=h_int, p_background=-forces.bulk_pressure)
+                      strength=tuple(map(tuple, forces.s)), h_int=h_int, p_background=-forces.bulk_pressure,
+                      phase_rho0=(p["rho0"], rho_b, p["rho0"]), sigma=p["sigma"])
     return Setup(particles={"x": x, "phase": phase}, fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])
 
 

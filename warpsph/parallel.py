@@ -234,8 +234,8 @@ class SlabSolver:
     """The particles of one rank: ``owned`` particles first, halo copies after, stepped with the
     ordinary ``Solver`` passes (a new ``Solver`` per list build, as the particle count changes)."""
 
-    def __init__(self, comm, slabs: Slabs, cfg, domain: Domain, device: str, mu: float):
-        self.comm, self.slabs, self.cfg, self.device, self.mu = comm, slabs, cfg, device, mu
+    def __init__(self, comm, slabs: Slabs, cfg, domain: Domain, device: str, calibration: tuple):
+        self.comm, self.slabs, self.cfg, self.device, self.calibration = comm, slabs, cfg, device, calibration
         self.rank = comm.Get_rank()
         self.left, self.right = slabs.neighbours(self.rank)
         self.domain = slabs.local_domain(domain, self.rank)
@@ -331,7 +331,7 @@ class SlabSolver:
         self.recv = [(self.owned, len(halo[0]["x"])), (self.owned + len(halo[0]["x"]), len(halo[1]["x"]))]
         self.state = ParticleState.from_numpy(concat([own] + halo, PRIMARY), self.device)
         self.solver = Solver(self.state, self.cfg, self.domain, self.device, reorder=False, graph=False, skin=SKIN)
-        self.solver.model.mu = self.mu
+        self.solver.calibrate(*self.calibration)
         self.solver.build_neighbours(sort=False, from_built=key == "x_built")
         self._scratch = {}
 
@@ -436,18 +436,17 @@ class SlabSolver:
 
 
 def calibrate(comm, setup, device: str) -> tuple:
-    """(particle mass [kg], viscosity mu [Pa s]) of ``Solver.calibrate_mass`` on the global initial
-    lattice, computed on rank 0 and broadcast."""
+    """(n0 [1/m^d], viscous moment) of ``Solver.lattice_calibration`` on the global initial lattice,
+    computed on rank 0 and broadcast."""
     from mpi4py import MPI
 
     values = np.zeros(2, dtype=np.float64)
     if comm.Get_rank() == 0:
         solver = Solver(ParticleState.from_numpy(setup.particles, device), setup.fluid, setup.domain, device,
                         graph=False)
-        solver.calibrate_mass()
-        values[:] = float(solver.state.mass.numpy()[0]), float(solver.model.mu)
+        values[:] = solver.lattice_calibration()
     comm.Bcast([values, MPI.DOUBLE], root=0)
-    return float(np.float32(values[0])), float(values[1])
+    return float(values[0]), float(values[1])
 
 
 FRAME_NAMES = ("x", "v", "rho", "p", "n", "conc", "phase", "pid")
@@ -477,12 +476,14 @@ def run_distributed(scenario, overrides=None, *, comm, out_dir="runs", device=No
     total = sum(n for _, _, n in plan)
     slabs = plan_slabs(setup.domain, setup.fluid.dim, setup.fluid.support, comm.Get_size(), split_axis)
     device = rank_device(comm, device)
-    mass, mu = calibrate(comm, setup, device)
+    calibration = calibrate(comm, setup, device)
+    phase = np.asarray(setup.particles.get("phase", np.zeros(len(setup.particles["x"]), dtype=np.int32)))
+    mass = (setup.fluid.densities()[phase] / calibration[0]).astype(np.float32)
     meta = {"version": __version__, "device": device, "device_name": wp.get_device(device).name,
             "scenario": scenario.name, "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0)),
             "phase_solid": json.dumps(list(setup.fluid.phase_solid)), "ranks": slabs.ranks,
             "split_axis": "xyz"[slabs.axis]}
-    engine = SlabSolver(comm, slabs, setup.fluid, setup.domain, device, mu)
+    engine = SlabSolver(comm, slabs, setup.fluid, setup.domain, device, calibration)
     if restart is None:
         initial = ParticleState.from_numpy(setup.particles, "cpu").to_numpy(list(PRIMARY))
         initial["mass"][:] = mass
@@ -512,7 +513,7 @@ def run_distributed(scenario, overrides=None, *, comm, out_dir="runs", device=No
     writer = None
     if rank == 0:
         writer = H5MDWriter(path, parameters=params, meta=meta, domain=setup.domain, dim=setup.fluid.dim,
-                            mass=np.full(count, mass, dtype=np.float32) if restart is None
+                            mass=mass if restart is None
                             else sorted_by_id(arrays)["mass"], resume=restart is not None)
     if restart is None:
         frame(0, 0.0)

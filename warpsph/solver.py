@@ -58,9 +58,16 @@ class FluidConfig:
     strength: tuple = ((0.0,),)  # s_ab [N], one row and column per phase
     h_int: float = 0.0  # pairwise-force cut-off [m], at most the support
     p_background: float = 0.0  # background pressure of the equation of state [Pa]
+    phase_rho0: tuple = ()  # reference density per phase [kg/m^d] (solids: ignored); () for rho0 everywhere
+    sigma: float = 0.0  # surface tension [N/m (3D), N (2D)], for the capillary time-step limit
 
     def check(self):
-        """Bad multiphase input: a cut-off beyond the neighbour search, a phase pair without s_ab."""
+        """Bad multiphase input: a cut-off beyond the neighbour search, a phase pair without s_ab,
+        a phase without a positive density."""
+        rho = self.densities()
+        if rho.shape != (len(self.phase_solid),) or not np.all(rho > 0):
+            raise ParameterError(f"phase densities: one positive density per phase ({len(self.phase_solid)}) is "
+                                 f"needed; got {tuple(rho)}")
         if self.pairwise_shape:
             if not 0 < self.h_int <= self.support * (1 + 1e-9):
                 raise ParameterError(f"interaction cut-off h_int = {self.h_int:.4g} m is larger than the neighbour-search "
@@ -77,7 +84,14 @@ class FluidConfig:
         return fluid.Terms(eos=EOS[self.eos], viscous=self.nu > 0, body_force=any(self.g), walls=self.walls,
                            thermal_noise=self.kT > 0 and self.nu > 0, diffusion=self.diffusivity > 0,
                            diffusion_noise=self.diffusivity > 0 and self.solute_mass > 0,
-                           pairwise=self.pairwise_shape)
+                           pairwise=self.pairwise_shape, phase_viscosity=len(set(self.densities())) > 1)
+
+    def densities(self) -> np.ndarray:
+        """Reference density of each phase [kg/m^d]. All phases share the bulk modulus rho0 c^2 and the
+        kinematic viscosity nu, so phase k has mu_k = rho0_k nu and sound speed c (rho0 / rho0_k)^(1/2)."""
+        if not self.phase_rho0:
+            return np.full(len(self.phase_solid), self.rho0)
+        return np.asarray(self.phase_rho0, dtype=float)
 
     def phase_solid_mask(self, phase: np.ndarray) -> np.ndarray:
         """1 where a particle of ``phase`` is solid."""
@@ -89,7 +103,12 @@ class FluidConfig:
 
     def dt_limits(self) -> dict:
         """The time-step limits [s], by name."""
-        limits = {"acoustic CFL": CFL_ACOUSTIC * self.h / (self.sound_speed + self.v_max)}
+        fluid_rho = self.densities()[np.asarray(self.phase_solid) == 0]
+        rho_min = float(fluid_rho.min())
+        sound_speed = self.sound_speed * math.sqrt(self.rho0 / rho_min)  # the lightest phase's
+        limits = {"acoustic CFL": CFL_ACOUSTIC * self.h / (sound_speed + self.v_max)}
+        if self.sigma > 0:  # capillary waves of wavelength ~h (Brackbill et al. 1992; Morris 2000)
+            limits["capillary"] = CFL_ACOUSTIC * math.sqrt(rho_min * self.h**3 / (2 * math.pi * self.sigma))
         if self.nu > 0:
             limits["viscous"] = CFL_VISCOUS * self.h**2 / self.nu
         if self.diffusivity > 0:
@@ -164,6 +183,7 @@ class Solver:
     grid: NeighbourGrid = field(init=False)
 
     def __post_init__(self):
+        self.cfg.check()
         self.model = self.cfg.model()
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
@@ -173,9 +193,11 @@ class Solver:
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
-        self.cfg.check()
         self.density_kernel, self.acceleration_kernel, self.moment_kernel, self.virial_kernel = fluid_kernels(self.cfg)
         self.strength = wp.array(np.asarray(self.cfg.strength, dtype=np.float32), dtype=float, device=self.device)
+        self.phase_rho0 = wp.array(self.cfg.densities().astype(np.float32), dtype=float, device=self.device)
+        self.phase_mu = wp.array((self.cfg.densities() * self.cfg.nu).astype(np.float32), dtype=float,
+                                 device=self.device)  # dynamic viscosity per phase [Pa s]
         self.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
         self.clock_dt = wp.zeros(1, dtype=float, device=self.device)  # dt of the step [s]
         self.clock_step = wp.zeros(1, dtype=wp.int32, device=self.device)  # index of the step
@@ -186,13 +208,14 @@ class Solver:
 
     def _density_inputs(self):
         s, nl = self.state, self.verlet
-        return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.box, self.model, s.n, s.rho, s.p]
+        return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.box, self.model, s.n,
+                s.rho, s.p]
 
     def _acceleration_inputs(self):
         s, nl = self.state, self.verlet
         return [nl.nbr, nl.count, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
-                s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, self.strength, s.a,
-                s.dcdt]
+                s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, self.strength,
+                self.phase_mu, s.a, s.dcdt]
 
     def build_neighbours(self, *, sort: bool, from_built: bool = False):
         """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
@@ -234,17 +257,28 @@ class Solver:
         wp.launch(self.acceleration_kernel, dim=self.state.count, inputs=self._acceleration_inputs(),
                   device=self.device)
 
-    def calibrate_mass(self):
-        """Set every mass to rho0 / n0, n0 the median fluid number density of the initial lattice,
-        so that the initial state is at rest at rho0 whatever the kernel's lattice-sum error."""
+    def lattice_calibration(self) -> tuple:
+        """(n0 [1/m^d], viscous moment) of the current (initial) lattice: the median fluid number
+        density and the median second moment of the viscous operator."""
         self.build_neighbours(sort=self.reorder)
         self.number_density()
         fluid_n = self.state.n.numpy()[self.cfg.phase_solid_mask(self.state.phase.numpy()) == 0]
-        n0 = float(np.median(fluid_n))
-        self.state.mass.fill_(self.cfg.rho0 / n0)
-        if self.cfg.viscous_renormalise and self.cfg.nu > 0:
-            self.model.mu = self.cfg.rho0 * self.cfg.nu / self.viscous_moment()
+        moment = self.viscous_moment() if self.cfg.viscous_renormalise and self.cfg.nu > 0 else 1.0
+        return float(np.median(fluid_n)), moment
+
+    def calibrate(self, n0: float, moment: float):
+        """Masses m_i = rho0_k / n0 (phase k of i), so that the lattice of number density n0 is at rest
+        at the reference densities whatever the kernel's lattice-sum error; viscosities rho0_k nu / moment,
+        so that the viscous Laplacian is exact on that lattice."""
+        rho = self.cfg.densities()
+        self.state.mass.assign((rho[self.state.phase.numpy()] / n0).astype(np.float32))
+        self.model.mu = self.cfg.rho0 * self.cfg.nu / moment
+        self.phase_mu.assign((rho * self.cfg.nu / moment).astype(np.float32))
         self._step_cmds = self._graph = None
+
+    def calibrate_mass(self):
+        """``calibrate`` with the current lattice's n0 and viscous moment."""
+        self.calibrate(*self.lattice_calibration())
 
     def viscous_moment(self) -> float:
         """Median over fluid particles of the viscous operator's second moment (1 when the
