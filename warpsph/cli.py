@@ -115,6 +115,14 @@ def cmd_info(args) -> int:
 def cmd_validate(args) -> int:
     from warpsph.studies import run_study
 
+    if args.chart_only:
+        from warpsph import studies_multiphase
+
+        if args.study not in studies_multiphase.STUDIES:
+            raise SystemExit(f"--chart-only: study {args.study!r} keeps no JSON; those that do: "
+                             f"{', '.join(studies_multiphase.STUDIES)}")
+        studies_multiphase.draw(args.study, args.out)
+        return 0
     run_study(args.study, args.out, args.device or "cpu")
     return 0
 
@@ -169,6 +177,7 @@ def main(argv=None) -> int:
     p.add_argument("study", help="channel-convergence, fdt-timestep, ...")
     p.add_argument("--out", default="docs/figures", help="folder for the PNG (default: docs/figures)")
     p.add_argument("--device", default=None)
+    p.add_argument("--chart-only", action="store_true", help="redraw the chart from OUT/STUDY.json")
     p.set_defaults(func=cmd_validate)
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)

@@ -138,3 +138,24 @@ def contact_angle(x: np.ndarray, phase: np.ndarray, a: int, b: int, dx: float, w
         raise ValueError(f"only {len(pts)} interface points above the wall layer: the drop has spread flat or left")
     centre, radius = fit_circle(pts)
     return math.degrees(math.acos(np.clip((wall_y - centre[1]) / radius, -1.0, 1.0)))
+
+
+def laplace_jump(x: np.ndarray, phase: np.ndarray, n: np.ndarray, stress: np.ndarray, dim: int, dx: float,
+                 band: float, box_length: float) -> tuple:
+    """Pressure jump [Pa] across the interface of a drop of phase 0 in a periodic square (cubic) box
+    of side ``box_length``, and the drop's equivalent radius R [m] (the radius of a disk or ball of
+    its particles' area or volume, 1/n each). The mechanical pressure of a region is
+    sum_i tr(stress_i) / (d sum_i 1/n_i) (``Solver.particle_stress``) over the particles inside
+    R - band and outside R + band, ``band`` covering the interface."""
+    inside = phase == 0
+    volume = float(np.sum(1.0 / n[inside]))
+    radius = math.sqrt(volume / math.pi) if dim == 2 else (3 * volume / (4 * math.pi)) ** (1 / 3)
+    d = x[:, :dim] - x[inside, :dim].mean(axis=0)
+    d -= box_length * np.round(d / box_length)
+    r = np.sqrt(np.sum(d * d, axis=1))
+    trace = stress.sum(axis=1)
+
+    def pressure(sel):
+        return float(trace[sel].sum() / (dim * np.sum(1.0 / n[sel])))
+
+    return pressure(r < radius - band) - pressure(r > radius + band), radius

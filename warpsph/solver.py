@@ -343,9 +343,9 @@ class Solver:
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
         self.advance(dt, step, 1)
 
-    def pressure_tensor(self) -> np.ndarray:
-        """Diagonal of the virial pressure tensor of the fluid [Pa]: (sum_i m v v + (1/2) sum_ij r F) / V,
-        V the box volume (area in 2D), over the SPH pressure and pairwise forces (Irving-Kirkwood)."""
+    def particle_stress(self) -> np.ndarray:
+        """Per fluid particle, the diagonal of m v v + (1/2) sum_j r_ij F_ij over the SPH pressure and
+        pairwise forces (Irving-Kirkwood; zero on solid particles) [J]; divided by a volume, a pressure."""
         s = self.state
         virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
         wp.launch(self.virial_kernel, dim=s.count, device=self.device,
@@ -353,10 +353,15 @@ class Solver:
                           self.box, self.model, virial])
         v = s.v.numpy().astype(np.float64)
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
-        kinetic = (s.mass.numpy()[fluid_mask, None] * v[fluid_mask] ** 2).sum(axis=0)
+        kinetic = np.where(fluid_mask[:, None], s.mass.numpy()[:, None] * v**2, 0.0)
+        return (kinetic + virial.numpy().astype(np.float64))[:, :self.cfg.dim]
+
+    def pressure_tensor(self) -> np.ndarray:
+        """Diagonal of the virial pressure tensor of the fluid [Pa]: the sum of ``particle_stress``
+        over the box volume V (area in 2D)."""
         length = np.asarray(self.domain.hi) - np.asarray(self.domain.lo)
         volume = float(np.prod(length[:self.cfg.dim]))
-        return (kinetic + virial.numpy().astype(np.float64).sum(axis=0))[:self.cfg.dim] / volume
+        return self.particle_stress().sum(axis=0) / volume
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel recorded a fault since the last check."""

@@ -1,0 +1,289 @@
+"""Validation studies of pairwise-force SPH (issue 5): Young-Laplace over radii and density ratios,
+static contact angles, the drop's stability map, and accuracy against speed.
+
+Each study writes its numbers to ``OUT/<study>.json`` (temporary file, then rename) and its chart
+to ``OUT/<study>.png``; ``warpsph validate STUDY --chart-only`` redraws the chart from the JSON
+(a GPU machine without matplotlib computes, a desktop draws).
+
+The drops use kinematic viscosity 1e-7 m^2/s (Ohnesorge number ~0.1): a particle lattice at rest
+creeps towards the capillary equilibrium (its shear stresses relax only by rearrangement), ten
+times faster per step than at 1e-6, and the time step is set by the sound speed either way.
+"""
+
+import json
+import math
+import os
+import time
+
+import numpy as np
+
+from warpsph.multiphase import contact_angle, laplace_jump
+from warpsph.params import resolve
+from warpsph.scenarios import get_scenario
+from warpsph.solver import InstabilityError, Solver
+from warpsph.state import ParticleState
+
+NU = 1e-7  # m^2/s, see the module docstring
+SETTLED = 1.0  # degrees: the contact angle is settled when the means of the last two fifths differ less
+
+
+def relax(name: str, overrides: dict, device: str, steps: int, samples: int, measure, dt_factor: float = 1.0):
+    """Run scenario ``name`` for ``steps`` steps of dt_factor x the stability limit, calling
+    ``measure(solver, params)`` ``samples`` times at even intervals. Returns a dict of the samples,
+    the wall-clock time [s] and, if the run went unstable, the solver's message."""
+    sc = get_scenario(name)
+    p = resolve(sc.params, {"nu": NU, **overrides})
+    setup = sc.setup(p)
+    solver = Solver(ParticleState.from_numpy(setup.particles, device), setup.fluid, setup.domain, device)
+    solver.calibrate_mass()
+    dt = dt_factor * min(setup.fluid.dt_limits().values())
+    solver.initialise(dt)
+    every = steps // samples
+    values, failure = [], ""
+    t0 = time.perf_counter()
+    try:
+        for k in range(samples):
+            solver.advance(dt, k * every, every)
+            solver.check()
+            values.append(measure(solver, p))
+    except (InstabilityError, ValueError) as err:
+        failure = str(err)
+    return {"values": values, "steps": [(k + 1) * every for k in range(len(values))], "dt": dt,
+            "wall_s": time.perf_counter() - t0, "failure": failure, "particles": solver.state.count}
+
+
+def drop_laplace(solver: Solver, p: dict) -> list:
+    """[pressure jump [Pa], equivalent radius [m]] of the drop now."""
+    s = solver.state
+    solver.number_density()
+    dp, radius = laplace_jump(s.x.numpy(), s.phase.numpy(), s.n.numpy(), solver.particle_stress(), p["dim"],
+                              p["dx"], p["h_int_over_dx"] * p["dx"] + 2 * p["dx"], p["n_x"] * p["dx"])
+    return [dp, radius]
+
+
+def wall_angle(solver: Solver, p: dict) -> float:
+    """Contact angle [degrees] of the wall drop now (wall plane y = 0, the layer h_int above it left out)."""
+    x = solver.state.x.numpy()[:, :3 if p["dim"] == 3 else 2]
+    return contact_angle(x, solver.state.phase.numpy(), 0, 1, p["dx"], 0.0, p["h_int_over_dx"] * p["dx"],
+                         p["n_x"] * p["dx"])
+
+
+def drop_overrides(radius_dx: float, sigma: float = 1e-5, **extra) -> dict:
+    """A drop of R = radius_dx particle spacings in a box of 2 R + 40 spacings (gaussian shape)."""
+    side = int(2 * radius_dx + 40)
+    return {"shape": "gaussian", "n_x": side, "n_y": side, "drop_radius": radius_dx * 1e-5, "sigma": sigma, **extra}
+
+
+def laplace_summary(run: dict, sigma: float) -> dict:
+    """Mean pressure jump and radius over the second half of the samples, with the jump's standard error."""
+    v = np.asarray(run["values"])
+    if len(v) < 4:
+        return {"dp": float("nan"), "radius": float("nan"), "dp_se": float("nan"), "ratio": float("nan")}
+    tail = v[len(v) // 2:]
+    dp, radius = float(tail[:, 0].mean()), float(tail[:, 1].mean())
+    return {"dp": dp, "radius": radius, "dp_se": float(tail[:, 0].std() / math.sqrt(len(tail))),
+            "ratio": dp * radius / sigma}
+
+
+def fit_slope(inverse_radius, dp) -> float:
+    """Least-squares slope of dp against 1/R with an intercept (the drop's pressures carry an offset)."""
+    return float(np.polyfit(np.asarray(inverse_radius), np.asarray(dp), 1)[0])
+
+
+def young_laplace(out: str, device: str, log=print, steps: int = 80000) -> dict:
+    """Pressure jump against 1/R for R/dx = 10, 20, 30 at density ratios 1, 1/10 and 10 (fluid b /
+    fluid a): slope / sigma (2D, gaussian shape); then lower ratios until the drop fails."""
+    sigma = 1e-5
+    table = {}
+    for ratio in (1.0, 0.1, 10.0):
+        rows = []
+        for radius in (10, 20, 30):
+            run = relax("drop", drop_overrides(radius, density_ratio=ratio), device, steps, 40, drop_laplace)
+            rows.append({"radius_dx": radius, **laplace_summary(run, sigma), "wall_s": run["wall_s"],
+                         "failure": run["failure"], "series": run["values"]})
+            log(f"ratio {ratio:g}, R = {radius} dx: dp R / sigma = {rows[-1]['ratio']:.3f} {run['failure']}")
+        ok = [r for r in rows if not r["failure"]]
+        slope = fit_slope([1 / r["radius"] for r in ok], [r["dp"] for r in ok]) / sigma if len(ok) == 3 else float("nan")
+        table[f"{ratio:g}"] = {"slope_over_sigma": slope, "drops": rows}
+        log(f"density ratio {ratio:g}: slope of dp against 1/R = {slope:.4f} sigma")
+    limits = []
+    for ratio in (1e-2, 3e-3, 1e-3):
+        run = relax("drop", drop_overrides(20, density_ratio=ratio), device, steps // 2, 20, drop_laplace)
+        limits.append({"density_ratio": ratio, **laplace_summary(run, sigma), "failure": run["failure"]})
+        log(f"density ratio {ratio:g}, R = 20 dx: dp R / sigma = {limits[-1]['ratio']:.3f} {run['failure']}")
+    table["limits"] = limits
+    return table
+
+
+def contact_angles(out: str, device: str, log=print, steps: int = 120000) -> dict:
+    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D) and 60, 90, 120 (3D)."""
+    table = {}
+    cases = [(2, theta, {}) for theta in (30, 60, 90, 120, 150)]
+    cases += [(3, theta, {"n_x": 40, "n_y": 20, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
+    for dim, theta, extra in cases:
+        n = steps if dim == 2 else steps // 2
+        run = relax("wall_drop", {"shape": "gaussian", "theta0": theta, "dim": dim, **extra}, device, n, 50,
+                    wall_angle)
+        v = np.asarray(run["values"])
+        fifth = max(len(v) // 5, 1)
+        last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
+        row = {"theta0": theta, "dim": dim, "theta": last, "settled": abs(last - before) < SETTLED,
+               "drift": last - before, "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"],
+               "failure": run["failure"]}
+        table[f"{dim}d-{theta}"] = row
+        log(f"{dim}D theta0 = {theta}: theta = {last:.1f} (last fifth; {last - before:+.2f} over the one before, "
+            f"{'settled' if row['settled'] else 'NOT settled'}) {run['failure']}")
+    return table
+
+
+def drop_stability(out: str, device: str, log=print, steps: int = 20000) -> dict:
+    """Stable/unstable map of the R = 10 dx drop against dt (in units of the stability limit at the
+    reference sigma) and sigma; a run is stable if no criterion stops it and dp R / sigma stays in 0.8-1.2."""
+    sigma0 = 1e-5
+    rows = []
+    sc = get_scenario("drop")
+    for factor_sigma in (0.25, 1.0, 4.0, 16.0):
+        sigma = factor_sigma * sigma0
+        p0 = resolve(sc.params, {"nu": NU, **drop_overrides(10, sigma=sigma0)})
+        p = resolve(sc.params, {"nu": NU, **drop_overrides(10, sigma=sigma)})
+        limit0 = min(sc.setup(p0).fluid.dt_limits().values())
+        limit = min(sc.setup(p).fluid.dt_limits().values())
+        for factor_dt in (0.5, 1.0, 1.5, 2.0, 3.0, 4.0):
+            dt_over_ref = factor_dt * limit0
+            run = relax("drop", drop_overrides(10, sigma=sigma), device, steps, 10, drop_laplace,
+                        dt_factor=dt_over_ref / limit)
+            s = laplace_summary(run, sigma)
+            stable = not run["failure"] and 0.8 < s["ratio"] < 1.2
+            rows.append({"sigma_factor": factor_sigma, "dt_factor": factor_dt, "limit_factor": limit / limit0,
+                         "stable": stable, "ratio": s["ratio"], "failure": run["failure"]})
+            log(f"sigma x{factor_sigma:g}, dt = {factor_dt:g} x limit(sigma0): "
+                f"{'stable' if stable else 'UNSTABLE'} dp R/sigma = {s['ratio']:.3f} {run['failure']}")
+    return {"rows": rows}
+
+
+def drop_accuracy_speed(out: str, device: str, log=print, steps: int = 60000) -> dict:
+    """Error of sigma from the Young-Laplace jump of one drop (R = 2e-4 m) against wall-clock time, at
+    R/dx = 10, 15, 20, 30 (the physical time simulated is the same: steps scale with 1/dx)."""
+    rows = []
+    for radius_dx in (10, 15, 20, 30):
+        dx = 2e-4 / radius_dx
+        n = int(steps * radius_dx / 20)
+        over = {**drop_overrides(radius_dx), "dx": dx, "drop_radius": 2e-4}
+        run = relax("drop", over, device, n, 20, drop_laplace)
+        s = laplace_summary(run, 1e-5)
+        rows.append({"radius_dx": radius_dx, "error": abs(s["ratio"] - 1), "wall_s": run["wall_s"], "steps": n,
+                     "particles": run["particles"], "failure": run["failure"]})
+        log(f"R/dx = {radius_dx}: |sigma_YL / sigma - 1| = {abs(s['ratio'] - 1):.4f} in {run['wall_s']:.1f} s "
+            f"({n} steps, {run['particles']} particles, {device})")
+    return {"device": device, "rows": rows}
+
+
+# --- charts ----------------------------------------------------------------------------------
+
+def chart_young_laplace(table: dict, ax_pair):
+    ax, ax2 = ax_pair
+    for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
+        drops = [d for d in table[key]["drops"] if not d["failure"]]
+        inv = np.array([1 / d["radius"] for d in drops]) * 1e-5
+        dp = np.array([d["dp"] for d in drops]) / 1e-5 * 1e-5
+        ax.errorbar(inv, dp, yerr=[d["dp_se"] for d in drops], fmt="o", color=colour,
+                    label=f"rho_b/rho_a = {key}: slope {table[key]['slope_over_sigma']:.3f} sigma")
+    x = np.linspace(0, 0.11, 10)
+    ax.plot(x, x * 1e-5 / 1e-5, "k--", lw=1, label="Young-Laplace dp = sigma / R")
+    ax.set(xlabel="dx / R", ylabel="dp dx / sigma", title="2D drops, R/dx = 10, 20, 30")
+    ax.legend(fontsize=8)
+    for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
+        for d in table[key]["drops"]:
+            v = np.asarray(d["series"])
+            if len(v):
+                ax2.plot(v[:, 0] * v[:, 1] / 1e-5, color=colour, alpha=0.4 + d["radius_dx"] / 60)
+    ax2.axhspan(0.95, 1.05, color="g", alpha=0.15)
+    ax2.set(xlabel="sample (every 1/40 of the run)", ylabel="dp R / sigma", title="relaxation", ylim=(0.5, 1.5))
+
+
+def chart_contact_angles(table: dict, ax_pair):
+    ax, ax2 = ax_pair
+    for dim, marker in ((2, "o"), (3, "s")):
+        rows = [r for r in table.values() if r["dim"] == dim]
+        ax.plot([r["theta0"] for r in rows], [r["theta"] for r in rows], marker, ms=7, label=f"{dim}D")
+    ax.plot([0, 180], [0, 180], "k--", lw=1, label="theta = theta0")
+    ax.fill_between([0, 180], [-5, 175], [5, 185], color="g", alpha=0.15, label="+- 5 degrees")
+    ax.set(xlabel="prescribed theta0 [deg]", ylabel="measured theta [deg] (circle fit)", xlim=(0, 180),
+           ylim=(0, 180), title="static contact angle")
+    ax.legend()
+    for r in table.values():
+        ax2.plot(r["steps"], r["series"], "-" if r["dim"] == 2 else ":", label=f"{r['dim']}D {r['theta0']}")
+        ax2.axhline(r["theta0"], color="grey", lw=0.5)
+    ax2.set(xlabel="step", ylabel="theta [deg]", title="settling of the wall drops")
+    ax2.legend(fontsize=7, ncol=2)
+
+
+def chart_drop_stability(table: dict, ax_pair):
+    ax, ax2 = ax_pair
+    rows = table["rows"]
+    for r in rows:
+        ax.plot(r["sigma_factor"], r["dt_factor"], "o" if r["stable"] else "x", color="C2" if r["stable"] else "C3",
+                ms=8)
+    sig = sorted({r["sigma_factor"] for r in rows})
+    lim = [next(r["limit_factor"] for r in rows if r["sigma_factor"] == s) for s in sig]
+    ax.plot(sig, lim, "k--", label="time-step limit (acoustic, capillary, viscous)")
+    ax.set(xscale="log", xlabel="sigma / sigma0", ylabel="dt / limit(sigma0)", title="drop R = 10 dx: o stable, x unstable")
+    ax.legend(fontsize=8)
+    ax2.axis("off")
+    failures = sorted({r["failure"].split(": ", 2)[-1] for r in rows if r["failure"]})
+    ax2.text(0, 1, "criteria that stopped the unstable runs:\n" + "\n".join(f"- {f[:80]}" for f in failures)
+             + "\n(x without a criterion: dp R / sigma outside 0.8-1.2)", va="top", fontsize=8, wrap=True)
+
+
+def chart_drop_accuracy_speed(table: dict, ax_pair):
+    ax, ax2 = ax_pair
+    rows = [r for r in table["rows"] if not r["failure"]]
+    ax.loglog([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], "o-", label=table["device"])
+    for r in rows:
+        ax.annotate(f"R/dx={r['radius_dx']}", (r["wall_s"], max(r["error"], 1e-4)), fontsize=8)
+    ax.set(xlabel="wall-clock time [s]", ylabel="|sigma_YL / sigma - 1|", title="2D drop: accuracy against speed")
+    ax.legend()
+    ax2.axis("off")
+
+
+STUDIES = {"young-laplace": (young_laplace, chart_young_laplace),
+           "contact-angles": (contact_angles, chart_contact_angles),
+           "drop-stability": (drop_stability, chart_drop_stability),
+           "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed)}
+
+
+def write_json(path: str, table: dict):
+    """``table`` as JSON at ``path`` (temporary file, then rename)."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path + ".part", "w") as f:
+        json.dump(table, f, indent=1, default=float)
+    os.replace(path + ".part", path)
+
+
+def draw(name: str, out: str, log=print):
+    """The chart of study ``name`` from ``OUT/<name>.json``."""
+    from warpsph.plots import pyplot, save
+
+    with open(os.path.join(out, f"{name}.json")) as f:
+        table = json.load(f)
+    plt = pyplot()
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    STUDIES[name][1](table, ax)
+    save(fig, os.path.join(out, f"{name}.png"))
+    log(f"{name}: chart {os.path.join(out, name + '.png')}")
+
+
+def study(name: str):
+    """The study function of ``name`` for warpsph.studies: compute, write the JSON, draw if matplotlib is there."""
+    compute = STUDIES[name][0]
+
+    def run_and_draw(out: str, device: str, log=print) -> dict:
+        table = compute(out, device, log)
+        write_json(os.path.join(out, f"{name}.json"), table)
+        try:
+            draw(name, out, log)
+        except RuntimeError as err:  # no matplotlib on this machine
+            log(f"{name}: {err}; the numbers are in {out}/{name}.json (draw later with --chart-only)")
+        return table
+
+    return run_and_draw
