@@ -9,7 +9,7 @@ Notation: n_i = sum_j W_ij is the number density [1/m^d], rho_i = m_i n_i, r_ij 
 Fluctuations (Landau-Lifshitz, seed slide 3) enter through fluctuation-dissipation of the
 discrete operators themselves. The viscous term is a pair friction F_ij = -gamma_ij (v_i - v_j)
 with gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j) >= 0, so the random pair
-force is sqrt(2 kB T gamma_ij / dt) xi_ij (xi_ij three standard normals, xi_ji = -xi_ij): the
+force is sqrt(2 kB T gamma_ij / dt) xi_ij (xi_ij three zero-mean unit-variance numbers, xi_ji = -xi_ij): the
 Gibbs state at kB T is stationary and the continuum limit has the random stress of covariance
 2 mu kB T. Likewise the diffusion term is a pair conductance kappa_ij (m_i dC_i/dt =
 -sum_j kappa_ij (C_i - C_j)) and the random flux is sqrt(2 m0 C(1 - C) kappa_ij / dt) xi_ij,
@@ -24,7 +24,7 @@ import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image, outside_box, wrap_periodic
 from warpsph.kernels.multiphase import SHAPES, pairwise_force
-from warpsph.kernels.philox import pair_normals, vec2u
+from warpsph.kernels.philox import pair_noise, vec2u
 
 EOS_LINEAR = 0
 EOS_TAIT = 1
@@ -291,7 +291,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             sign = float(0.0)
             if wp.static(thermal or diffusion_noise):
                 if not solid:  # walls are deterministic
-                    noise = pair_normals(pid[i], pid[j], step, 0, m.key)  # xyz: momentum, w: solute
+                    noise = pair_noise(pid[i], pid[j], step, 0, m.key)  # xyz: momentum, w: solute
                     sign = wp.where(pid[i] < pid[j], 1.0, -1.0)
             if wp.static(viscous):
                 mu = m.mu

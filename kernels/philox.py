@@ -48,21 +48,22 @@ def uniform_open(u: wp.uint32) -> float:
 
 
 @wp.func
-def normal4(bits: vec4u) -> wp.vec4:
-    """Four independent standard normals from four words (Box-Muller)."""
-    r0 = wp.sqrt(-2.0 * wp.log(uniform_open(bits[0])))
-    t0 = 6.283185307179586 * uniform_open(bits[1])
-    r1 = wp.sqrt(-2.0 * wp.log(uniform_open(bits[2])))
-    t1 = 6.283185307179586 * uniform_open(bits[3])
-    return wp.vec4(r0 * wp.cos(t0), r0 * wp.sin(t0), r1 * wp.cos(t1), r1 * wp.sin(t1))
+def unit_uniform4(bits: vec4u) -> wp.vec4:
+    """Four independent uniforms on (-sqrt 3, sqrt 3): zero mean, unit variance, third moment 0."""
+    return 1.7320508075688772 * (2.0 * wp.vec4(uniform_open(bits[0]), uniform_open(bits[1]), uniform_open(bits[2]),
+                                               uniform_open(bits[3])) - wp.vec4(1.0))
 
 
 @wp.func
-def pair_normals(id_i: int, id_j: int, step: int, stream: int, key: vec2u) -> wp.vec4:
-    """Four standard normals shared by the pair (i, j) at ``step``: the same for (j, i)."""
+def pair_noise(id_i: int, id_j: int, step: int, stream: int, key: vec2u) -> wp.vec4:
+    """Four zero-mean unit-variance random numbers shared by the pair (i, j) at ``step``: the same
+    for (j, i). Uniform, not gaussian (as in DPD, Groot and Warren 1997): fluctuation-dissipation
+    needs only the variance, the weak error of the time step is the same once the third moment
+    vanishes, and a particle's velocity, the sum of many pair kicks, is gaussian (tested); the
+    logarithms, roots and sines of Box-Muller cost as much as the rest of the pair."""
     lo = wp.min(id_i, id_j)
     hi = wp.max(id_i, id_j)
-    return normal4(philox4x32_10(vec4u(wp.uint32(lo), wp.uint32(hi), wp.uint32(step), wp.uint32(stream)), key))
+    return unit_uniform4(philox4x32_10(vec4u(wp.uint32(lo), wp.uint32(hi), wp.uint32(step), wp.uint32(stream)), key))
 
 
 def seed_key(seed: int) -> vec2u:

@@ -1,10 +1,10 @@
-"""Philox4x32-10 reproduces the Random123 known-answer vectors; its uniforms and normals pass
-mean, variance and lag-1 correlation checks over 1e6 draws."""
+"""Philox4x32-10 reproduces the Random123 known-answer vectors; its uniforms and the unit-variance
+pair noise pass mean, variance, lag-1 correlation and fourth-moment checks over 1e6 draws."""
 
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.philox import normal4, philox4x32_10, uniform_open, vec2u, vec4u
+from warpsph.kernels.philox import philox4x32_10, uniform_open, unit_uniform4, vec2u, vec4u
 
 KAT = [  # Random123 kat_vectors: counter, key -> output
     ((0, 0, 0, 0), (0, 0), (0x6627E8D5, 0xE169C58D, 0xBC57AC4C, 0x9B00DBD8)),
@@ -24,7 +24,7 @@ def philox_words(counter: wp.array(dtype=vec4u), key: wp.array(dtype=vec2u), out
 def draws(key: vec2u, uniforms: wp.array(dtype=float), normals: wp.array(dtype=float)):
     i = wp.tid()
     bits = philox4x32_10(vec4u(wp.uint32(i), wp.uint32(0), wp.uint32(7), wp.uint32(0)), key)
-    z = normal4(bits)
+    z = unit_uniform4(bits)
     for c in range(4):
         uniforms[4 * i + c] = uniform_open(bits[c])
         normals[4 * i + c] = z[c]
@@ -38,7 +38,7 @@ def test_known_answer_vectors(device):
     assert out.numpy().tolist() == [list(o) for _, _, o in KAT]
 
 
-def test_uniform_and_normal_statistics(device):
+def test_uniform_and_noise_statistics(device):
     n = 1_000_000
     u = wp.zeros(n, dtype=float, device=device)
     z = wp.zeros(n, dtype=float, device=device)
@@ -53,4 +53,5 @@ def test_uniform_and_normal_statistics(device):
     assert abs(z.mean()) < 5 * se
     assert abs(z.var() - 1.0) < 5 * np.sqrt(2.0) * se
     assert abs(np.corrcoef(z[:-1], z[1:])[0, 1]) < 5 * se
-    assert abs(np.mean(z**4) - 3.0) < 5 * np.sqrt(96.0) * se  # Gaussian kurtosis
+    assert abs(np.mean(z**3)) < 5 * np.sqrt(27 / 7) * se  # E z^6 = 27/7: no skew
+    assert abs(np.mean(z**4) - 1.8) < 5 * np.sqrt(9.0 - 1.8**2) * se  # uniform on (-sqrt 3, sqrt 3)
