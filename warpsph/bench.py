@@ -12,6 +12,7 @@ only on a GPU (on the CPU Warp runs each kernel on one thread).
 
 import tempfile
 import time
+from dataclasses import replace
 
 import numpy as np
 import warp as wp
@@ -23,12 +24,17 @@ from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import ParticleState
 
-# name -> (Solver options, scenario overrides)
+GRAPH = {"reorder": True, "graph": True}
+# name -> (Solver options, scenario, scenario overrides, FluidConfig changes); all with a support of 3 dx
 VARIANTS = {
-    "plain": ({"reorder": False, "graph": False}, {}),
-    "reorder": ({"reorder": True, "graph": False}, {}),
-    "reorder+graph": ({"reorder": True, "graph": True}, {}),
-    "noise+graph": ({"reorder": True, "graph": True}, {"kT": 4.11e-21}),
+    "plain": ({"reorder": False, "graph": False}, "box", {}, {}),
+    "reorder": ({"reorder": True, "graph": False}, "box", {}, {}),
+    "reorder+graph": (GRAPH, "box", {}, {}),
+    "skin0.2+graph": ({**GRAPH, "skin": 0.2}, "box", {}, {}),
+    "wendland+graph": (GRAPH, "box", {"kernel": "wendland_c2", "h_over_dx": 1.5}, {}),
+    "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, {}),
+    # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
+    "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, {"kT": 4.11e-21}),
 }
 
 
@@ -56,12 +62,15 @@ def _memory(device) -> int:
     return wp.get_mempool_used_mem_current(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
 
 
-def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, overrides: dict) -> dict:
-    """One variant on the periodic box (thermal_box when kT is set, else box) of about n_target particles."""
-    name = "thermal_box" if overrides.get("kT") else "box"
-    sc = get_scenario(name)
-    p = resolve(sc.params, {"dim": dim, "n_side": max(7, round(n_target ** (1.0 / dim))), **overrides})
+def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, scenario: str, overrides: dict,
+                 changes: dict) -> dict:
+    """One variant: ``scenario`` (a periodic box or slab) of about n_target particles."""
+    sc = get_scenario(scenario)
+    side = max(7, round(n_target ** (1.0 / dim)))
+    size = {"n_x": side, "n_y": side} if scenario == "slab" else {"n_side": side}
+    p = resolve(sc.params, {"dim": dim, **size, **overrides})
     setup = sc.setup(p)
+    setup.fluid = replace(setup.fluid, **changes)
     mem0 = _memory(device)
     state = ParticleState.from_numpy(setup.particles, device)
     solver = Solver(state, setup.fluid, setup.domain, str(device), **options)
@@ -151,8 +160,9 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
         todo = ([("warp example", base)] if base else []) + [(v, None) for v in variants]
         for name, r in todo:
             if r is None:
-                options, overrides = VARIANTS[name]
-                r = time_warpsph(int(n), dim=dim, device=device, steps=steps, options=options, overrides=overrides)
+                options, scenario, overrides, changes = VARIANTS[name]
+                r = time_warpsph(int(n), dim=dim, device=device, steps=steps, options=options, scenario=scenario,
+                                 overrides=overrides, changes=changes)
             ns = r["s_per_step"] / r["particles"] * 1e9
             speedup = (base["s_per_step"] / base["particles"]) / (r["s_per_step"] / r["particles"]) if base else np.nan
             r.update(variant=name, ns_per_particle_step=ns, speedup=speedup,

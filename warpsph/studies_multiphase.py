@@ -118,7 +118,8 @@ def young_laplace(out: str, device: str, log=print, steps: int = 80000) -> dict:
 def contact_angles(out: str, device: str, log=print, steps: int = 120000) -> dict:
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D) and 60, 90, 120 (3D)."""
     table = {}
-    cases = [(2, theta, {}) for theta in (30, 60, 90, 120, 150)]
+    # R = 20 dx: a 30-degree cap is 11 dx high, 6.5 dx of it above the wall layer left out of the fit
+    cases = [(2, theta, {"n_x": 120, "n_y": 40, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
     cases += [(3, theta, {"n_x": 40, "n_y": 20, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
     for dim, theta, extra in cases:
         n = steps if dim == 2 else steps // 2
