@@ -70,8 +70,11 @@ def slab_setup(p: dict) -> Setup:
 
 def wall_drop_setup(p: dict) -> Setup:
     """Fluid between solid walls at y = 0 and y = H (ceil(r_c / dx) layers each); fluid a starts as
-    a block of width w = R sqrt(pi) and height w / 2 (the area of a half-disk of radius R,
-    R = drop_radius; in 3D the volume of a half-ball) centred on the bottom wall."""
+    a block on the bottom wall with the area of a half-disk of radius R = drop_radius (in 3D the
+    volume of a half-ball): half-width w k and height w / k (2D), k = 1 (``block``, w = R sqrt(pi) / 2),
+    3 (``film``) or 1/2 (``column``); in 3D the half-width is w k^(1/2). The contact line of a particle wall pins (hysteresis): a
+    drop spreading to theta0 stops above it, one receding stops below, so the static angle is
+    bracketed from both sides (film or block below theta0 = 90, block or column above)."""
     s = slab_setup(p)
     dim, dx = p["dim"], p["dx"]
     layers = math.ceil(s.fluid.support / dx)
@@ -83,10 +86,11 @@ def wall_drop_setup(p: dict) -> Setup:
     top = lattice(wall_counts, dx, (0.0, height, 0.0))
     x = np.concatenate([fluid, bottom, top])
     # (2w)^(d-1) w = the area of a half-disk (2D) or the volume of a half-ball (3D) of radius R
-    half_width = p["drop_radius"] * (math.sqrt(math.pi) / 2 if dim == 2 else (math.pi / 6) ** (1 / 3))
+    w = p["drop_radius"] * (math.sqrt(math.pi) / 2 if dim == 2 else (math.pi / 6) ** (1 / 3))
+    k = START_ASPECT[p["start"]] ** (1 / (dim - 1))
     lateral = [0, 2][:dim - 1]
-    in_block = (np.all(np.abs(fluid[:, lateral] - p["n_x"] * dx / 2) < half_width, axis=1)
-                & (fluid[:, 1] < half_width))
+    in_block = (np.all(np.abs(fluid[:, lateral] - p["n_x"] * dx / 2) < w * k, axis=1)
+                & (fluid[:, 1] < w / k ** (dim - 1)))
     phase = np.concatenate([np.where(in_block, FLUID_A, FLUID_B), np.full(len(bottom) + len(top), SOLID)])
     normal = np.zeros_like(x)
     normal[len(fluid):len(fluid) + len(bottom), 1] = 1.0
@@ -110,7 +114,8 @@ def drop_setup(p: dict) -> Setup:
     return s
 
 
-WALL_DROP_PARAMS = {**PARAMS, "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
+START_ASPECT = {"film": 3.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
+WALL_DROP_PARAMS = {**PARAMS, "start": Param("block", "", "starting shape of the drop", choices=tuple(START_ASPECT)), "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
                     "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
                     "drop_radius": Param(1.2e-4, "m", "radius of the half-disk (half-ball) of the drop's area (volume)",
                                          low=0.0, low_open=True)}

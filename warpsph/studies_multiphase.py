@@ -115,25 +115,35 @@ def young_laplace(out: str, device: str, log=print, steps: int = 80000) -> dict:
     return table
 
 
-def contact_angles(out: str, device: str, log=print, steps: int = 120000) -> dict:
-    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D) and 60, 90, 120 (3D)."""
+def contact_angles(out: str, device: str, log=print, steps: int = 100000, dims=(2, 3)) -> dict:
+    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = 20 dx) and 60, 90,
+    120 (3D, R = 10 dx), each relaxed from two starting shapes on either side of theta0 (the particle
+    wall pins the contact line: spreading stops above theta0, receding below); the measured angle
+    is the midpoint of the two settled angles, half their difference its uncertainty."""
+    starts = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
+              150: ("block", "column")}
+    cases = [(2, theta, {"n_x": 120, "n_y": 48, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
+    cases += [(3, theta, {"n_x": 40, "n_y": 24, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
     table = {}
-    # R = 20 dx: a 30-degree cap is 11 dx high, 6.5 dx of it above the wall layer left out of the fit
-    cases = [(2, theta, {"n_x": 120, "n_y": 40, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
-    cases += [(3, theta, {"n_x": 40, "n_y": 20, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
     for dim, theta, extra in cases:
-        n = steps if dim == 2 else steps // 2
-        run = relax("wall_drop", {"shape": "gaussian", "theta0": theta, "dim": dim, **extra}, device, n, 50,
-                    wall_angle)
-        v = np.asarray(run["values"])
-        fifth = max(len(v) // 5, 1)
-        last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
-        row = {"theta0": theta, "dim": dim, "theta": last, "settled": abs(last - before) < SETTLED,
-               "drift": last - before, "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"],
-               "failure": run["failure"]}
-        table[f"{dim}d-{theta}"] = row
-        log(f"{dim}D theta0 = {theta}: theta = {last:.1f} (last fifth; {last - before:+.2f} over the one before, "
-            f"{'settled' if row['settled'] else 'NOT settled'}) {run['failure']}")
+        if dim not in dims:
+            continue
+        sides = []
+        for start in starts[theta]:
+            run = relax("wall_drop", {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, **extra},
+                        device, steps if dim == 2 else steps // 2, 50, wall_angle)
+            v = np.asarray(run["values"])
+            fifth = max(len(v) // 5, 1)
+            last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
+            sides.append({"start": start, "theta": last, "drift": last - before, "settled": abs(last - before) < SETTLED,
+                          "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"],
+                          "failure": run["failure"]})
+            log(f"{dim}D theta0 = {theta}, from a {start}: theta = {last:.1f} (last fifth; {last - before:+.2f} over "
+                f"the one before: {'settled' if sides[-1]['settled'] else 'NOT settled'}) {run['failure']}")
+        mid = 0.5 * (sides[0]["theta"] + sides[1]["theta"])
+        half = 0.5 * abs(sides[0]["theta"] - sides[1]["theta"])
+        table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half, "sides": sides}
+        log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
     return table
 
 
@@ -206,14 +216,17 @@ def chart_contact_angles(table: dict, ax_pair):
     ax, ax2 = ax_pair
     for dim, marker in ((2, "o"), (3, "s")):
         rows = [r for r in table.values() if r["dim"] == dim]
-        ax.plot([r["theta0"] for r in rows], [r["theta"] for r in rows], marker, ms=7, label=f"{dim}D")
+        ax.errorbar([r["theta0"] for r in rows], [r["theta"] for r in rows], yerr=[r["hysteresis"] for r in rows],
+                    fmt=marker, ms=7, capsize=4, label=f"{dim}D (bar: the two starts)")
     ax.plot([0, 180], [0, 180], "k--", lw=1, label="theta = theta0")
     ax.fill_between([0, 180], [-5, 175], [5, 185], color="g", alpha=0.15, label="+- 5 degrees")
     ax.set(xlabel="prescribed theta0 [deg]", ylabel="measured theta [deg] (circle fit)", xlim=(0, 180),
            ylim=(0, 180), title="static contact angle")
     ax.legend()
-    for r in table.values():
-        ax2.plot(r["steps"], r["series"], "-" if r["dim"] == 2 else ":", label=f"{r['dim']}D {r['theta0']}")
+    for k, r in enumerate(table.values()):
+        for side in r["sides"]:
+            ax2.plot(side["steps"], side["series"], "-" if r["dim"] == 2 else ":", color=f"C{k}",
+                     label=f"{r['dim']}D {r['theta0']}" if side is r["sides"][0] else None)
         ax2.axhline(r["theta0"], color="grey", lw=0.5)
     ax2.set(xlabel="step", ylabel="theta [deg]", title="settling of the wall drops")
     ax2.legend(fontsize=7, ncol=2)
