@@ -74,6 +74,7 @@ class Terms:
     diffusion_noise: bool = False  # random diffusion flux (m0 > 0)
     pairwise: str = ""  # pairwise-force shape ("cosine", "gaussian"); "" for none
     phase_viscosity: bool = False  # phases of different viscosity (density ratio != 1)
+    continuity: bool = False  # n from the continuity equation in the force pass (no density pass)
 
 
 @wp.func
@@ -187,6 +188,15 @@ def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), clock_dt: wp.a
 
 
 @wp.kernel
+def advance_number_density(n: wp.array(dtype=float), dndt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
+                           phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float)):
+    """n += dt dn/dt of the fluid particles (continuity equation)."""
+    i = wp.tid()
+    if phase_solid[phase[i]] == 0:
+        n[i] = n[i] + clock_dt[0] * dndt[i]
+
+
+@wp.kernel
 def advance_clock(clock_step: wp.array(dtype=wp.int32)):
     """The step counter (the noise's counter) moves on by one."""
     clock_step[0] = clock_step[0] + 1
@@ -196,12 +206,12 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     """Density, force and lattice-moment kernels with only the switched-on terms compiled in.
 
     ``shape``/``shape_dq`` are the smoothing kernel's Warp functions (kernels.smoothing).
-    Returns (number_density, acceleration, viscous_moment, pair_virial).
+    Returns (number_density, equation_of_state, acceleration, viscous_moment, pair_virial).
     """
     eos = terms.eos
     viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
     thermal, diffusion, diffusion_noise = terms.thermal_noise, terms.diffusion, terms.diffusion_noise
-    phase_viscosity = terms.phase_viscosity
+    phase_viscosity, continuity = terms.phase_viscosity, terms.continuity
     pairwise = bool(terms.pairwise)
     phi = SHAPES[terms.pairwise or "cosine"]
 
@@ -233,6 +243,17 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
     @wp.kernel(module="unique")
+    def equation_of_state(n: wp.array(dtype=float), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
+                          phase_solid: wp.array(dtype=wp.int32), phase_rho0: wp.array(dtype=float), m: FluidModel,
+                          rho: wp.array(dtype=float), p: wp.array(dtype=float)):
+        # rho_i = m_i n_i, P_i = P(rho_i) from the current n
+        i = wp.tid()
+        if phase_solid[phase[i]] != 0:
+            return
+        rho[i] = mass[i] * n[i]
+        p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
+
+    @wp.kernel(module="unique")
     def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                      x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
@@ -241,7 +262,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                      pid: wp.array(dtype=wp.int32), conc: wp.array(dtype=float), box: Box, m: FluidModel,
                      clock_dt: wp.array(dtype=float), clock_step: wp.array(dtype=wp.int32),
                      strength: wp.array2d(dtype=float), phase_mu: wp.array(dtype=float), a: wp.array(dtype=wp.vec3),
-                     dcdt: wp.array(dtype=float)):
+                     dcdt: wp.array(dtype=float), dndt: wp.array(dtype=float)):
         # seed, SPH discretization: dv_i/dt = -sum_j (T_j/n_j^2 + T_i/n_i^2) . grad W_ij / m_i (pressure,
         # viscous and random stress) + pairwise forces + g; dC_i/dt from the nonlocal diffusion equation
         i = wp.tid()
@@ -256,6 +277,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         mi = mass[i]
         acc = wp.vec3(0.0)
         flux = float(0.0)  # solute mass rate into i [kg/s]
+        dn = float(0.0)  # dn_i/dt [1/(m^d s)]
         if wp.static(body_force):
             acc = m.g
         for k in range(nbr_count[i]):
@@ -287,6 +309,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                 pj = p[j]
                 v_ij = vi - v[j]
             acc += pressure_acceleration(pi, ni, pj, nj, mi, grad_w)
+            if wp.static(continuity):  # seed, continuity equation: dn_i/dt = sum_j (v_i - v_j) . grad W_ij
+                dn += wp.dot(v_ij, grad_w)
             noise = wp.vec4(0.0)
             sign = float(0.0)
             if wp.static(thermal or diffusion_noise):
@@ -312,6 +336,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         a[i] = acc
         if wp.static(diffusion):
             dcdt[i] = flux / mi
+        if wp.static(continuity):
+            dndt[i] = dn
 
     @wp.kernel(module="unique")
     def viscous_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
@@ -365,7 +391,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             w += 0.5 * wp.cw_mul(r_ij, f)
         virial[i] = w
 
-    return number_density, acceleration, viscous_moment, pair_virial
+    return number_density, equation_of_state, acceleration, viscous_moment, pair_virial
 
 
 @wp.kernel

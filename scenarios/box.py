@@ -31,7 +31,7 @@ def periodic_box(p: dict, *, v_max: float, t_out, v=None, **fluid) -> Setup:
     side = n * dx
     domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0), periodic=(True, True, dim == 3))
     cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
-                      sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"],
+                      sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"], density=p["density"],
                       viscous_renormalise=p["viscous_renormalise"])
     particles = {"x": x, "v": np.zeros_like(x) if v is None else v}
     return Setup(particles=particles, fluid=replace(cfg, **fluid), domain=domain, t_out=tuple(t_out), dt=p["dt"])

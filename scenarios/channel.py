@@ -58,7 +58,7 @@ def channel_setup(p: dict, *, v_max: float, force: float, wall_speed: float) -> 
     domain = Domain(lo=(0.0, -layers * dx, 0.0), hi=(length, L + layers * dx, length if dim == 3 else 0.0),
                     periodic=(True, False, dim == 3))
     cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=v_max / p["mach"],
-                      nu=p["nu"], v_max=v_max, g=(force, 0.0, 0.0), eos=p["eos"], walls=True, phase_solid=(0, 1),
+                      nu=p["nu"], v_max=v_max, g=(force, 0.0, 0.0), eos=p["eos"], density=p["density"], walls=True, phase_solid=(0, 1),
                       viscous_renormalise=p["viscous_renormalise"])
     return Setup(particles={"x": x, "v": v, "phase": phase, "wall_normal": normal, "wall_depth": depth},
                  fluid=cfg, domain=domain, t_out=p["t_out"], dt=p["dt"])

@@ -61,7 +61,7 @@ def slab_setup(p: dict) -> Setup:
     domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side_x, side_y, side_x if dim == 3 else 0.0),
                     periodic=(True, True, dim == 3))
     cfg = FluidConfig(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
-                      sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"], phase_solid=(0, 0, 1),
+                      sound_speed=v_max / p["mach"], nu=p["nu"], v_max=v_max, eos=p["eos"], density=p["density"], phase_solid=(0, 0, 1),
                       viscous_renormalise=p["viscous_renormalise"], pairwise_shape=p["shape"],
                       strength=tuple(map(tuple, forces.s)), h_int=h_int, p_background=-forces.bulk_pressure,
                       phase_rho0=(p["rho0"], rho_b, p["rho0"]), sigma=p["sigma"])
@@ -71,10 +71,11 @@ def slab_setup(p: dict) -> Setup:
 def wall_drop_setup(p: dict) -> Setup:
     """Fluid between solid walls at y = 0 and y = H (ceil(r_c / dx) layers each); fluid a starts as
     a block on the bottom wall with the area of a half-disk of radius R = drop_radius (in 3D the
-    volume of a half-ball): half-width w k and height w / k (2D), k = 1 (``block``, w = R sqrt(pi) / 2),
-    3 (``film``) or 1/2 (``column``); in 3D the half-width is w k^(1/2). The contact line of a particle wall pins (hysteresis): a
-    drop spreading to theta0 stops above it, one receding stops below, so the static angle is
-    bracketed from both sides (film or block below theta0 = 90, block or column above)."""
+    volume of a half-ball): half-width w k and height w / k (2D; in 3D half-width w k^(1/2)),
+    w = R sqrt(pi) / 2, k = 1 (``block``), 2 (``film``) or 1/2 (``column``). The contact line on a
+    particle wall pins (hysteresis): a drop spreading to theta0 stops above it, one receding stops
+    below, so the static angle is bracketed from both sides (film and block below theta0 = 90,
+    block and column above)."""
     s = slab_setup(p)
     dim, dx = p["dim"], p["dx"]
     layers = math.ceil(s.fluid.support / dx)
@@ -114,7 +115,7 @@ def drop_setup(p: dict) -> Setup:
     return s
 
 
-START_ASPECT = {"film": 3.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
+START_ASPECT = {"film": 2.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
 WALL_DROP_PARAMS = {**PARAMS, "start": Param("block", "", "starting shape of the drop", choices=tuple(START_ASPECT)), "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
                     "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
                     "drop_radius": Param(1.2e-4, "m", "radius of the half-disk (half-ball) of the drop's area (volume)",

@@ -470,6 +470,8 @@ def run_distributed(scenario, overrides=None, *, comm, out_dir="runs", device=No
             changed = sorted(k for k in now if saved.get(k) != now[k])
             raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
     setup = scenario.setup(params)
+    if setup.fluid.density != "summation":
+        raise ParameterError(f"density = {setup.fluid.density!r}: several ranks support only density = summation")
     check_initial_state(setup.particles)
     dt_max, limit = choose_dt(setup)
     plan = schedule(setup.t_out, dt_max)

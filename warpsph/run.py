@@ -138,7 +138,7 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
         for name in PRIMARY:
             getattr(state, name).assign(arrays[name])
         solver.build_neighbours(sort=False, from_built=True)  # the list the checkpointed run had
-        solver.number_density()
+        solver.derive_state()
     host = state.to_numpy()
     writer = H5MDWriter(path, parameters=params, meta=meta, domain=setup.domain, dim=setup.fluid.dim,
                         mass=sorted_by_id(host)["mass"], resume=restart is not None)

@@ -50,6 +50,8 @@ COMMON = {  # parameters every fluid scenario shares
     "h_over_dx": Param(1.0, "", "smoothing length / particle spacing", low=0.8, high=3.0),
     "mach": Param(0.1, "", "expected largest speed / sound speed", low=0.0, low_open=True, high=0.3),
     "eos": Param("linear", "", "equation of state", choices=("linear", "tait")),
+    "density": Param("summation", "", "number density by summation (a density pass) or by the continuity "
+                     "equation in the force pass (re-summed at every list build)", choices=("summation", "continuity")),
     "viscous_renormalise": Param(True, "", "scale mu so the viscous Laplacian is exact on the initial lattice"),
     "dt": Param(0.0, "s", "fixed time step; 0 takes it from the stability limits", low=0.0),
 }

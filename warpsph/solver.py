@@ -47,6 +47,7 @@ class FluidConfig:
     v_max: float  # expected largest speed [m/s], for the acoustic limit
     g: tuple = (0.0, 0.0, 0.0)  # body force per unit mass [m/s^2]
     eos: str = "linear"
+    density: str = "summation"  # n by summation (a density pass) or by the continuity equation (in the force pass)
     walls: bool = False
     phase_solid: tuple = (0,)  # per phase: 1 for a solid (wall) phase
     viscous_renormalise: bool = True  # scale mu so the viscous Laplacian is exact on the initial lattice
@@ -64,6 +65,8 @@ class FluidConfig:
     def check(self):
         """Bad multiphase input: a cut-off beyond the neighbour search, a phase pair without s_ab,
         a phase without a positive density."""
+        if self.density not in ("summation", "continuity"):
+            raise ParameterError(f"density = {self.density!r} is not allowed: must be summation or continuity")
         rho = self.densities()
         if rho.shape != (len(self.phase_solid),) or not np.all(rho > 0):
             raise ParameterError(f"phase densities: one positive density per phase ({len(self.phase_solid)}) is "
@@ -84,7 +87,8 @@ class FluidConfig:
         return fluid.Terms(eos=EOS[self.eos], viscous=self.nu > 0, body_force=any(self.g), walls=self.walls,
                            thermal_noise=self.kT > 0 and self.nu > 0, diffusion=self.diffusivity > 0,
                            diffusion_noise=self.diffusivity > 0 and self.solute_mass > 0,
-                           pairwise=self.pairwise_shape, phase_viscosity=len(set(self.densities())) > 1)
+                           pairwise=self.pairwise_shape, phase_viscosity=len(set(self.densities())) > 1,
+                           continuity=self.density == "continuity")
 
     def densities(self) -> np.ndarray:
         """Reference density of each phase [kg/m^d]. All phases share the bulk modulus rho0 c^2 and the
@@ -193,7 +197,8 @@ class Solver:
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
-        self.density_kernel, self.acceleration_kernel, self.moment_kernel, self.virial_kernel = fluid_kernels(self.cfg)
+        (self.density_kernel, self.eos_kernel, self.acceleration_kernel, self.moment_kernel,
+         self.virial_kernel) = fluid_kernels(self.cfg)
         self.strength = wp.array(np.asarray(self.cfg.strength, dtype=np.float32), dtype=float, device=self.device)
         self.phase_rho0 = wp.array(self.cfg.densities().astype(np.float32), dtype=float, device=self.device)
         self.phase_mu = wp.array((self.cfg.densities() * self.cfg.nu).astype(np.float32), dtype=float,
@@ -211,11 +216,23 @@ class Solver:
         return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.box, self.model, s.n,
                 s.rho, s.p]
 
+    def _eos_inputs(self):
+        s = self.state
+        return [s.n, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.model, s.rho, s.p]
+
+    def derive_state(self):
+        """rho and P (and, by summation, n) from the current state: on a restart, n comes from the
+        checkpoint when the continuity equation carries it."""
+        if self.terms.continuity:
+            wp.launch(self.eos_kernel, dim=self.state.count, inputs=self._eos_inputs(), device=self.device)
+        else:
+            self.number_density()
+
     def _acceleration_inputs(self):
         s, nl = self.state, self.verlet
         return [nl.nbr, nl.count, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
                 s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, self.strength,
-                self.phase_mu, s.a, s.dcdt]
+                self.phase_mu, s.a, s.dcdt, s.dndt]
 
     def build_neighbours(self, *, sort: bool, from_built: bool = False):
         """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
@@ -310,9 +327,13 @@ class Solver:
                                 s.pid, self.fault])
         drift = rec(fluid.drift, [s.x, s.v, self.clock_dt, self.clock_step, self.box, s.x_built,
                                   0.5 * self.skin * self.cfg.support, s.pid, self.fault])
-        density = rec(self.density_kernel, self._density_inputs())
+        if self.terms.continuity:  # n from dn/dt of the last force pass; rho and P from n
+            density = [rec(fluid.advance_number_density, [s.n, s.dndt, s.phase, self.phase_solid, self.clock_dt]),
+                       rec(self.eos_kernel, self._eos_inputs())]
+        else:
+            density = [rec(self.density_kernel, self._density_inputs())]
         acceleration = rec(self.acceleration_kernel, self._acceleration_inputs())
-        steps = [kick, drift, density, acceleration, kick]
+        steps = [kick, drift, *density, acceleration, kick]
         if self.terms.diffusion:
             steps.append(rec(fluid.advance_concentration, [s.conc, s.dcdt, s.phase, self.phase_solid, self.clock_dt]))
         steps.append(rec(fluid.advance_clock, [self.clock_step], dim=1))
@@ -330,6 +351,8 @@ class Solver:
         for step in range(first_step, first_step + count):
             if step % every == 0:  # a new list; every SORT_EVERY-th also sorts into cell order
                 self.build_neighbours(sort=self.reorder and (step // every) % SORT_EVERY == 0)
+                if self.terms.continuity:  # n from the continuity equation, re-summed at every list build
+                    self.number_density()
             if self._step_cmds is None:
                 self._record_step()
             if self._graph is not None:

@@ -25,13 +25,14 @@ PRIMARY = {
     "wall_depth": (float, np.float32, 1),  # [m]
     "conc": (float, np.float32, 1),  # solute mass fraction C
     "x_built": (wp.vec3, np.float32, 3),  # positions at the last Verlet-list build [m]
+    "n": (float, np.float32, 1),  # number density [1/m^d] (a state with the continuity equation)
 }
 # derived each step from the primary fields
 DERIVED = {
-    "n": (float, np.float32, 1),  # number density [1/m^d]
     "rho": (float, np.float32, 1),  # density [kg/m^d]
     "p": (float, np.float32, 1),  # pressure [Pa]
     "dcdt": (float, np.float32, 1),  # dC/dt [1/s]
+    "dndt": (float, np.float32, 1),  # dn/dt [1/(m^d s)] (continuity equation)
 }
 
 
@@ -54,6 +55,7 @@ class ParticleState:
     rho: wp.array
     p: wp.array
     dcdt: wp.array
+    dndt: wp.array
 
     @property
     def count(self) -> int:
