@@ -5,7 +5,7 @@ import pytest
 
 from warpsph.params import ParameterError, resolve
 from warpsph.scenarios import get_scenario
-from warpsph.studies_multiphase import drop_laplace, drop_overrides, laplace_summary, relax, wall_angle
+from warpsph.studies_json import drop_laplace, drop_overrides, laplace_summary, relax, wall_angle
 
 
 def settled_angle(start: str) -> float:

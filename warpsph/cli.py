@@ -116,12 +116,12 @@ def cmd_validate(args) -> int:
     from warpsph.studies import run_study
 
     if args.chart_only:
-        from warpsph import studies_multiphase
+        from warpsph import studies_json
 
-        if args.study not in studies_multiphase.STUDIES:
+        if args.study not in studies_json.STUDIES:
             raise SystemExit(f"--chart-only: study {args.study!r} keeps no JSON; those that do: "
-                             f"{', '.join(studies_multiphase.STUDIES)}")
-        studies_multiphase.draw(args.study, args.out)
+                             f"{', '.join(studies_json.STUDIES)}")
+        studies_json.draw(args.study, args.out)
         return 0
     run_study(args.study, args.out, args.device or "cpu")
     return 0

@@ -232,6 +232,6 @@ def slab_shapes(out: str, device: str, log=print) -> dict:
 STUDIES["slab-shapes"] = slab_shapes
 
 
-from warpsph import studies_multiphase  # noqa: E402  (registers the multiphase studies)
+from warpsph import studies_json  # noqa: E402  (registers the multiphase studies)
 
-STUDIES.update({name: studies_multiphase.study(name) for name in studies_multiphase.STUDIES})
+STUDIES.update({name: studies_json.study(name) for name in studies_json.STUDIES})

@@ -1,9 +1,11 @@
-"""Validation studies of pairwise-force SPH (issue 5): Young-Laplace over radii and density ratios,
-static contact angles, the drop's stability map, and accuracy against speed.
+"""Validation studies that keep their numbers as JSON: pairwise-force SPH (Young-Laplace over radii
+and density ratios, static contact angles, the drop's stability map, accuracy against speed) and
+the Poiseuille accuracy against speed on each device.
 
-Each study writes its numbers to ``OUT/<study>.json`` (temporary file, then rename) and its chart
-to ``OUT/<study>.png``; ``warpsph validate STUDY --chart-only`` redraws the chart from the JSON
-(a GPU machine without matplotlib computes, a desktop draws).
+Each study writes its numbers to ``OUT/<study>.<device>.json`` (temporary file, then rename) and
+its chart to ``OUT/<study>.png`` from every device's file found; ``warpsph validate STUDY
+--chart-only`` redraws it (a GPU machine without matplotlib computes, a desktop draws). Charts of
+a single run take the last file in name order (cuda after cpu).
 
 The drops use kinematic viscosity 1e-7 m^2/s (Ohnesorge number ~0.1): a particle lattice at rest
 creeps towards the capillary equilibrium (its shear stresses relax only by rearrangement), ten
@@ -147,29 +149,29 @@ def contact_angles(out: str, device: str, log=print, steps: int = 100000, dims=(
     return table
 
 
-def drop_stability(out: str, device: str, log=print, steps: int = 20000) -> dict:
-    """Stable/unstable map of the R = 10 dx drop against dt (in units of the stability limit at the
-    reference sigma) and sigma; a run is stable if no criterion stops it and dp R / sigma stays in 0.8-1.2."""
+def drop_stability(out: str, device: str, log=print, steps: int = 20000, radius_dx: float = 10) -> dict:
+    """Stable/unstable map of a drop (square start, R = radius_dx) against dt, in units of the
+    stability limit at the reference sigma0, and sigma: a run is unstable when a criterion stops it
+    (the message is kept); its dp R / sigma at the end is kept too."""
     sigma0 = 1e-5
     rows = []
     sc = get_scenario("drop")
+    limit0 = min(sc.setup(resolve(sc.params, {"nu": NU, **drop_overrides(radius_dx)})).fluid.dt_limits().values())
     for factor_sigma in (0.25, 1.0, 4.0, 16.0):
         sigma = factor_sigma * sigma0
-        p0 = resolve(sc.params, {"nu": NU, **drop_overrides(10, sigma=sigma0)})
-        p = resolve(sc.params, {"nu": NU, **drop_overrides(10, sigma=sigma)})
-        limit0 = min(sc.setup(p0).fluid.dt_limits().values())
-        limit = min(sc.setup(p).fluid.dt_limits().values())
-        for factor_dt in (0.5, 1.0, 1.5, 2.0, 3.0, 4.0):
-            dt_over_ref = factor_dt * limit0
-            run = relax("drop", drop_overrides(10, sigma=sigma), device, steps, 10, drop_laplace,
-                        dt_factor=dt_over_ref / limit)
+        over = drop_overrides(radius_dx, sigma=sigma)
+        limits = sc.setup(resolve(sc.params, {"nu": NU, **over})).fluid.dt_limits()
+        limit = min(limits.values())
+        for factor_dt in (0.5, 1.0, 2.0, 3.0, 4.0):
+            run = relax("drop", over, device, steps, 10, drop_laplace, dt_factor=factor_dt * limit0 / limit)
             s = laplace_summary(run, sigma)
-            stable = not run["failure"] and 0.8 < s["ratio"] < 1.2
             rows.append({"sigma_factor": factor_sigma, "dt_factor": factor_dt, "limit_factor": limit / limit0,
-                         "stable": stable, "ratio": s["ratio"], "failure": run["failure"]})
-            log(f"sigma x{factor_sigma:g}, dt = {factor_dt:g} x limit(sigma0): "
-                f"{'stable' if stable else 'UNSTABLE'} dp R/sigma = {s['ratio']:.3f} {run['failure']}")
-    return {"rows": rows}
+                         "limit": min(limits, key=limits.get), "stable": not run["failure"], "ratio": s["ratio"],
+                         "failure": run["failure"]})
+            log(f"sigma x{factor_sigma:g}, dt = {factor_dt:g} x limit(sigma0) ({factor_dt * limit0 / limit:.2f} x its "
+                f"own {rows[-1]['limit']} limit): {'stable' if not run['failure'] else 'UNSTABLE'}, "
+                f"dp R / sigma = {s['ratio']:.3f} {run['failure']}")
+    return {"rows": rows, "radius_dx": radius_dx, "steps": steps}
 
 
 def drop_accuracy_speed(out: str, device: str, log=print, steps: int = 60000) -> dict:
@@ -189,9 +191,35 @@ def drop_accuracy_speed(out: str, device: str, log=print, steps: int = 60000) ->
     return {"device": device, "rows": rows}
 
 
+def poiseuille_accuracy_speed(out: str, device: str, log=print) -> dict:
+    """Relative L2 error of start-up Poiseuille flow at t = 0.1125 s against wall-clock time, for
+    20, 40, 80 particles across, both kernels, density by summation and by the continuity equation.
+    The chart draws every device's file beside each other."""
+    import tempfile
+
+    from warpsph.run import run
+
+    rows = []
+    for kernel, h_over_dx in (("quintic", 1.0), ("wendland_c2", 1.5)):
+        for density in ("summation", "continuity"):
+            for n in (20, 40, 80):
+                with tempfile.TemporaryDirectory() as tmp:
+                    res = run(get_scenario("poiseuille"), {"n_across": n, "kernel": kernel, "h_over_dx": h_over_dx,
+                                                           "density": density, "t_out": (0.1125,)},
+                              out_dir=tmp, device=device, quiet=True, log=lambda *_: None)
+                rows.append({"kernel": kernel, "density": density, "n_across": n, "wall_s": res.wall_time,
+                             "error": float(res.results["l2_error"][-1]), "steps": res.steps})
+                log(f"{kernel}, {density}, {n} across: L2 error {rows[-1]['error']:.2e} in {res.wall_time:.2f} s "
+                    f"({res.steps} steps, {device})")
+    import warp as wp
+
+    return {"device": device, "device_name": wp.get_device(device).name, "rows": rows}
+
+
 # --- charts ----------------------------------------------------------------------------------
 
-def chart_young_laplace(table: dict, ax_pair):
+def chart_young_laplace(tables: list, ax_pair):
+    table = tables[-1]
     ax, ax2 = ax_pair
     for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
         drops = [d for d in table[key]["drops"] if not d["failure"]]
@@ -212,7 +240,8 @@ def chart_young_laplace(table: dict, ax_pair):
     ax2.set(xlabel="sample (every 1/40 of the run)", ylabel="dp R / sigma", title="relaxation", ylim=(0.5, 1.5))
 
 
-def chart_contact_angles(table: dict, ax_pair):
+def chart_contact_angles(tables: list, ax_pair):
+    table = tables[-1]
     ax, ax2 = ax_pair
     for dim, marker in ((2, "o"), (3, "s")):
         rows = [r for r in table.values() if r["dim"] == dim]
@@ -232,7 +261,8 @@ def chart_contact_angles(table: dict, ax_pair):
     ax2.legend(fontsize=7, ncol=2)
 
 
-def chart_drop_stability(table: dict, ax_pair):
+def chart_drop_stability(tables: list, ax_pair):
+    table = tables[-1]
     ax, ax2 = ax_pair
     rows = table["rows"]
     for r in rows:
@@ -241,15 +271,17 @@ def chart_drop_stability(table: dict, ax_pair):
     sig = sorted({r["sigma_factor"] for r in rows})
     lim = [next(r["limit_factor"] for r in rows if r["sigma_factor"] == s) for s in sig]
     ax.plot(sig, lim, "k--", label="time-step limit (acoustic, capillary, viscous)")
-    ax.set(xscale="log", xlabel="sigma / sigma0", ylabel="dt / limit(sigma0)", title="drop R = 10 dx: o stable, x unstable")
+    ax.set(xscale="log", xlabel="sigma / sigma0", ylabel="dt / limit(sigma0)",
+           title=f"drop R = {table['radius_dx']:g} dx, {table['steps']} steps: o stable, x stopped")
     ax.legend(fontsize=8)
     ax2.axis("off")
     failures = sorted({r["failure"].split(": ", 2)[-1] for r in rows if r["failure"]})
-    ax2.text(0, 1, "criteria that stopped the unstable runs:\n" + "\n".join(f"- {f[:80]}" for f in failures)
-             + "\n(x without a criterion: dp R / sigma outside 0.8-1.2)", va="top", fontsize=8, wrap=True)
+    ax2.text(0, 1, "criteria that stopped the unstable runs:\n" + "\n".join(f"- {f[:90]}" for f in failures),
+             va="top", fontsize=8, wrap=True)
 
 
-def chart_drop_accuracy_speed(table: dict, ax_pair):
+def chart_drop_accuracy_speed(tables: list, ax_pair):
+    table = tables[-1]
     ax, ax2 = ax_pair
     rows = [r for r in table["rows"] if not r["failure"]]
     ax.loglog([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], "o-", label=table["device"])
@@ -260,10 +292,25 @@ def chart_drop_accuracy_speed(table: dict, ax_pair):
     ax2.axis("off")
 
 
+def chart_poiseuille_accuracy_speed(tables: list, ax_pair):
+    ax, ax2 = ax_pair
+    for t, marker in zip(tables, "os^v"):
+        for k, (kernel, density) in enumerate([(a, b) for a in ("quintic", "wendland_c2")
+                                               for b in ("summation", "continuity")]):
+            rows = [r for r in t["rows"] if r["kernel"] == kernel and r["density"] == density]
+            ax.loglog([r["wall_s"] for r in rows], [r["error"] for r in rows], marker + "-", color=f"C{k}",
+                      label=f"{t['device_name']}: {kernel}, {density}")
+    ax.set(xlabel="wall-clock time [s]", ylabel="relative L2 error at t = 0.1125 s",
+           title="Poiseuille, 20 / 40 / 80 across: accuracy against speed")
+    ax.legend(fontsize=7)
+    ax2.axis("off")
+
+
 STUDIES = {"young-laplace": (young_laplace, chart_young_laplace),
            "contact-angles": (contact_angles, chart_contact_angles),
            "drop-stability": (drop_stability, chart_drop_stability),
-           "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed)}
+           "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed),
+           "poiseuille-accuracy-speed": (poiseuille_accuracy_speed, chart_poiseuille_accuracy_speed)}
 
 
 def write_json(path: str, table: dict):
@@ -275,16 +322,21 @@ def write_json(path: str, table: dict):
 
 
 def draw(name: str, out: str, log=print):
-    """The chart of study ``name`` from ``OUT/<name>.json``."""
+    """The chart of study ``name`` from every ``OUT/<name>.<device>.json``."""
     from warpsph.plots import pyplot, save
 
-    with open(os.path.join(out, f"{name}.json")) as f:
-        table = json.load(f)
+    files = sorted(f for f in os.listdir(out) if f.startswith(name + ".") and f.endswith(".json"))
+    if not files:
+        raise FileNotFoundError(f"no {name}.<device>.json in {out}: run the study first")
+    tables = []
+    for f in files:
+        with open(os.path.join(out, f)) as fh:
+            tables.append(json.load(fh))
     plt = pyplot()
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
-    STUDIES[name][1](table, ax)
+    STUDIES[name][1](tables, ax)
     save(fig, os.path.join(out, f"{name}.png"))
-    log(f"{name}: chart {os.path.join(out, name + '.png')}")
+    log(f"{name}: chart {os.path.join(out, name + '.png')} from {', '.join(files)}")
 
 
 def study(name: str):
@@ -293,11 +345,11 @@ def study(name: str):
 
     def run_and_draw(out: str, device: str, log=print) -> dict:
         table = compute(out, device, log)
-        write_json(os.path.join(out, f"{name}.json"), table)
+        write_json(os.path.join(out, f"{name}.{device.replace(':', '')}.json"), table)
         try:
             draw(name, out, log)
         except RuntimeError as err:  # no matplotlib on this machine
-            log(f"{name}: {err}; the numbers are in {out}/{name}.json (draw later with --chart-only)")
+            log(f"{name}: {err}; the numbers are in {out}/{name}.<device>.json (draw later with --chart-only)")
         return table
 
     return run_and_draw
