@@ -221,21 +221,21 @@ def poiseuille_accuracy_speed(out: str, device: str, log=print) -> dict:
 def chart_young_laplace(tables: list, ax_pair):
     table = tables[-1]
     ax, ax2 = ax_pair
+    dx, sigma = 1e-5, 1e-5  # the drops' spacing [m] and surface tension [N] (drop_overrides, young_laplace)
     for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
         drops = [d for d in table[key]["drops"] if not d["failure"]]
-        inv = np.array([1 / d["radius"] for d in drops]) * 1e-5
-        dp = np.array([d["dp"] for d in drops]) / 1e-5 * 1e-5
-        ax.errorbar(inv, dp, yerr=[d["dp_se"] for d in drops], fmt="o", color=colour,
+        ax.errorbar([dx / d["radius"] for d in drops], [d["dp"] * dx / sigma for d in drops],
+                    yerr=[d["dp_se"] * dx / sigma for d in drops], fmt="o", color=colour,
                     label=f"rho_b/rho_a = {key}: slope {table[key]['slope_over_sigma']:.3f} sigma")
     x = np.linspace(0, 0.11, 10)
-    ax.plot(x, x * 1e-5 / 1e-5, "k--", lw=1, label="Young-Laplace dp = sigma / R")
+    ax.plot(x, x, "k--", lw=1, label="Young-Laplace dp = sigma / R")
     ax.set(xlabel="dx / R", ylabel="dp dx / sigma", title="2D drops, R/dx = 10, 20, 30")
     ax.legend(fontsize=8)
     for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
         for d in table[key]["drops"]:
             v = np.asarray(d["series"])
             if len(v):
-                ax2.plot(v[:, 0] * v[:, 1] / 1e-5, color=colour, alpha=0.4 + d["radius_dx"] / 60)
+                ax2.plot(v[:, 0] * v[:, 1] / sigma, color=colour, alpha=0.4 + d["radius_dx"] / 60)
     ax2.axhspan(0.95, 1.05, color="g", alpha=0.15)
     ax2.set(xlabel="sample (every 1/40 of the run)", ylabel="dp R / sigma", title="relaxation", ylim=(0.5, 1.5))
 
