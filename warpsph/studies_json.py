@@ -325,7 +325,8 @@ def draw(name: str, out: str, log=print):
     """The chart of study ``name`` from every ``OUT/<name>.<device>.json``."""
     from warpsph.plots import pyplot, save
 
-    files = sorted(f for f in os.listdir(out) if f.startswith(name + ".") and f.endswith(".json"))
+    files = sorted(f for f in os.listdir(out)
+                   if f.startswith(name + ".") and f.endswith(".json") and len(f) > len(name) + 6)  # name.<device>.json
     if not files:
         raise FileNotFoundError(f"no {name}.<device>.json in {out}: run the study first")
     tables = []
