@@ -46,10 +46,10 @@ def worker(args):
     dt, _ = choose_dt(setup)
     slabs = parallel.plan_slabs(setup.domain, setup.fluid.dim, setup.fluid.support, ranks, axis=0)
     device = parallel.rank_device(comm, args.device)
-    mass, mu = parallel.calibrate(comm, setup, device)
-    engine = parallel.SlabSolver(comm, slabs, setup.fluid, setup.domain, device, mu)
+    calibration = parallel.calibrate(comm, setup, device)
+    engine = parallel.SlabSolver(comm, slabs, setup.fluid, setup.domain, device, calibration)
     initial = ParticleState.from_numpy(setup.particles, "cpu").to_numpy(list(PRIMARY))
-    initial["mass"][:] = mass
+    initial["mass"][:] = setup.fluid.densities()[initial["phase"]] / calibration[0]
     engine.distribute(initial)
     engine.initialise(dt)
     warm = engine.solver.list_every(dt)  # one list build with migration, compilation included
