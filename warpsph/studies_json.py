@@ -222,16 +222,18 @@ def chart_young_laplace(tables: list, ax_pair):
     table = tables[-1]
     ax, ax2 = ax_pair
     dx, sigma = 1e-5, 1e-5  # the drops' spacing [m] and surface tension [N] (drop_overrides, young_laplace)
-    for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
+    ratios = [(key, colour) for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")) if key in table]
+    for key, colour in ratios:
         drops = [d for d in table[key]["drops"] if not d["failure"]]
         ax.errorbar([dx / d["radius"] for d in drops], [d["dp"] * dx / sigma for d in drops],
                     yerr=[d["dp_se"] * dx / sigma for d in drops], fmt="o", color=colour,
                     label=f"rho_b/rho_a = {key}: slope {table[key]['slope_over_sigma']:.3f} sigma")
     x = np.linspace(0, 0.11, 10)
     ax.plot(x, x, "k--", lw=1, label="Young-Laplace dp = sigma / R")
-    ax.set(xlabel="dx / R", ylabel="dp dx / sigma", title="2D drops, R/dx = 10, 20, 30")
+    radii = sorted({d["radius_dx"] for key, _ in ratios for d in table[key]["drops"]})
+    ax.set(xlabel="dx / R", ylabel="dp dx / sigma", title=f"2D drops, R/dx = {', '.join(f'{r:g}' for r in radii)}")
     ax.legend(fontsize=8)
-    for key, colour in (("1", "C0"), ("0.1", "C1"), ("10", "C2")):
+    for key, colour in ratios:
         for d in table[key]["drops"]:
             v = np.asarray(d["series"])
             if len(v):
