@@ -17,7 +17,7 @@ def settled_angle(start: str) -> float:
 
 
 def test_contact_angle_is_bracketed_by_spreading_and_receding():
-    # measured: receding from a film 54.3, spreading from a block 71.3 degrees (the particle wall pins
+    # measured: receding from a film 53.3, spreading from a block 71.8 degrees (the particle wall pins
     # the contact line); theta0 = 60 must lie between them and the midpoint within the 5 degrees.
     # A wrong sign of cos(theta0) in s_sa - s_sb would put both above 90.
     receding, spreading = settled_angle("film"), settled_angle("block")
