@@ -29,7 +29,7 @@ def test_contact_angle_is_bracketed_by_spreading_and_receding():
 def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():
     # density ratio 1:10 (fluid b ten times lighter, its sound speed sqrt(10) higher, the time step
     # smaller): the drop stays stable and its pressure jump stays within 25% of sigma / R after
-    # 4000 steps (the lattice is still creeping; the converged slope is in the young-laplace study)
+    # 4000 steps (measured 0.84: the drop still rings and creeps; the converged slope is in the young-laplace study)
     run = relax("drop", drop_overrides(10, density_ratio=0.1), "cpu", 4000, 10, drop_laplace)
     assert not run["failure"], run["failure"]
     ratio = laplace_summary(run, 1e-5)["ratio"]
