@@ -188,15 +188,6 @@ def drift(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), clock_dt: wp.a
 
 
 @wp.kernel
-def advance_number_density(n: wp.array(dtype=float), dndt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
-                           phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float)):
-    """n += dt dn/dt of the fluid particles (continuity equation)."""
-    i = wp.tid()
-    if phase_solid[phase[i]] == 0:
-        n[i] = n[i] + clock_dt[0] * dndt[i]
-
-
-@wp.kernel
 def advance_clock(clock_step: wp.array(dtype=wp.int32)):
     """The step counter (the noise's counter) moves on by one."""
     clock_step[0] = clock_step[0] + 1
@@ -395,9 +386,9 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
 
 
 @wp.kernel
-def advance_concentration(conc: wp.array(dtype=float), dcdt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
-                          phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float)):
-    """Explicit Euler C += dt dC/dt of the fluid particles."""
+def euler_step(y: wp.array(dtype=float), dydt: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
+               phase_solid: wp.array(dtype=wp.int32), clock_dt: wp.array(dtype=float)):
+    """Explicit Euler y += dt dy/dt of the fluid particles (concentration C, or n by the continuity equation)."""
     i = wp.tid()
     if phase_solid[phase[i]] == 0:
-        conc[i] = conc[i] + clock_dt[0] * dcdt[i]
+        y[i] = y[i] + clock_dt[0] * dydt[i]

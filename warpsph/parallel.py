@@ -48,8 +48,8 @@ from warpsph.io import H5MDWriter, atomic_path, read_checkpoint, write_checkpoin
 from warpsph.kernels import fluid
 from warpsph.neighbours import gather
 from warpsph.params import ParameterError, resolve
-from warpsph.run import (CHECK_EVERY, Progress, RunResult, check_initial_state, choose_dt, run, schedule,
-                         sorted_by_id)
+from warpsph.run import (Progress, RunResult, check_initial_state, choose_dt, run, schedule, sorted_by_id,
+                         step_chunks)
 from warpsph.solver import Domain, InstabilityError, Solver
 from warpsph.state import DERIVED, PRIMARY, ParticleState
 
@@ -389,7 +389,7 @@ class SlabSolver:
         sv.acceleration()
         self._kick()
         if sv.terms.diffusion:
-            wp.launch(fluid.advance_concentration, dim=self.owned, device=self.device,
+            wp.launch(fluid.euler_step, dim=self.owned, device=self.device,
                       inputs=[s.conc, s.dcdt, s.phase, sv.phase_solid, sv.clock_dt])
 
     def advance(self, dt: float, first_step: int, count: int):
@@ -525,30 +525,21 @@ def run_distributed(scenario, overrides=None, *, comm, out_dir="runs", device=No
 
     progress = Progress(total, count, quiet or rank != 0)
     t0 = wallclock.perf_counter()
-    step, t = 0, 0.0
+    step, t = start_step, 0.0
     try:
-        for t_start, dt, n in plan:
-            k = 0
-            while k < n:
-                if step < start_step:
-                    jump = min(n - k, start_step - step)
-                    step, k = step + jump, k + jump
-                    continue
-                if stop_step is not None and step >= stop_step:
-                    raise StopIteration
-                chunk = min(n - k, CHECK_EVERY - step % CHECK_EVERY, checkpoint_every - step % checkpoint_every)
-                if stop_step is not None:
-                    chunk = min(chunk, stop_step - step)
-                engine.advance(dt, step, chunk)
-                step, k = step + chunk, k + chunk
-                t = t_start + k * dt
-                engine.check()
-                if step % checkpoint_every == 0:
-                    save_checkpoint(step, t)
-                    if rank == 0:
-                        writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
-                progress(step, t, start_step)
-            if step > start_step:
+        for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
+            if chunk is None:
+                raise StopIteration
+            dt, first, count, t, interval_end = chunk
+            engine.advance(dt, first, count)
+            step = first + count
+            engine.check()
+            if step % checkpoint_every == 0:
+                save_checkpoint(step, t)
+                if rank == 0:
+                    writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
+            progress(step, t, start_step)
+            if interval_end:
                 frame(step, t)
     except StopIteration:
         engine.check()

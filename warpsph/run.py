@@ -29,6 +29,28 @@ def schedule(t_out, dt_max: float):
     return out
 
 
+def step_chunks(plan, start_step: int, stop_step, checkpoint_every: int):
+    """The steps of ``plan`` from ``start_step`` on, in chunks that end at every fault check
+    (CHECK_EVERY), checkpoint and output time: yields (dt, first step, count, t after the chunk,
+    whether an output interval ends with it), and None where ``stop_step`` stops the run early."""
+    step = 0
+    for t_start, dt, n in plan:
+        k = 0
+        while k < n:
+            if step < start_step:  # a restart skips what the checkpoint already holds
+                jump = min(n - k, start_step - step)
+                step, k = step + jump, k + jump
+                continue
+            if stop_step is not None and step >= stop_step:
+                yield None
+                return
+            count = min(n - k, CHECK_EVERY - step % CHECK_EVERY, checkpoint_every - step % checkpoint_every)
+            if stop_step is not None:
+                count = min(count, stop_step - step)
+            yield dt, step, count, t_start + (k + count) * dt, k + count == n
+            step, k = step + count, k + count
+
+
 def check_initial_state(particles: dict):
     """Non-finite initial positions or velocities, or a concentration outside [0, 1], are bad input."""
     for name in ("x", "v"):
@@ -150,29 +172,20 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
 
     progress = Progress(total, state.count, quiet)
     t0 = wallclock.perf_counter()
-    step, t = 0, 0.0
+    step, t = start_step, 0.0
     try:
-        for t_start, dt, n in plan:
-            k = 0
-            while k < n:
-                if step < start_step:  # a restart skips what the checkpoint already holds
-                    jump = min(n - k, start_step - step)
-                    step, k = step + jump, k + jump
-                    continue
-                if stop_step is not None and step >= stop_step:
-                    raise StopIteration
-                chunk = min(n - k, CHECK_EVERY - step % CHECK_EVERY, checkpoint_every - step % checkpoint_every)
-                if stop_step is not None:
-                    chunk = min(chunk, stop_step - step)
-                solver.advance(dt, step, chunk)
-                step, k = step + chunk, k + chunk
-                t = t_start + k * dt
-                solver.check()  # before any output, so that no file holds a broken state
-                if step % checkpoint_every == 0:
-                    write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
-                    writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
-                progress(step, t, start_step)
-            if step > start_step:
+        for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
+            if chunk is None:
+                raise StopIteration
+            dt, first, count, t, interval_end = chunk
+            solver.advance(dt, first, count)
+            step = first + count
+            solver.check()  # before any output, so that no file holds a broken state
+            if step % checkpoint_every == 0:
+                write_checkpoint(ckpt, state.to_numpy(), step=step, time=t, parameters=params, meta=meta)
+                writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
+            progress(step, t, start_step)
+            if interval_end:
                 writer.write_frame(step, t, sorted_by_id(state.to_numpy()), setup.fluid.dim)
     except StopIteration:
         solver.check()

@@ -328,14 +328,14 @@ class Solver:
         drift = rec(fluid.drift, [s.x, s.v, self.clock_dt, self.clock_step, self.box, s.x_built,
                                   0.5 * self.skin * self.cfg.support, s.pid, self.fault])
         if self.terms.continuity:  # n from dn/dt of the last force pass; rho and P from n
-            density = [rec(fluid.advance_number_density, [s.n, s.dndt, s.phase, self.phase_solid, self.clock_dt]),
+            density = [rec(fluid.euler_step, [s.n, s.dndt, s.phase, self.phase_solid, self.clock_dt]),
                        rec(self.eos_kernel, self._eos_inputs())]
         else:
             density = [rec(self.density_kernel, self._density_inputs())]
         acceleration = rec(self.acceleration_kernel, self._acceleration_inputs())
         steps = [kick, drift, *density, acceleration, kick]
         if self.terms.diffusion:
-            steps.append(rec(fluid.advance_concentration, [s.conc, s.dcdt, s.phase, self.phase_solid, self.clock_dt]))
+            steps.append(rec(fluid.euler_step, [s.conc, s.dcdt, s.phase, self.phase_solid, self.clock_dt]))
         steps.append(rec(fluid.advance_clock, [self.clock_step], dim=1))
         self._step_cmds = steps
         if self.graph:

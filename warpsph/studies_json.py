@@ -55,9 +55,8 @@ def relax(name: str, overrides: dict, device: str, steps: int, samples: int, mea
 
 
 def drop_laplace(solver: Solver, p: dict) -> list:
-    """[pressure jump [Pa], equivalent radius [m]] of the drop now."""
+    """[pressure jump [Pa], equivalent radius [m]] of the drop now (n and P are those of the last step)."""
     s = solver.state
-    solver.number_density()
     dp, radius = laplace_jump(s.x.numpy(), s.phase.numpy(), s.n.numpy(), solver.particle_stress(), p["dim"],
                               p["dx"], p["h_int_over_dx"] * p["dx"] + 2 * p["dx"], p["n_x"] * p["dx"])
     return [dp, radius]
