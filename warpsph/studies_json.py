@@ -5,7 +5,8 @@ the Poiseuille accuracy against speed on each device.
 Each study writes its numbers to ``OUT/<study>.<device>.json`` (temporary file, then rename) and
 its chart to ``OUT/<study>.png`` from every device's file found; ``warpsph validate STUDY
 --chart-only`` redraws it (a GPU machine without matplotlib computes, a desktop draws). Charts of
-a single run take the last file in name order (cuda after cpu).
+a single run take the last file in name order (cuda after cpu). Each study fills the table it is
+given as it goes, so one stopped by a time limit still writes the rows it finished.
 
 The drops use kinematic viscosity 1e-7 m^2/s (Ohnesorge number ~0.1): a particle lattice at rest
 creeps towards the capillary equilibrium (its shear stresses relax only by rearrangement), ten
@@ -15,6 +16,7 @@ times faster per step than at 1e-6, and the time step is set by the sound speed 
 import json
 import math
 import os
+import signal
 import time
 
 import numpy as np
@@ -91,13 +93,15 @@ def fit_slope(inverse_radius, dp) -> float:
     return float(np.polyfit(np.asarray(inverse_radius), np.asarray(dp), 1)[0])
 
 
-def young_laplace(out: str, device: str, log=print, steps: int = 80000) -> dict:
-    """Pressure jump against 1/R for R/dx = 10, 20, 30 at density ratios 1, 1/10 and 10 (fluid b /
-    fluid a): slope / sigma (2D, gaussian shape); then lower ratios until the drop fails."""
+def young_laplace(table: dict, device: str, log=print, steps: int = 80000, ratios=(1.0, 0.1, 10.0),
+                  limit_ratios=(1e-2, 3e-3, 1e-3)):
+    """Pressure jump against 1/R for R/dx = 10, 20, 30 at density ratios (fluid b / fluid a)
+    ``ratios``: slope / sigma (2D, gaussian shape); then the drop R = 20 dx at ``limit_ratios``,
+    lower ones, until it fails."""
     sigma = 1e-5
-    table = {}
-    for ratio in (1.0, 0.1, 10.0):
+    for ratio in ratios:
         rows = []
+        table[f"{ratio:g}"] = {"slope_over_sigma": float("nan"), "drops": rows}
         for radius in (10, 20, 30):
             run = relax("drop", drop_overrides(radius, density_ratio=ratio), device, steps, 40, drop_laplace)
             rows.append({"radius_dx": radius, **laplace_summary(run, sigma), "wall_s": run["wall_s"],
@@ -105,18 +109,17 @@ def young_laplace(out: str, device: str, log=print, steps: int = 80000) -> dict:
             log(f"ratio {ratio:g}, R = {radius} dx: dp R / sigma = {rows[-1]['ratio']:.3f} {run['failure']}")
         ok = [r for r in rows if not r["failure"]]
         slope = fit_slope([1 / r["radius"] for r in ok], [r["dp"] for r in ok]) / sigma if len(ok) == 3 else float("nan")
-        table[f"{ratio:g}"] = {"slope_over_sigma": slope, "drops": rows}
+        table[f"{ratio:g}"]["slope_over_sigma"] = slope
         log(f"density ratio {ratio:g}: slope of dp against 1/R = {slope:.4f} sigma")
-    limits = []
-    for ratio in (1e-2, 3e-3, 1e-3):
+    limits = table["limits"] = []
+    for ratio in limit_ratios:
         run = relax("drop", drop_overrides(20, density_ratio=ratio), device, steps // 2, 20, drop_laplace)
         limits.append({"density_ratio": ratio, **laplace_summary(run, sigma), "failure": run["failure"]})
         log(f"density ratio {ratio:g}, R = 20 dx: dp R / sigma = {limits[-1]['ratio']:.3f} {run['failure']}")
-    table["limits"] = limits
-    return table
 
 
-def contact_angles(out: str, device: str, log=print, steps: int = 100000, dims=(2, 3)) -> dict:
+def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
+                   angles=(30, 60, 90, 120, 150)):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = 20 dx) and 60, 90,
     120 (3D, R = 10 dx), each relaxed from two starting shapes on either side of theta0 (the particle
     wall pins the contact line: spreading stops above theta0, receding below); the measured angle
@@ -125,9 +128,8 @@ def contact_angles(out: str, device: str, log=print, steps: int = 100000, dims=(
               150: ("block", "column")}
     cases = [(2, theta, {"n_x": 120, "n_y": 48, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
     cases += [(3, theta, {"n_x": 40, "n_y": 24, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
-    table = {}
     for dim, theta, extra in cases:
-        if dim not in dims:
+        if dim not in dims or theta not in angles:
             continue
         sides = []
         for start in starts[theta]:
@@ -145,15 +147,15 @@ def contact_angles(out: str, device: str, log=print, steps: int = 100000, dims=(
         half = 0.5 * abs(sides[0]["theta"] - sides[1]["theta"])
         table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half, "sides": sides}
         log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
-    return table
 
 
-def drop_stability(out: str, device: str, log=print, steps: int = 20000, radius_dx: float = 10) -> dict:
+def drop_stability(table: dict, device: str, log=print, steps: int = 20000, radius_dx: float = 10):
     """Stable/unstable map of a drop (square start, R = radius_dx) against dt, in units of the
     stability limit at the reference sigma0, and sigma: a run is unstable when a criterion stops it
     (the message is kept); its dp R / sigma at the end is kept too."""
     sigma0 = 1e-5
     rows = []
+    table.update({"rows": rows, "radius_dx": radius_dx, "steps": steps})
     sc = get_scenario("drop")
     limit0 = min(sc.setup(resolve(sc.params, {"nu": NU, **drop_overrides(radius_dx)})).fluid.dt_limits().values())
     for factor_sigma in (0.25, 1.0, 4.0, 16.0):
@@ -170,13 +172,13 @@ def drop_stability(out: str, device: str, log=print, steps: int = 20000, radius_
             log(f"sigma x{factor_sigma:g}, dt = {factor_dt:g} x limit(sigma0) ({factor_dt * limit0 / limit:.2f} x its "
                 f"own {rows[-1]['limit']} limit): {'stable' if not run['failure'] else 'UNSTABLE'}, "
                 f"dp R / sigma = {s['ratio']:.3f} {run['failure']}")
-    return {"rows": rows, "radius_dx": radius_dx, "steps": steps}
 
 
-def drop_accuracy_speed(out: str, device: str, log=print, steps: int = 60000) -> dict:
+def drop_accuracy_speed(table: dict, device: str, log=print, steps: int = 60000):
     """Error of sigma from the Young-Laplace jump of one drop (R = 2e-4 m) against wall-clock time, at
     R/dx = 10, 15, 20, 30 (the physical time simulated is the same: steps scale with 1/dx)."""
     rows = []
+    table.update({"device": device, "rows": rows})
     for radius_dx in (10, 15, 20, 30):
         dx = 2e-4 / radius_dx
         n = int(steps * radius_dx / 20)
@@ -187,18 +189,20 @@ def drop_accuracy_speed(out: str, device: str, log=print, steps: int = 60000) ->
                      "particles": run["particles"], "failure": run["failure"]})
         log(f"R/dx = {radius_dx}: |sigma_YL / sigma - 1| = {abs(s['ratio'] - 1):.4f} in {run['wall_s']:.1f} s "
             f"({n} steps, {run['particles']} particles, {device})")
-    return {"device": device, "rows": rows}
 
 
-def poiseuille_accuracy_speed(out: str, device: str, log=print) -> dict:
+def poiseuille_accuracy_speed(table: dict, device: str, log=print):
     """Relative L2 error of start-up Poiseuille flow at t = 0.1125 s against wall-clock time, for
     20, 40, 80 particles across, both kernels, density by summation and by the continuity equation.
     The chart draws every device's file beside each other."""
     import tempfile
 
+    import warp as wp
+
     from warpsph.run import run
 
     rows = []
+    table.update({"device": device, "device_name": wp.get_device(device).name, "rows": rows})
     for kernel, h_over_dx in (("quintic", 1.0), ("wendland_c2", 1.5)):
         for density in ("summation", "continuity"):
             for n in (20, 40, 80):
@@ -210,9 +214,6 @@ def poiseuille_accuracy_speed(out: str, device: str, log=print) -> dict:
                              "error": float(res.results["l2_error"][-1]), "steps": res.steps})
                 log(f"{kernel}, {density}, {n} across: L2 error {rows[-1]['error']:.2e} in {res.wall_time:.2f} s "
                     f"({res.steps} steps, {device})")
-    import warp as wp
-
-    return {"device": device, "device_name": wp.get_device(device).name, "rows": rows}
 
 
 # --- charts ----------------------------------------------------------------------------------
@@ -341,13 +342,21 @@ def draw(name: str, out: str, log=print):
     log(f"{name}: chart {os.path.join(out, name + '.png')} from {', '.join(files)}")
 
 
+def _stop(signum, frame):
+    raise SystemExit(f"stopped by signal {signum}")
+
+
 def study(name: str):
     """The study function of ``name`` for warpsph.studies: compute, write the JSON, draw if matplotlib is there."""
     compute = STUDIES[name][0]
 
     def run_and_draw(out: str, device: str, log=print) -> dict:
-        table = compute(out, device, log)
-        write_json(os.path.join(out, f"{name}.{device.replace(':', '')}.json"), table)
+        table = {}
+        signal.signal(signal.SIGTERM, _stop)
+        try:
+            compute(table, device, log)
+        finally:  # an interrupted study (Ctrl-C, SIGTERM from a time limit) keeps the rows it finished
+            write_json(os.path.join(out, f"{name}.{device.replace(':', '')}.json"), table)
         try:
             draw(name, out, log)
         except RuntimeError as err:  # no matplotlib on this machine
