@@ -1,4 +1,5 @@
-"""HashGrid neighbour sets equal a brute-force O(N^2) search, with and without periodic axes."""
+"""HashGrid neighbour sets equal a brute-force O(N^2) search, with and without periodic axes; the
+Verlet list is rebuilt when, and only when, a particle has moved past the trigger."""
 
 import numpy as np
 import pytest
@@ -6,6 +7,10 @@ import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
+from warpsph.params import resolve
+from warpsph.scenarios import get_scenario
+from warpsph.solver import Solver
+from warpsph.state import ParticleState
 
 MAX_NEIGHBOURS = 256
 
@@ -76,3 +81,28 @@ def test_periodic_length_below_two_radii_is_rejected():
     with pytest.raises(ValueError, match="axis x .* at least 2 search radii"):
         NeighbourGrid(lo=(0, 0, 0), hi=(0.3, 1, 0), periodic=(True, False, False), radius=0.2, count=1, dim=2,
                       device="cpu")
+
+
+def test_displacement_is_the_minimum_image(device):
+    lo, hi, per = (0.0, 0.0, 0.0), (1.0, 1.0, 0.0), (True, True, False)
+    grid = NeighbourGrid(lo=lo, hi=hi, periodic=per, radius=0.3, count=2, dim=2, device=device)
+    nl = VerletList(grid, make_box(lo, hi, per), 2)
+    built = wp.array([[0.01, 0.5, 0.0], [0.5, 0.5, 0.0]], dtype=wp.vec3, device=device)
+    x = wp.array([[0.99, 0.5, 0.0], [0.5, 0.56, 0.0]], dtype=wp.vec3, device=device)  # 0.02 across the seam, 0.06
+    assert not nl.moved(x, built, 0.03, 1)
+    assert nl.moved(x, built, 0.03, 2)
+    assert not nl.moved(built, built, 0.0, 2)  # the flag was cleared
+    assert nl.moved(x, built, 0.01, 1)
+
+
+@pytest.mark.parametrize("v_rms,rebuilt", [(0.0, False), (1e-3, True)])
+def test_list_rebuilt_only_when_particles_moved(v_rms, rebuilt):
+    box = get_scenario("box")
+    setup = box.setup(resolve(box.params, {"dim": 2, "n_side": 16, "v_rms": v_rms}))
+    solver = Solver(ParticleState.from_numpy(setup.particles, "cpu"), setup.fluid, setup.domain, "cpu")
+    solver.calibrate_mass()
+    dt = min(setup.fluid.dt_limits().values())
+    solver.initialise(dt)
+    solver.advance(dt, 0, 200)
+    solver.check()  # no particle passed the drift's limit between checks
+    assert (solver.builds > 1) == rebuilt  # the first build is the calibration's

@@ -9,10 +9,11 @@ axes get ``w_a = r`` and enough cells that the wrap never aliases a real neighbo
 the radius ``r / min_a w_a`` (at most one cell), so they visit at most 3 cells per axis.
 
 The SPH passes do not query the grid: they walk a Verlet list of every particle within
-``r_c + skin``, built from the grid every few steps, with particles sorted into cell order at
-each build. The list is valid while no particle has moved more than skin / 2 since the build
-(checked in the drift). Lists are stored column-major, ``nbr[k, i]``, so that the threads of a
-warp read their k-th neighbours from one cache line.
+``r_c + skin``, built from the grid, with particles sorted into cell order at each build. The
+list is valid while no particle has moved more than skin / 2 since the build (checked in the
+drift); the solver rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger.
+Lists are stored column-major, ``nbr[k, i]``, so that the threads of a warp read their k-th
+neighbours from one cache line.
 """
 
 import math
@@ -61,6 +62,15 @@ def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius:
     nbr_count[i] = c
     x_built[i] = xi
     wp.atomic_max(longest, 0, c)
+
+
+@wp.kernel
+def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), box: Box, length: float,
+                 flag: wp.array(dtype=wp.int32)):
+    """flag[0] = 1 when |x_i - x_built_i| (minimum image) > length [m] (a plain store: all writers store 1)."""
+    i = wp.tid()
+    if wp.length(minimum_image(x[i] - x_built[i], box)) > length:
+        flag[0] = 1
 
 
 class NeighbourGrid:
@@ -121,6 +131,7 @@ class VerletList:
         self.grid, self.box, self.device = grid, box, grid.device
         self.count = wp.zeros(count, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
+        self._moved = wp.zeros(1, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
         self.nbr = wp.zeros((capacity, count), dtype=wp.int32, device=self.device)
 
     def build(self, x: wp.array, x_built: wp.array) -> bool:
@@ -138,6 +149,15 @@ class VerletList:
                 return grown
             self.nbr = wp.zeros((int(longest * 1.1) + 1, x.shape[0]), dtype=wp.int32, device=self.device)
             grown = True
+
+    def moved(self, x: wp.array, x_built: wp.array, length: float, count: int) -> bool:
+        """True when one of the first ``count`` particles is more than ``length`` [m] (minimum
+        image) from its position at the build, x_built (one int read back to the host)."""
+        wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length, self._moved], device=self.device)
+        if not self._moved.numpy()[0]:
+            return False
+        self._moved.zero_()
+        return True
 
 
 def make_box(lo, hi, periodic) -> Box:

@@ -7,16 +7,18 @@ the neighbouring ranks' particles within the Verlet-list radius r_list = r_c (1 
 slab edges. Across a periodic seam the copies carry positions shifted by the period, so the
 rank's own box is non-periodic along the split axis (the other axes keep their periodicity).
 
-Schedule (LAMMPS-like). At each Verlet-list build (every ``Solver.list_every`` steps):
-particles that left their slab *migrate* to the neighbour (positions wrapped across the seam),
-the halo set is chosen and sent with every primary field, and the list is built over owned +
-halo particles. At the other steps the same halo set is refreshed by *forward communication*:
-x, v, C after the drift, and n, rho, P after the density pass (the force pass reads n_j and P_j
-of halo particles). This second exchange keeps the halo one list radius thick; computing n on
-a halo twice as thick instead would double the halo's memory and density work (slabs in a
-scaling run are a few r_c wide) to save one exchange of 3 floats per halo particle. A particle
-j within r_c of an owned particle i at any step was within r_list of it at the build (neither
-moved more than skin/2: the drift checks), so the halo set chosen at the build stays complete.
+Schedule (LAMMPS-like). At the check points of the one-rank run (every ``Solver.list_every``
+steps) each rank looks for an owned particle moved more than ``Solver.trigger`` since the last
+build; if any rank has one, all rebuild the Verlet list: particles that left their slab
+*migrate* to the neighbour (positions wrapped across the seam), the halo set is chosen and sent
+with every primary field, and the list is built over owned + halo particles. At the other steps
+the same halo set is refreshed by *forward communication*: x, v, C after the drift, and n, rho,
+P after the density pass (the force pass reads n_j and P_j of halo particles). This second
+exchange keeps the halo one list radius thick; computing n on a halo twice as thick instead
+would double the halo's memory and density work (slabs in a scaling run are a few r_c wide) to
+save one exchange of 3 floats per halo particle. A particle j within r_c of an owned particle i
+at any step was within r_list of it at the build (neither moved more than skin/2: the drift
+checks), so the halo set chosen at the build stays complete.
 
 Random stresses are keyed by persistent ids (kernels.philox), so they are the same on any
 number of ranks. Mass calibration and viscous renormalisation take medians over the global
@@ -393,13 +395,18 @@ class SlabSolver:
                       inputs=[s.conc, s.dcdt, s.phase, sv.phase_solid, sv.clock_dt])
 
     def advance(self, dt: float, first_step: int, count: int):
-        """``count`` steps of dt [s] from ``first_step``; a list build (with migration) at every
-        multiple of ``Solver.list_every``, as in the one-rank run."""
+        """``count`` steps of dt [s] from ``first_step``; a list build (with migration) at the
+        check points where a particle of any rank has moved more than ``Solver.trigger``, as in
+        the one-rank run."""
+        from mpi4py import MPI
+
         every = self.solver.list_every(dt)
         for step in range(first_step, first_step + count):
             if step % every == 0:
-                self.check()  # a broken step must not migrate
-                self.rebuild()
+                s, sv = self.state, self.solver
+                if self.comm.allreduce(sv.verlet.moved(s.x, s.x_built, sv.trigger, self.owned), op=MPI.MAX):
+                    self.check()  # a broken step must not migrate
+                    self.rebuild()
             self.step(dt, step)
 
     def check(self):

@@ -2,7 +2,8 @@
 
 One step: v += dt/2 a; x += dt v; n, rho, P by summation; a from pressure, viscosity, walls,
 body force, pairwise forces and random stresses; v += dt/2 a; C += dt dC/dt. Both passes walk a
-Verlet list rebuilt from the HashGrid every few steps. The viscous force uses the half-step
+Verlet list from the HashGrid, rebuilt when a particle has moved a quarter of the skin (checked
+every few steps, LAMMPS ``neigh_modify check yes``). The viscous force uses the half-step
 velocity. The acceleration is part of the state, so a restart continues bit for bit.
 """
 
@@ -26,7 +27,6 @@ EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
 CFL_ACOUSTIC = 0.25
 CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
-SORT_EVERY = 4  # Verlet-list builds per sort into cell order (particles move < skin between builds)
 
 
 class InstabilityError(RuntimeError):
@@ -170,11 +170,14 @@ def fluid_kernels(cfg: FluidConfig):
 class Solver:
     """Kick-drift-kick integrator over a ``ParticleState``.
 
-    The SPH passes walk a Verlet list of radius r_c (1 + skin), rebuilt every few steps (as
-    often as v_max dt allows 0.4 of the skin); at every SORT_EVERY-th build the particles are
-    sorted into cell order (``reorder``), persistent ids carried along. On a CUDA device the step is
-    captured once as a CUDA graph and replayed; the time step and the step counter live in
-    device arrays so the graph stays valid.
+    The SPH passes walk a Verlet list of radius r_c (1 + skin). At check points, the steps that
+    are multiples of ``list_every``, it is rebuilt if a particle has moved more than ``trigger``
+    = skin r_c / 4 since the last build; at v_max no particle then passes the drift's limit,
+    skin r_c / 2, before the next check. The decision reads only x, x_built and the step index,
+    so a restart makes the same ones. At every build the particles are sorted into cell order (``reorder``),
+    persistent ids carried along, and with ``density = continuity`` n is re-summed. On a CUDA
+    device the step is captured once as a CUDA graph and replayed; the time step and the step
+    counter live in device arrays so the graph stays valid.
     """
 
     state: ParticleState
@@ -189,6 +192,8 @@ class Solver:
     def __post_init__(self):
         self.cfg.check()
         self.model = self.cfg.model()
+        self.trigger = 0.25 * self.skin * self.cfg.support  # displacement that rebuilds the list [m]
+        self.builds = 0  # Verlet-list builds so far
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
                                   radius=self.cfg.support * (1 + self.skin), count=self.state.count,
@@ -243,12 +248,14 @@ class Solver:
             self.grid.sort_by_cell([getattr(s, f.name) for f in fields(s)])
         if self.verlet.build(s.x_built if from_built else s.x, s.x_built):
             self._step_cmds = self._graph = None
+        self.builds += 1
 
     def list_every(self, dt: float) -> int:
-        """Steps between list builds: particles at v_max cover 0.4 of the skin (the drift stops the
-        run at 0.5)."""
+        """Steps between checks of the list: the most in which a particle at v_max covers
+        skin r_c / 2 - trigger, so that it stays within the drift's limit (skin r_c / 2) of its
+        position at the build."""
         reach = self.cfg.v_max * dt
-        return int(np.clip(0.4 * self.skin * self.cfg.support / max(reach, 1e-300), 1, 50))
+        return int(np.clip((0.5 * self.skin * self.cfg.support - self.trigger) / max(reach, 1e-300), 1, 50))
 
     @property
     def launches_per_step(self) -> int:
@@ -346,11 +353,11 @@ class Solver:
 
     def advance(self, dt: float, first_step: int, count: int):
         """Take ``count`` steps of dt [s], numbered from ``first_step``."""
-        every = self.list_every(dt)
+        s, every = self.state, self.list_every(dt)
         self.set_clock(dt, first_step)
         for step in range(first_step, first_step + count):
-            if step % every == 0:  # a new list; every SORT_EVERY-th also sorts into cell order
-                self.build_neighbours(sort=self.reorder and (step // every) % SORT_EVERY == 0)
+            if step % every == 0 and self.verlet.moved(s.x, s.x_built, self.trigger, s.count):
+                self.build_neighbours(sort=self.reorder)
                 if self.terms.continuity:  # n from the continuity equation, re-summed at every list build
                     self.number_density()
             if self._step_cmds is None:
