@@ -282,20 +282,20 @@ def chart_drop_stability(tables: list, ax_pair):
              va="top", fontsize=8, wrap=True)
 
 
-def chart_drop_accuracy_speed(tables: list, ax_pair):
-    table = tables[-1]
-    ax, ax2 = ax_pair
-    rows = [r for r in table["rows"] if not r["failure"]]
-    ax.loglog([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], "o-", label=table["device"])
-    for r in rows:
-        ax.annotate(f"R/dx={r['radius_dx']}", (r["wall_s"], max(r["error"], 1e-4)), fontsize=8)
+def chart_drop_accuracy_speed(tables: list, axes):
+    (ax,) = axes
+    for table, marker in zip(tables, "os^v"):
+        rows = [r for r in table["rows"] if not r["failure"]]
+        ax.loglog([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], marker + "-",
+                  label=table["device"])
+        for r in rows:
+            ax.annotate(f"R/dx={r['radius_dx']}", (r["wall_s"], max(r["error"], 1e-4)), fontsize=8)
     ax.set(xlabel="wall-clock time [s]", ylabel="|sigma_YL / sigma - 1|", title="2D drop: accuracy against speed")
     ax.legend()
-    ax2.axis("off")
 
 
-def chart_poiseuille_accuracy_speed(tables: list, ax_pair):
-    ax, ax2 = ax_pair
+def chart_poiseuille_accuracy_speed(tables: list, axes):
+    (ax,) = axes
     for t, marker in zip(tables, "os^v"):
         for k, (kernel, density) in enumerate([(a, b) for a in ("quintic", "wendland_c2")
                                                for b in ("summation", "continuity")]):
@@ -305,14 +305,14 @@ def chart_poiseuille_accuracy_speed(tables: list, ax_pair):
     ax.set(xlabel="wall-clock time [s]", ylabel="relative L2 error at t = 0.1125 s",
            title="Poiseuille, 20 / 40 / 80 across: accuracy against speed")
     ax.legend(fontsize=7)
-    ax2.axis("off")
 
 
-STUDIES = {"young-laplace": (young_laplace, chart_young_laplace),
-           "contact-angles": (contact_angles, chart_contact_angles),
-           "drop-stability": (drop_stability, chart_drop_stability),
-           "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed),
-           "poiseuille-accuracy-speed": (poiseuille_accuracy_speed, chart_poiseuille_accuracy_speed)}
+# name -> (compute, chart, panels of the chart)
+STUDIES = {"young-laplace": (young_laplace, chart_young_laplace, 2),
+           "contact-angles": (contact_angles, chart_contact_angles, 2),
+           "drop-stability": (drop_stability, chart_drop_stability, 2),
+           "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed, 1),
+           "poiseuille-accuracy-speed": (poiseuille_accuracy_speed, chart_poiseuille_accuracy_speed, 1)}
 
 
 def write_json(path: str, table: dict):
@@ -336,8 +336,9 @@ def draw(name: str, out: str, log=print):
         with open(os.path.join(out, f)) as fh:
             tables.append(json.load(fh))
     plt = pyplot()
-    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
-    STUDIES[name][1](tables, ax)
+    panels = STUDIES[name][2]
+    fig, ax = plt.subplots(1, panels, figsize=(6 * panels, 4.5), squeeze=False)
+    STUDIES[name][1](tables, ax[0])
     save(fig, os.path.join(out, f"{name}.png"))
     log(f"{name}: chart {os.path.join(out, name + '.png')} from {', '.join(files)}")
 
