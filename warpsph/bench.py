@@ -34,6 +34,8 @@ VARIANTS = {
     "skin0.2+graph": ({**GRAPH, "skin": 0.2}, "box", {}, {}),
     "wendland+graph": (GRAPH, "box", {"kernel": "wendland_c2", "h_over_dx": 1.5}, {}),
     "continuity+graph": (GRAPH, "box", {"density": "continuity"}, {}),  # one neighbour pass per step
+    "wendland+continuity+graph": (GRAPH, "box", {"kernel": "wendland_c2", "h_over_dx": 1.5, "density": "continuity"},
+                                  {}),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, {"diffusivity": 0.0, "solute_mass": 0.0}),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, {"kT": 4.11e-21}),
