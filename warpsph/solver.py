@@ -2,7 +2,7 @@
 
 One step: v += dt/2 a; x += dt v; n, rho, P by summation; a from pressure, viscosity, walls,
 body force, pairwise forces and random stresses; v += dt/2 a; C += dt dC/dt. Both passes walk a
-Verlet list from the HashGrid, rebuilt when a particle has moved a quarter of the skin (checked
+Verlet list from the HashGrid, rebuilt when a particle has moved a fifth of the skin (checked
 every few steps, LAMMPS ``neigh_modify check yes``). The viscous force uses the half-step
 velocity. The acceleration is part of the state, so a restart continues bit for bit.
 """
@@ -27,6 +27,7 @@ EOS = {"linear": fluid.EOS_LINEAR, "tait": fluid.EOS_TAIT}
 CFL_ACOUSTIC = 0.25
 CFL_VISCOUS = 0.125
 CFL_FORCE = 0.25
+SPEED_MARGIN = 1.5  # particles up to this many times cfg.v_max stay inside the Verlet skin between checks
 
 
 class InstabilityError(RuntimeError):
@@ -172,10 +173,11 @@ class Solver:
 
     The SPH passes walk a Verlet list of radius r_c (1 + skin). At check points, the steps that
     are multiples of ``list_every``, it is rebuilt if a particle has moved more than ``trigger``
-    = skin r_c / 4 since the last build; at v_max no particle then passes the drift's limit,
-    skin r_c / 2, before the next check. The decision reads only x, x_built and the step index,
-    so a restart makes the same ones. At every build the particles are sorted into cell order (``reorder``),
-    persistent ids carried along, and with ``density = continuity`` n is re-summed. On a CUDA
+    = skin r_c / 5 since the last build; below SPEED_MARGIN v_max no particle then passes the
+    drift's limit, skin r_c / 2, before the next check. The decision reads only x, x_built and
+    the step index, so a restart makes the same ones. At every build the particles are sorted into
+    cell order (``reorder``), persistent ids carried along, and with ``density = continuity`` n is
+    re-summed. On a CUDA
     device the step is captured once as a CUDA graph and replayed; the time step and the step
     counter live in device arrays so the graph stays valid.
     """
@@ -192,7 +194,7 @@ class Solver:
     def __post_init__(self):
         self.cfg.check()
         self.model = self.cfg.model()
-        self.trigger = 0.25 * self.skin * self.cfg.support  # displacement that rebuilds the list [m]
+        self.trigger = 0.2 * self.skin * self.cfg.support  # displacement that rebuilds the list [m]
         self.builds = 0  # Verlet-list builds so far
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
@@ -251,10 +253,10 @@ class Solver:
         self.builds += 1
 
     def list_every(self, dt: float) -> int:
-        """Steps between checks of the list: the most in which a particle at v_max covers
-        skin r_c / 2 - trigger, so that it stays within the drift's limit (skin r_c / 2) of its
-        position at the build."""
-        reach = self.cfg.v_max * dt
+        """Steps between checks of the list: the most in which a particle at SPEED_MARGIN v_max
+        covers skin r_c / 2 - trigger, so that it stays within the drift's limit (skin r_c / 2) of
+        its position at the build."""
+        reach = SPEED_MARGIN * self.cfg.v_max * dt
         return int(np.clip((0.5 * self.skin * self.cfg.support - self.trigger) / max(reach, 1e-300), 1, 50))
 
     @property
