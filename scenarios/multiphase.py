@@ -12,6 +12,7 @@ along x (and z), spreading or beading up to the static contact angle theta0.
 """
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -75,8 +76,10 @@ def wall_drop_setup(p: dict) -> Setup:
     w = R sqrt(pi) / 2, k = 1 (``block``), 2 (``film``) or 1/2 (``column``). The contact line on a
     particle wall pins (hysteresis): a drop spreading to theta0 stops above it, one receding stops
     below, so the static angle is bracketed from both sides (film and block below theta0 = 90,
-    block and column above)."""
+    block and column above). Thermal fluctuations (``kT`` > 0, the random stress) free the pinned
+    line: the drop then settles to one angle from either start."""
     s = slab_setup(p)
+    s.fluid = replace(s.fluid, kT=p["kT"], seed=p["seed"])
     dim, dx = p["dim"], p["dx"]
     layers = math.ceil(s.fluid.support / dx)
     counts = [p["n_x"], p["n_y"]] + ([p["n_x"]] if dim == 3 else [])
@@ -116,7 +119,10 @@ def drop_setup(p: dict) -> Setup:
 
 
 START_ASPECT = {"film": 2.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
-WALL_DROP_PARAMS = {**PARAMS, "start": Param("block", "", "starting shape of the drop", choices=tuple(START_ASPECT)), "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
+WALL_DROP_PARAMS = {**PARAMS, "start": Param("block", "", "starting shape of the drop", choices=tuple(START_ASPECT)),
+                    "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
+                    "seed": Param(0, "", "seed of the random stress", low=0),
+                    "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
                     "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
                     "drop_radius": Param(1.2e-4, "m", "radius of the half-disk (half-ball) of the drop's area (volume)",
                                          low=0.0, low_open=True)}

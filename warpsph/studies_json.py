@@ -118,12 +118,23 @@ def young_laplace(table: dict, device: str, log=print, steps: int = 80000, ratio
         log(f"density ratio {ratio:g}, R = 20 dx: dp R / sigma = {limits[-1]['ratio']:.3f} {run['failure']}")
 
 
+def depinning_kT(overrides: dict, thermal_speed: float) -> float:
+    """kB T [J] at which a wall-drop particle's thermal speed (kB T / m)^(1/2) is ``thermal_speed``
+    times the capillary speed (the scenario's v_max)."""
+    sc = get_scenario("wall_drop")
+    fluid = sc.setup(resolve(sc.params, {"nu": NU, **overrides})).fluid
+    return fluid.rho0 * fluid.dx**fluid.dim * (thermal_speed * fluid.v_max) ** 2
+
+
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
-                   angles=(30, 60, 90, 120, 150)):
+                   angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = 20 dx) and 60, 90,
-    120 (3D, R = 10 dx), each relaxed from two starting shapes on either side of theta0 (the particle
-    wall pins the contact line: spreading stops above theta0, receding below); the measured angle
-    is the midpoint of the two settled angles, half their difference its uncertainty."""
+    120 (3D, R = 10 dx), each relaxed from two starting shapes on either side of theta0. Without
+    thermal motion the particle wall pins the contact line (spreading stops above theta0, receding
+    below, 10-15 degrees apart); a random stress at a thermal speed of ``thermal_speed`` times the
+    capillary speed frees it, and both starts settle to one angle. The measured angle is the mean of
+    the two settled angles (each the mean over the last fifth of the run), half their difference its
+    uncertainty."""
     starts = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
               150: ("block", "column")}
     cases = [(2, theta, {"n_x": 120, "n_y": 48, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
@@ -133,8 +144,9 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
             continue
         sides = []
         for start in starts[theta]:
-            run = relax("wall_drop", {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, **extra},
-                        device, steps if dim == 2 else steps // 2, 50, wall_angle)
+            over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **extra}
+            over["kT"] = depinning_kT(over, thermal_speed)
+            run = relax("wall_drop", over, device, steps if dim == 2 else steps // 2, 50, wall_angle)
             v = np.asarray(run["values"])
             fifth = max(len(v) // 5, 1)
             last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
