@@ -13,6 +13,7 @@ creeps towards the capillary equilibrium (its shear stresses relax only by rearr
 times faster per step than at 1e-6, and the time step is set by the sound speed either way.
 """
 
+from functools import partial
 import json
 import math
 import os
@@ -127,9 +128,9 @@ def depinning_kT(overrides: dict, thermal_speed: float) -> float:
 
 
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
-                   angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1):
-    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = 20 dx) and 60, 90,
-    120 (3D, R = 10 dx), each relaxed from two starting shapes on either side of theta0. Without
+                   angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20):
+    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx, in a
+    box of 6 R by 2.4 R) and 60, 90, 120 (3D, R = radius_dx / 2, box 4 R by 2.4 R), each relaxed from two starting shapes on either side of theta0. Without
     thermal motion the particle wall pins the contact line (spreading stops above theta0, receding
     below, 10-15 degrees apart); a random stress at a thermal speed of ``thermal_speed`` times the
     capillary speed frees it, and both starts settle to one angle. The measured angle is the mean of
@@ -137,8 +138,10 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
     uncertainty."""
     starts = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
               150: ("block", "column")}
-    cases = [(2, theta, {"n_x": 120, "n_y": 48, "drop_radius": 2e-4}) for theta in (30, 60, 90, 120, 150)]
-    cases += [(3, theta, {"n_x": 40, "n_y": 24, "drop_radius": 1.0e-4}) for theta in (60, 90, 120)]
+    r3 = radius_dx // 2
+    cases = [(2, theta, {"n_x": 6 * radius_dx, "n_y": int(2.4 * radius_dx), "drop_radius": radius_dx * 1e-5})
+             for theta in (30, 60, 90, 120, 150)]
+    cases += [(3, theta, {"n_x": 4 * r3, "n_y": int(2.4 * r3), "drop_radius": r3 * 1e-5}) for theta in (60, 90, 120)]
     for dim, theta, extra in cases:
         if dim not in dims or theta not in angles:
             continue
@@ -322,6 +325,8 @@ def chart_poiseuille_accuracy_speed(tables: list, axes):
 # name -> (compute, chart, panels of the chart)
 STUDIES = {"young-laplace": (young_laplace, chart_young_laplace, 2),
            "contact-angles": (contact_angles, chart_contact_angles, 2),
+           # the same at R = 12 dx, 2D, 6000 steps: a CPU run of about 20 minutes
+           "contact-angles-r12": (partial(contact_angles, steps=6000, dims=(2,), radius_dx=12), chart_contact_angles, 2),
            "drop-stability": (drop_stability, chart_drop_stability, 2),
            "drop-accuracy-speed": (drop_accuracy_speed, chart_drop_accuracy_speed, 1),
            "poiseuille-accuracy-speed": (poiseuille_accuracy_speed, chart_poiseuille_accuracy_speed, 1)}
