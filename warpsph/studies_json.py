@@ -129,13 +129,13 @@ def depinning_kT(overrides: dict, thermal_speed: float) -> float:
 
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
                    angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20):
-    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx, in a
-    box of 6 R by 2.4 R) and 60, 90, 120 (3D, R = radius_dx / 2, box 4 R by 2.4 R), each relaxed from two starting shapes on either side of theta0. Without
-    thermal motion the particle wall pins the contact line (spreading stops above theta0, receding
-    below, 10-15 degrees apart); a random stress at a thermal speed of ``thermal_speed`` times the
-    capillary speed frees it, and both starts settle to one angle. The measured angle is the mean of
-    the two settled angles (each the mean over the last fifth of the run), half their difference its
-    uncertainty."""
+    """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx dx in
+    a box of 6 R by 2.4 R) and 60, 90, 120 (3D, R = radius_dx / 2, box 4 R by 2.4 R), each relaxed
+    from two starting shapes on either side of theta0. Without thermal motion the particle wall
+    pins the contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a
+    random stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and
+    both starts settle to one angle. The measured angle is the mean of the two settled angles
+    (each the mean over the last fifth of the run), half their difference its uncertainty."""
     starts = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
               150: ("block", "column")}
     r3 = radius_dx // 2
