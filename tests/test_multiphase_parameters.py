@@ -39,3 +39,23 @@ def test_bad_multiphase_parameters(kw, message):
     args = {"sigma": 0.05, "theta0_deg": 60.0, "n": 1e12, "n_solid": 1e12, "h_int": 4e-6, "dim": 3, **kw}
     with pytest.raises(ParameterError, match=message):
         pairwise_strengths(**args)
+
+
+@pytest.mark.parametrize("shape", ["cosine", "gaussian"])
+def test_facing_half_lattices_hold_the_seeds_interaction_energy(shape):
+    # 2D, spacing 1, h_int = 4.5: the pair energy U(r) = int_r^h_int phi of a fluid half-lattice (rows
+    # at y = k + 1/2) with a wall half-lattice (rows at -(l + 1/2)), per unit wall length, against
+    # the continuum energy of two half-planes, -2 T = (2/3) n^2 lambda_3 (s = 1), which the seed's
+    # T_ab and hence s_sa, s_sb rest on. Measured: 0.976 (cosine), 1.020 (gaussian); the contact
+    # angles' 10-25% deficit in cos(theta) (README) is not this lattice sum.
+    from warpsph.multiphase import SHAPES
+
+    h = 4.5
+    z = np.linspace(0.0, h, 20001)
+    phi = SHAPES[shape](z, h)
+    tail = np.concatenate([[0.0], np.cumsum(0.5 * (phi[1:] + phi[:-1]) * np.diff(z))])
+    tail = tail[-1] - tail  # int_z^h phi
+    i = np.arange(-5, 6)
+    energy = sum(np.interp(np.sqrt(i**2 + (k + l + 1.0) ** 2), z, tail, right=0.0).sum()
+                 for k in range(5) for l in range(5))
+    assert abs(energy / ((2 / 3) * shape_moment(shape, 3, h)) - 1) < 0.03
