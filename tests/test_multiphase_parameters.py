@@ -46,8 +46,9 @@ def test_facing_half_lattices_hold_the_seeds_interaction_energy(shape):
     # 2D, spacing 1, h_int = 4.5: the pair energy U(r) = int_r^h_int phi of a fluid half-lattice (rows
     # at y = k + 1/2) with a wall half-lattice (rows at -(l + 1/2)), per unit wall length, against
     # the continuum energy of two half-planes, -2 T = (2/3) n^2 lambda_3 (s = 1), which the seed's
-    # T_ab and hence s_sa, s_sb rest on. Measured: 0.976 (cosine), 1.020 (gaussian); the contact
-    # angles' 10-25% deficit in cos(theta) (README) is not this lattice sum.
+    # T_ab and hence s_sa, s_sb rest on. Measured: 0.976 (cosine), 1.020 (gaussian). The 3% bound is
+    # the lattice error of a cut-off of 4.5 spacings; misplacing the rows by one spacing gives 1.4-1.8,
+    # and the contact angles' 10-25% deficit in cos(theta) (README) would need 0.75-0.9.
     from warpsph.multiphase import SHAPES
 
     h = 4.5
