@@ -101,8 +101,10 @@ def pressure_from_density(rho_ratio: float, m: FluidModel, eos: int) -> float:
 @wp.func
 def pressure_acceleration(p_i: float, n_i: float, p_j: float, n_j: float, m_i: float,
                           grad_w: wp.vec3) -> wp.vec3:
-    """Seed, SPH discretization: dv_i/dt = -sum_j (P_j/n_j^2 + P_i/n_i^2) grad W_ij / m_i."""
-    return -(p_j / (n_j * n_j) + p_i / (n_i * n_i)) / m_i * grad_w
+    """Seed, SPH discretization: dv_i/dt = -sum_j (P_j/n_j^2 + P_i/n_i^2) grad W_ij / m_i.
+    Divided in the order P / (n m) / n: P / n^2 alone falls below float32's normal range at
+    micrometre spacings (n ~ 1e18 /m^3), where every operation on it takes a slow path."""
+    return -(p_j / (n_j * m_i) / n_j + p_i / (n_i * m_i) / n_i) * grad_w
 
 
 @wp.func
@@ -127,10 +129,11 @@ def pair_conductance(diffusivity: float, rho_i: float, rho_j: float, n_i: float,
 
 
 @wp.func
-def random_pair_force(gamma: float, kT: float, dt: float, xi: wp.vec4, sign: float, axes: wp.vec3) -> wp.vec3:
+def random_pair_force(gamma: float, amplitude: float, xi: wp.vec4, sign: float, axes: wp.vec3) -> wp.vec3:
     """Fluctuation-dissipation partner of the pair friction: sqrt(2 kB T gamma / dt) xi_ij [N]
-    along the active axes."""
-    return (sign * wp.sqrt(2.0 * kT * gamma / dt)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
+    along the active axes, with ``amplitude`` = sqrt(2 kB T / dt) [sqrt(J/s)] taken once per
+    particle (kB T gamma alone falls below float32's normal range near the cut-off)."""
+    return (sign * amplitude * wp.sqrt(gamma)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
 
 
 @wp.func
@@ -271,6 +274,9 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         dn = float(0.0)  # dn_i/dt [1/(m^d s)]
         if wp.static(body_force):
             acc = m.g
+        amplitude = float(0.0)
+        if wp.static(thermal):
+            amplitude = wp.sqrt(2.0 * m.kT / dt)
         for k in range(nbr_count[i]):
             j = nbr[k, i]
             r_ij = minimum_image(xi - x[j], box)
@@ -317,7 +323,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                 gamma = pair_friction(mu, ni, nj, r_ij, grad_w, m.eta2)
                 acc -= (gamma / mi) * v_ij
                 if wp.static(thermal):
-                    acc += random_pair_force(gamma, m.kT, dt, noise, sign, m.axes) / mi
+                    acc += random_pair_force(gamma, amplitude, noise, sign, m.axes) / mi
             if wp.static(diffusion):
                 if not solid:  # walls are impermeable
                     kappa = pair_conductance(m.diffusivity, rho[i], rho[j], ni, nj, r_ij, grad_w, m.eta2)
@@ -357,7 +363,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
 
     @wp.kernel(module="unique")
     def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
-                    x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), p: wp.array(dtype=float),
+                    x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), n: wp.array(dtype=float),
+                    p: wp.array(dtype=float),
                     phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
                     strength: wp.array2d(dtype=float), box: Box, m: FluidModel, virial: wp.array(dtype=wp.vec3)):
         # seed, slide 20 (Hardy/Irving-Kirkwood): diagonal of (1/2) sum_j r_ij (x) F_ij over the SPH
@@ -375,7 +382,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             r = wp.length(r_ij)
             if r >= m.support:
                 continue
-            f = -(p[j] / (n[j] * n[j]) + p[i] / (n[i] * n[i])) * kernel_gradient(r_ij, r, m)
+            f = mass[i] * pressure_acceleration(p[i], n[i], p[j], n[j], mass[i], kernel_gradient(r_ij, r, m))
             if wp.static(pairwise):
                 if r < m.h_int:
                     f += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r)

@@ -381,7 +381,7 @@ class Solver:
         s = self.state
         virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
         wp.launch(self.virial_kernel, dim=s.count, device=self.device,
-                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.p, s.phase, self.phase_solid, self.strength,
+                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.mass, s.n, s.p, s.phase, self.phase_solid, self.strength,
                           self.box, self.model, virial])
         v = s.v.numpy().astype(np.float64)
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
