@@ -200,7 +200,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     """Density, force and lattice-moment kernels with only the switched-on terms compiled in.
 
     ``shape``/``shape_dq`` are the smoothing kernel's Warp functions (kernels.smoothing).
-    Returns (number_density, equation_of_state, acceleration, viscous_moment, pair_virial).
+    Returns (number_density, equation_of_state, wall_pressure, acceleration, viscous_moment, pair_virial).
     """
     eos = terms.eos
     viscous, body_force, walls = terms.viscous, terms.body_force, terms.walls
@@ -248,6 +248,32 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
     @wp.kernel(module="unique")
+    def wall_pressure(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+                      x: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
+                      phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, p: wp.array(dtype=float)):
+        # Adami, Hu and Adams (2012), eq. 27: P_w = sum_f (P_f + rho_f g . (x_w - x_f)) W_wf / sum_f W_wf, the
+        # fluid's pressure field (with its hydrostatic part) carried into the wall, so that fluid near a
+        # wall feels the pressure's tangential gradient as in the bulk
+        i = wp.tid()
+        if phase_solid[phase[i]] == 0:
+            return
+        xi = x[i]
+        s = float(0.0)
+        weight = float(0.0)
+        for k in range(nbr_count[i]):
+            j = nbr[k, i]
+            if phase_solid[phase[j]] != 0:
+                continue
+            r_ij = minimum_image(xi - x[j], box)
+            r = wp.length(r_ij)
+            if r < m.support:
+                w = kernel_value(r, m)
+                s += (p[j] + rho[j] * wp.dot(m.g, r_ij)) * w
+                weight += w
+        if weight > 0.0:
+            p[i] = s / weight
+
+    @wp.kernel(module="unique")
     def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                      x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
@@ -269,11 +295,10 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         ni = n[i]
         pi = p[i]
         mi = mass[i]
-        acc = wp.vec3(0.0)
+        acc = wp.vec3(0.0)  # pressure part [m/s^2]
+        force = wp.vec3(0.0)  # pair forces (viscous, random, pairwise) [N], divided by m_i once at the end
         flux = float(0.0)  # solute mass rate into i [kg/s]
         dn = float(0.0)  # dn_i/dt [1/(m^d s)]
-        if wp.static(body_force):
-            acc = m.g
         amplitude = float(0.0)
         if wp.static(thermal):
             amplitude = wp.sqrt(2.0 * m.kT / dt)
@@ -286,7 +311,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             grad_w = kernel_gradient(r_ij, r, m)
             if wp.static(pairwise):
                 if r < m.h_int:
-                    acc += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r) / mi
+                    force += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r)
             pj = float(0.0)
             nj = float(0.0)
             v_ij = wp.vec3(0.0)
@@ -294,12 +319,12 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             if wp.static(walls):
                 solid = phase_solid[phase[j]] != 0
             if solid:
-                # wall particle j seen from fluid particle i: mirror state across the wall plane
+                # wall particle j seen from fluid particle i: n mirrored, v extrapolated through the wall plane
                 normal = wall_normal[j]
                 d_j = wall_depth[j]
                 d_i = wp.max(wp.dot(r_ij, normal) - d_j, m.wall_dmin)
                 nj = ni
-                pj = pi - rho[i] * wp.dot(m.g, normal) * (d_i + d_j)
+                pj = p[j]  # the fluid's pressure field extrapolated into the wall (wall_pressure)
                 v_ij = wall_ghost_velocity_difference(vi, v[j], d_i, d_j, normal, m)
             else:
                 nj = n[j]
@@ -321,15 +346,18 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                     if not solid:
                         mu = pair_viscosity(mu, phase_mu[phase[j]])
                 gamma = pair_friction(mu, ni, nj, r_ij, grad_w, m.eta2)
-                acc -= (gamma / mi) * v_ij
+                force -= gamma * v_ij
                 if wp.static(thermal):
-                    acc += random_pair_force(gamma, amplitude, noise, sign, m.axes) / mi
+                    force += random_pair_force(gamma, amplitude, noise, sign, m.axes)
             if wp.static(diffusion):
                 if not solid:  # walls are impermeable
                     kappa = pair_conductance(m.diffusivity, rho[i], rho[j], ni, nj, r_ij, grad_w, m.eta2)
                     flux -= kappa * (conc[i] - conc[j])
                     if wp.static(diffusion_noise):
                         flux += random_diffusion_flux(kappa, m.solute_mass, conc[i], conc[j], dt, noise[3], sign)
+        acc += force / mi
+        if wp.static(body_force):
+            acc += m.g
         a[i] = acc
         if wp.static(diffusion):
             dcdt[i] = flux / mi
@@ -389,7 +417,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             w += 0.5 * wp.cw_mul(r_ij, f)
         virial[i] = w
 
-    return number_density, equation_of_state, acceleration, viscous_moment, pair_virial
+    return number_density, equation_of_state, wall_pressure, acceleration, viscous_moment, pair_virial
 
 
 @wp.kernel

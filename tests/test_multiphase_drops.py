@@ -1,4 +1,4 @@
-"""PF-SPH drops (issue 5): static contact angle from both sides with thermal motion, density ratio,
+"""PF-SPH drops (issue 5): static contact angles on both sides of 90 with thermal motion, density ratio,
 bad input. The full studies (R/dx 10-30, five angles, 3D) are ``warpsph validate young-laplace |
 contact-angles``."""
 
@@ -9,10 +9,10 @@ from warpsph.scenarios import get_scenario
 from warpsph.studies_json import depinning_kT, drop_laplace, drop_overrides, laplace_summary, relax, wall_angle
 
 
-def settled_angle(start: str) -> float:
-    """Contact angle [degrees] of a theta0 = 60 drop (R = 12 dx) relaxed from ``start`` with the
-    random stress that frees the contact line, mean of the last fifth."""
-    over = {"shape": "gaussian", "theta0": 60.0, "n_x": 64, "n_y": 28, "drop_radius": 1.2e-4, "start": start,
+def settled_angle(theta0: float, start: str) -> float:
+    """Contact angle [degrees] of a drop (R = 12 dx) relaxed from ``start`` with the random stress
+    that frees the contact line, mean of the last fifth."""
+    over = {"shape": "gaussian", "theta0": theta0, "n_x": 64, "n_y": 28, "drop_radius": 1.2e-4, "start": start,
             "seed": 1}
     over["kT"] = depinning_kT(over, 0.1)
     run = relax("wall_drop", over, "cpu", 6000, 30, wall_angle)
@@ -20,17 +20,18 @@ def settled_angle(start: str) -> float:
     return sum(run["values"][-6:]) / 6
 
 
-def test_thermal_contact_line_settles_to_one_angle_from_both_sides():
-    # Without thermal motion the particle wall pins the contact line: at theta0 = 60 a receding film
-    # stops at 53.3 and a spreading block at 71.8 degrees, 18 apart. At a thermal speed of 0.1 the
-    # capillary speed both settle to one angle (measured 67.7 and 70.5 in this box; 68.4 and 67.5
-    # at R = 20 dx): they must agree within 5 degrees, and lie on the wetting side of 90 (a wrong
-    # sign of cos(theta0) in s_sa - s_sb puts them near 120). The angle itself, 8 degrees above
-    # theta0 at R = 12 and 20 dx, is the model's deviation from Young's law (README, contact angles).
-    film, block = settled_angle("film"), settled_angle("block")
-    print(f"\ntheta0 = 60 with thermal motion: from a film {film:.1f}, from a block {block:.1f}")
-    assert abs(film - block) < 5.0
-    assert 45.0 < min(film, block) and max(film, block) < 85.0
+@pytest.mark.parametrize("theta0", [60.0, 120.0])
+def test_thermal_drop_settles_to_youngs_angle(theta0):
+    # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
+    # both sides of 90, with the contact line moving outward and inward. Without thermal motion
+    # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
+    # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 60.0 and 121.9 (the
+    # angle's sample scatter is ~1 degree, the circle fit's own bias on an ideal lattice drop
+    # <= 1.5); the issue's tolerance is 5. With the wall's pressure mirrored from each fluid
+    # particle (no tangential pressure gradient next to the wall) the block gave 70.5 at 60.
+    theta = settled_angle(theta0, "block")
+    print(f"\ntheta0 = {theta0:g} with thermal motion, from a block: {theta:.1f}")
+    assert abs(theta - theta0) < 5.0
 
 
 def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():

@@ -103,14 +103,31 @@ def interfacial_tension(s: np.ndarray, n: np.ndarray, h_int: float, dim: int, sh
 
 def interface_points(x: np.ndarray, phase: np.ndarray, a: int, b: int, dx: float) -> np.ndarray:
     """Midpoints of the nearest-neighbour pairs (closer than 1.5 dx) of a particle of phase a and
-    one of phase b: points on the a-b interface (no periodic images)."""
+    one of phase b: points on the a-b interface (no periodic images). The pairs are found by
+    binning into cells of 1.5 dx, so the cost is O(N log N)."""
     xa, xb = x[phase == a], x[phase == b]
+    if not len(xa) or not len(xb):
+        return np.zeros((0, x.shape[1]))
+    reach = 1.5 * dx
+    lo = np.minimum(xa.min(axis=0), xb.min(axis=0))
+    cell_a = np.floor((xa - lo) / reach).astype(np.int64)
+    cell_b = np.floor((xb - lo) / reach).astype(np.int64)
+    span = np.maximum(cell_a.max(axis=0), cell_b.max(axis=0)) + 3  # cells per axis, with a margin
+    strides = np.cumprod(np.concatenate([[1], span[:-1]]))
+    key_b = (cell_b + 1) @ strides
+    order = np.argsort(key_b)
+    sorted_b = key_b[order]
     points = []
-    for start in range(0, len(xa), 512):  # blocks bound the memory of the pair table
-        d = xa[start:start + 512, None, :] - xb[None, :, :]
-        i, j = np.nonzero(np.sum(d * d, axis=-1) < (1.5 * dx) ** 2)
-        points.append(xa[start + i] - 0.5 * d[i, j])
-    return np.concatenate(points) if points else np.zeros((0, x.shape[1]))
+    for offset in np.array(np.meshgrid(*[[-1, 0, 1]] * x.shape[1], indexing="ij")).reshape(x.shape[1], -1).T:
+        key_a = (cell_a + 1 + offset) @ strides
+        first, last = np.searchsorted(sorted_b, key_a, "left"), np.searchsorted(sorted_b, key_a, "right")
+        count = last - first
+        i = np.repeat(np.arange(len(xa)), count)  # every a particle with each b particle of the cell
+        j = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+        d = xa[i] - xb[j]
+        close = np.sum(d * d, axis=1) < reach**2
+        points.append(xa[i[close]] - 0.5 * d[close])
+    return np.concatenate(points)
 
 
 def fit_circle(points: np.ndarray) -> tuple:

@@ -368,9 +368,12 @@ class SlabSolver:
                   inputs=[s.v, s.v_carry, s.a, s.phase, sv.phase_solid, sv.clock_dt, sv.clock_step, s.pid, self.fault])
 
     def number_density(self):
-        """n, rho, P of owned particles, copied to the halo."""
+        """n, rho, P of owned particles, copied to the halo; then P of the walls from them."""
         self.solver.number_density()
         self.forward(("n", "rho", "p"))
+        if self.solver.terms.walls:
+            self.solver.wall_pressure()
+            self.forward(("p",))
 
     def initialise(self, dt: float):
         """Forces at t = 0 (noise of step -1), as ``Solver.initialise``."""

@@ -204,8 +204,8 @@ class Solver:
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
-        (self.density_kernel, self.eos_kernel, self.acceleration_kernel, self.moment_kernel,
-         self.virial_kernel) = fluid_kernels(self.cfg)
+        (self.density_kernel, self.eos_kernel, self.wall_pressure_kernel, self.acceleration_kernel,
+         self.moment_kernel, self.virial_kernel) = fluid_kernels(self.cfg)
         self.strength = wp.array(np.asarray(self.cfg.strength, dtype=np.float32), dtype=float, device=self.device)
         self.phase_rho0 = wp.array(self.cfg.densities().astype(np.float32), dtype=float, device=self.device)
         self.phase_mu = wp.array((self.cfg.densities() * self.cfg.nu).astype(np.float32), dtype=float,
@@ -223,6 +223,10 @@ class Solver:
         return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.box, self.model, s.n,
                 s.rho, s.p]
 
+    def _wall_pressure_inputs(self):
+        s, nl = self.state, self.verlet
+        return [nl.nbr, nl.count, s.x, s.rho, s.phase, self.phase_solid, self.box, self.model, s.p]
+
     def _eos_inputs(self):
         s = self.state
         return [s.n, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.model, s.rho, s.p]
@@ -234,6 +238,7 @@ class Solver:
             wp.launch(self.eos_kernel, dim=self.state.count, inputs=self._eos_inputs(), device=self.device)
         else:
             self.number_density()
+        self.wall_pressure()
 
     def _acceleration_inputs(self):
         s, nl = self.state, self.verlet
@@ -276,6 +281,12 @@ class Solver:
     def number_density(self):
         """n, rho and P of the fluid particles at the current positions and Verlet list."""
         wp.launch(self.density_kernel, dim=self.state.count, inputs=self._density_inputs(), device=self.device)
+
+    def wall_pressure(self):
+        """P of the wall particles from the fluid's current pressure field (nothing without walls)."""
+        if self.terms.walls:
+            wp.launch(self.wall_pressure_kernel, dim=self.state.count, inputs=self._wall_pressure_inputs(),
+                      device=self.device)
 
     def acceleration(self):
         """a (and dC/dt) of the fluid particles from the current n, P, v, C, with the noise of the
@@ -322,6 +333,7 @@ class Solver:
         Their noise is that of step -1 (counter 2^32 - 1)."""
         self.set_clock(dt, -1)
         self.number_density()
+        self.wall_pressure()
         self.acceleration()
 
     def _record_step(self):
@@ -341,6 +353,8 @@ class Solver:
                        rec(self.eos_kernel, self._eos_inputs())]
         else:
             density = [rec(self.density_kernel, self._density_inputs())]
+        if self.terms.walls:
+            density.append(rec(self.wall_pressure_kernel, self._wall_pressure_inputs()))
         acceleration = rec(self.acceleration_kernel, self._acceleration_inputs())
         steps = [kick, drift, *density, acceleration, kick]
         if self.terms.diffusion:
