@@ -25,9 +25,9 @@ def test_thermal_drop_settles_to_youngs_angle(theta0):
     # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
     # both sides of 90, with the contact line moving outward and inward. Without thermal motion
     # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
-    # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 60.0 and 121.9 (the
-    # angle's sample scatter is ~1 degree, the circle fit's own bias on an ideal lattice drop
-    # <= 1.5); the tolerance is 5. With the wall's pressure mirrored from each fluid
+    # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 62.1 and 121.5 (60.0
+    # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit's own
+    # bias on an ideal lattice drop is <= 1.5); the tolerance is 5. With the wall's pressure mirrored from each fluid
     # particle (no tangential pressure gradient next to the wall) the block gave 70.5 at 60.
     theta = settled_angle(theta0, "block")
     print(f"\ntheta0 = {theta0:g} with thermal motion, from a block: {theta:.1f}")
