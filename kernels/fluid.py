@@ -43,13 +43,15 @@ class FluidModel:
     """Constants of a weakly compressible fluid (SI units)."""
 
     support: float  # kernel support radius r_c [m]
+    inv_support: float  # 1 / r_c [1/m]
     w_norm: float  # sigma_d / h^d [1/m^d]
+    grad_norm: float  # w_norm / r_c [1/m^(d+1)]
     rho0: float  # reference density [kg/m^3]
     c2: float  # sound speed squared [m^2/s^2]
     tait_gamma: float  # Tait exponent (EOS_TAIT only)
     mu: float  # dynamic viscosity [Pa s]
     nu: float  # kinematic viscosity [m^2/s]
-    eta2: float  # viscous regulariser eta^2 = 0.01 h^2 [m^2]
+    eta2: float  # viscous regulariser eta^2 = (0.01 h)^2 [m^2]
     g: wp.vec3  # body force per unit mass [m/s^2]
     wall_dmin: float  # smallest fluid-wall distance used in the wall extrapolation [m]
     kT: float  # thermal energy kB T [J]
@@ -211,11 +213,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
 
     @wp.func
     def kernel_value(r: float, m: FluidModel) -> float:
-        return m.w_norm * wp.static(shape)(r / m.support)
+        return m.w_norm * wp.static(shape)(r * m.inv_support)
 
     @wp.func
     def kernel_gradient(r_ij: wp.vec3, r: float, m: FluidModel) -> wp.vec3:
-        return (m.w_norm / (m.support * r) * wp.static(shape_dq)(r / m.support)) * r_ij
+        return (m.grad_norm / r * wp.static(shape_dq)(r * m.inv_support)) * r_ij  # one division per pair
 
     @wp.kernel(module="unique")
     def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),

@@ -127,7 +127,9 @@ class FluidConfig:
         k = get_kernel(self.kernel)
         m = fluid.FluidModel()
         m.support = self.support
+        m.inv_support = 1.0 / self.support
         m.w_norm = k.norm(self.dim, self.h)
+        m.grad_norm = m.w_norm / self.support
         m.rho0 = self.rho0
         m.c2 = self.sound_speed**2
         m.tait_gamma = 7.0
