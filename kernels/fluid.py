@@ -253,7 +253,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     def wall_pressure(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                       x: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                       phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, p: wp.array(dtype=float)):
-        # Adami, Hu and Adams (2012), eq. 27: P_w = sum_f (P_f + rho_f g . (x_w - x_f)) W_wf / sum_f W_wf, the
+        # Adami, Hu and Adams (2012, JCP 231, 7057): P_w = sum_f (P_f + rho_f g . (x_w - x_f)) W_wf / sum_f W_wf, the
         # fluid's pressure field (with its hydrostatic part) carried into the wall, so that fluid near a
         # wall feels the pressure's tangential gradient as in the bulk
         i = wp.tid()
