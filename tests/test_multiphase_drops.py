@@ -26,8 +26,8 @@ def test_thermal_drop_settles_to_youngs_angle(theta0):
     # both sides of 90, with the contact line moving outward and inward. Without thermal motion
     # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
     # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 62.1 and 121.5 (60.0
-    # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit's own
-    # bias on an ideal lattice drop is <= 1.5); the tolerance is 5. With the wall's
+    # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit reads
+    # ideal lattice caps of this size within 1.5); the tolerance is 5. With the wall's
     # pressure mirrored from each fluid particle (no tangential pressure gradient next to the
     # wall) the block gave 70.5 at 60.
     theta = settled_angle(theta0, "block")

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from warpsph.multiphase import interfacial_tension, pairwise_strengths, shape_moment
+from warpsph.multiphase import contact_angle, interfacial_tension, pairwise_strengths, shape_moment
 from warpsph.params import ParameterError
 
 
@@ -60,3 +60,31 @@ def test_facing_half_lattices_hold_the_seeds_interaction_energy(shape):
     energy = sum(np.interp(np.sqrt(i**2 + (k + l + 1.0) ** 2), z, tail, right=0.0).sum()
                  for k in range(5) for l in range(5))
     assert abs(energy / ((2 / 3) * shape_moment(shape, 3, h)) - 1) < 0.03
+
+
+@pytest.mark.parametrize("dim,theta", [(2, 30.0), (2, 90.0), (2, 150.0), (3, 60.0), (3, 120.0)])
+def test_contact_angle_of_an_ideal_lattice_cap(dim, theta):
+    # The measurement itself, at the contact-angle study's sizes (drop of R = 20 dx in 2D, 10 dx
+    # in 3D): lattice particles inside a circular (spherical) cap of angle theta on the wall y = 0
+    # are fluid a; the circle (sphere) fit to the a-b interface midpoints above h_int = 4.5 dx,
+    # mean of three placements against the lattice, reads within 1 degree of theta (measured
+    # 30.2, 90.3, 150.3 in 2D; 60.7, 120.2 in 3D). A wrong sign or a fit through the wall layer
+    # is off by tens of degrees; smaller drops read high (R = 12 dx, 30 degrees: 34.7).
+    dx, size = 1e-5, (20 if dim == 2 else 10)
+    n = {2: 240 if theta < 45 else 120, 3: 48}[dim]
+    axes = [np.arange(n), np.arange(48 if dim == 2 else 28)] + ([np.arange(n)] if dim == 3 else [])
+    x = (np.array(np.meshgrid(*axes, indexing="ij")).reshape(dim, -1).T + 0.5) * dx
+    t, c = math.radians(theta), math.cos(math.radians(theta))
+    if dim == 2:  # the cap has the area of a half-disk (volume of a half-ball) of radius size dx
+        radius = size * dx * math.sqrt(math.pi / 2 / (t - math.sin(t) * c))
+    else:
+        radius = size * dx * (2 / ((1 - c) ** 2 * (2 + c))) ** (1 / 3)
+    rng = np.random.default_rng(0)
+    angles = []
+    for _ in range(3):
+        centre = (n / 2 + rng.uniform(-0.5, 0.5, dim)) * dx
+        centre[1] = -c * radius
+        phase = np.where(np.linalg.norm(x - centre, axis=1) < radius, 0, 1)
+        angles.append(contact_angle(x, phase, 0, 1, dx, 0.0, 4.5 * dx, n * dx))
+    print(f"\n{dim}D ideal cap theta = {theta:g}: measured {np.round(angles, 1)}")
+    assert abs(np.mean(angles) - theta) < 2.0
