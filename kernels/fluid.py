@@ -220,7 +220,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         return (m.grad_norm / r * wp.static(shape_dq)(r * m.inv_support)) * r_ij  # one division per pair
 
     @wp.kernel(module="unique")
-    def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+    def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                        x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), phase_rho0: wp.array(dtype=float), box: Box,
                        m: FluidModel, n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float)):
@@ -230,9 +230,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             return
         xi = x[i]
         s = kernel_value(0.0, m)  # self
-        for k in range(nbr_count[i]):
-            r = wp.length(minimum_image(xi - x[nbr[k, i]], box))
-            if r < m.support:
+        c = i // cluster
+        for k in range(nbr_count[c]):
+            j = nbr[k, c]
+            r = wp.length(minimum_image(xi - x[j], box))
+            if r < m.support and j != i:
                 s += kernel_value(r, m)
         n[i] = s
         rho[i] = mass[i] * s
@@ -250,7 +252,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
     @wp.kernel(module="unique")
-    def wall_pressure(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+    def wall_pressure(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                       x: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                       phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, p: wp.array(dtype=float)):
         # Adami, Hu and Adams (2012, JCP 231, 7057): P_w = sum_f (P_f + rho_f g . (x_w - x_f)) W_wf / sum_f W_wf, the
@@ -262,8 +264,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         xi = x[i]
         s = float(0.0)
         weight = float(0.0)
-        for k in range(nbr_count[i]):
-            j = nbr[k, i]
+        c = i // cluster
+        for k in range(nbr_count[c]):
+            j = nbr[k, c]
+            if j == i:  # the cluster's list holds its own members
+                continue
             if phase_solid[phase[j]] != 0:
                 continue
             r_ij = minimum_image(xi - x[j], box)
@@ -276,7 +281,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             p[i] = s / weight
 
     @wp.kernel(module="unique")
-    def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+    def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                      x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
                      phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
@@ -304,8 +309,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         amplitude = float(0.0)
         if wp.static(thermal):
             amplitude = wp.sqrt(2.0 * m.kT / dt)
-        for k in range(nbr_count[i]):
-            j = nbr[k, i]
+        c = i // cluster
+        for k in range(nbr_count[c]):
+            j = nbr[k, c]
+            if j == i:  # the cluster's list holds its own members
+                continue
             r_ij = minimum_image(xi - x[j], box)
             r = wp.length(r_ij)
             if r >= m.support:
@@ -367,7 +375,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             dndt[i] = dn
 
     @wp.kernel(module="unique")
-    def viscous_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+    def viscous_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                        x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, dim: float,
                        moment: wp.array(dtype=float)):
@@ -378,8 +386,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             return
         xi = x[i]
         s = float(0.0)
-        for k in range(nbr_count[i]):
-            j = nbr[k, i]
+        c = i // cluster
+        for k in range(nbr_count[c]):
+            j = nbr[k, c]
+            if j == i:  # the cluster's list holds its own members
+                continue
             r_ij = minimum_image(xi - x[j], box)
             r = wp.length(r_ij)
             if r >= m.support:
@@ -392,7 +403,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         moment[i] = s / dim
 
     @wp.kernel(module="unique")
-    def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+    def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                     x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), n: wp.array(dtype=float),
                     p: wp.array(dtype=float),
                     phase: wp.array(dtype=wp.int32), phase_solid: wp.array(dtype=wp.int32),
@@ -404,8 +415,11 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             return
         xi = x[i]
         w = wp.vec3(0.0)
-        for k in range(nbr_count[i]):
-            j = nbr[k, i]
+        c = i // cluster
+        for k in range(nbr_count[c]):
+            j = nbr[k, c]
+            if j == i:  # the cluster's list holds its own members
+                continue
             if phase_solid[phase[j]] != 0:
                 continue
             r_ij = minimum_image(xi - x[j], box)

@@ -75,6 +75,15 @@ def test_hash_grid_matches_brute_force(dim, periodic, device):
     nbr, cnt = nl.nbr.numpy(), nl.count.numpy()
     for i in range(n):
         assert set(nbr[:cnt[i], i].tolist()) == expected[i], f"particle {i} (Verlet list)"
+    # one list per cluster of 8: every neighbour of every member, once
+    nl = VerletList(grid, make_box(lo, hi, per), n, cluster=8)
+    nl.build(xw, wp.zeros_like(xw))
+    nbr, cnt = nl.nbr.numpy(), nl.count.numpy()
+    assert len(cnt) == -(-n // 8)
+    for c in range(len(cnt)):
+        found = nbr[:cnt[c], c].tolist()
+        assert len(found) == len(set(found)), f"cluster {c} listed a neighbour twice"
+        assert set(found) == set().union(*expected[8 * c:8 * c + 8]), f"cluster {c}"
 
 
 def test_periodic_length_below_two_radii_is_rejected():
@@ -106,3 +115,25 @@ def test_list_rebuilt_only_when_particles_moved(v_rms, rebuilt):
     solver.advance(dt, 0, 200)
     solver.check()  # no particle passed the drift's limit between checks
     assert (solver.builds > 1) == rebuilt  # the first build is the calibration's
+
+
+@pytest.mark.parametrize("name,overrides", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}),
+                                            ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24})])
+def test_cluster_lists_give_the_same_forces(name, overrides):
+    # Shared lists change only the order of the pair sums: n and a agree to float32 rounding
+    sc = get_scenario(name)
+    results = []
+    for cluster in (1, 8):
+        setup = sc.setup(resolve(sc.params, overrides))
+        solver = Solver(ParticleState.from_numpy(setup.particles, "cpu"), setup.fluid, setup.domain, "cpu",
+                        cluster=cluster)
+        solver.calibrate_mass()
+        dt = min(setup.fluid.dt_limits().values())
+        solver.initialise(dt)
+        solver.advance(dt, 0, 20)
+        solver.check()
+        order = np.argsort(solver.state.pid.numpy())
+        results.append((solver.state.n.numpy()[order], solver.state.a.numpy()[order]))
+    (n1, a1), (n8, a8) = results
+    assert np.allclose(n8, n1, rtol=1e-5)
+    assert np.abs(a8 - a1).max() <= 1e-4 * np.abs(a1).max()

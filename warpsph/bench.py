@@ -36,6 +36,9 @@ VARIANTS = {
     "continuity+graph": (GRAPH, "box", {"density": "continuity"}, {}),  # one neighbour pass per step
     "wendland+continuity+graph": (GRAPH, "box", {"kernel": "wendland_c2", "h_over_dx": 1.5, "density": "continuity"},
                                   {}),
+    # one Verlet list per cluster of 8 or 16 cell-sorted particles: memory against speed
+    "cluster8+continuity+graph": ({**GRAPH, "cluster": 8}, "box", {"density": "continuity"}, {}),
+    "cluster16+continuity+graph": ({**GRAPH, "cluster": 16}, "box", {"density": "continuity"}, {}),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, {"diffusivity": 0.0, "solute_mass": 0.0}),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, {"kT": 4.11e-21}),

@@ -47,21 +47,32 @@ def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3
 
 @wp.kernel
 def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
-                      box: Box, radius: float, nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
-                      x_built: wp.array(dtype=wp.vec3), longest: wp.array(dtype=wp.int32)):
-    """Every j != i with |r_ij| < radius (minimum image), in the grid's query order."""
-    i = wp.tid()
-    xi = x[i]
+                      box: Box, radius: float, cluster: int, nbr: wp.array2d(dtype=wp.int32),
+                      nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
+                      longest: wp.array(dtype=wp.int32)):
+    """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
+    ``radius`` (minimum image) of a member other than j, once, added by the first such member in
+    the grid's query order. K = 1: every j != i with |r_ij| < radius."""
+    c = wp.tid()
+    first = c * cluster
+    last = wp.min(first + cluster, x.shape[0])
     capacity = nbr.shape[0]
-    c = int(0)
-    for j in wp.hash_grid_query(grid, q[i], query_radius):
-        if j != i and wp.length(minimum_image(xi - x[j], box)) < radius:
-            if c < capacity:
-                nbr[c, i] = j
-            c += 1
-    nbr_count[i] = c
-    x_built[i] = xi
-    wp.atomic_max(longest, 0, c)
+    count = int(0)
+    for m in range(first, last):
+        xm = x[m]
+        for j in wp.hash_grid_query(grid, q[m], query_radius):
+            if j != m and wp.length(minimum_image(xm - x[j], box)) < radius:
+                listed = bool(False)  # already added by an earlier member
+                for e in range(first, m):
+                    if e != j and wp.length(minimum_image(x[e] - x[j], box)) < radius:
+                        listed = True
+                if not listed:
+                    if count < capacity:
+                        nbr[count, c] = j
+                    count += 1
+        x_built[m] = xm
+    nbr_count[c] = count
+    wp.atomic_max(longest, 0, count)
 
 
 @wp.kernel
@@ -125,14 +136,19 @@ class NeighbourGrid:
 
 
 class VerletList:
-    """Neighbours within ``radius`` of every particle; the capacity grows to fit the longest list."""
+    """Neighbours within ``radius`` of every particle, one list per cluster of ``cluster``
+    consecutive particles (the union of its members' neighbours; a pass skips j == i). With
+    particles sorted into cells, clusters of K share their index and position loads and need
+    about 1/K of the memory of per-particle lists for K = 1 ... 16 times 1 ... 2.7 the entries
+    per thread (bench/NOTES.md). The capacity grows to fit the longest list."""
 
-    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32):
-        self.grid, self.box, self.device = grid, box, grid.device
-        self.count = wp.zeros(count, dtype=wp.int32, device=self.device)
+    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1):
+        self.grid, self.box, self.device, self.cluster = grid, box, grid.device, int(cluster)
+        clusters = -(-count // self.cluster)
+        self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
         self._moved = wp.zeros(1, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
-        self.nbr = wp.zeros((capacity, count), dtype=wp.int32, device=self.device)
+        self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
 
     def build(self, x: wp.array, x_built: wp.array) -> bool:
         """Rebuild from positions x [m], copied to ``x_built``; True when the list was reallocated
@@ -141,13 +157,13 @@ class VerletList:
         grown = False
         while True:
             self._longest.zero_()
-            wp.launch(build_verlet_list, dim=x.shape[0], device=self.device,
+            wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
                       inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x, self.box,
-                              self.grid.radius, self.nbr, self.count, x_built, self._longest])
+                              self.grid.radius, self.cluster, self.nbr, self.count, x_built, self._longest])
             longest = int(self._longest.numpy()[0])
             if longest <= self.nbr.shape[0]:
                 return grown
-            self.nbr = wp.zeros((int(longest * 1.1) + 1, x.shape[0]), dtype=wp.int32, device=self.device)
+            self.nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
             grown = True
 
     def moved(self, x: wp.array, x_built: wp.array, length: float, count: int) -> bool:

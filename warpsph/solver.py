@@ -191,6 +191,7 @@ class Solver:
     reorder: bool = True
     graph: bool = True  # capture the step as a CUDA graph (CUDA devices only)
     skin: float = 0.1  # Verlet skin / support radius
+    cluster: int = 1  # particles sharing one Verlet list (neighbours.VerletList; > 1 needs ``reorder``)
     grid: NeighbourGrid = field(init=False)
 
     def __post_init__(self):
@@ -202,7 +203,10 @@ class Solver:
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
                                   radius=self.cfg.support * (1 + self.skin), count=self.state.count,
                                   dim=self.cfg.dim, device=self.device)
-        self.verlet = VerletList(self.grid, self.box, self.state.count)
+        if not (self.cluster == 1 or (self.reorder and 1 < self.cluster <= 64)):
+            raise ParameterError(f"parameter 'cluster' = {self.cluster!r} is not allowed: must be 1, or 2 ... 64 "
+                                 f"with particles sorted into cells (reorder)")
+        self.verlet = VerletList(self.grid, self.box, self.state.count, cluster=self.cluster)
         self.phase_solid = wp.array(np.asarray(self.cfg.phase_solid, dtype=np.int32), dtype=wp.int32,
                                     device=self.device)
         self.terms = self.cfg.terms()
@@ -222,12 +226,12 @@ class Solver:
 
     def _density_inputs(self):
         s, nl = self.state, self.verlet
-        return [nl.nbr, nl.count, s.x, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.box, self.model, s.n,
+        return [nl.nbr, nl.count, nl.cluster, s.x, s.mass, s.phase, self.phase_solid, self.phase_rho0, self.box, self.model, s.n,
                 s.rho, s.p]
 
     def _wall_pressure_inputs(self):
         s, nl = self.state, self.verlet
-        return [nl.nbr, nl.count, s.x, s.rho, s.phase, self.phase_solid, self.box, self.model, s.p]
+        return [nl.nbr, nl.count, nl.cluster, s.x, s.rho, s.phase, self.phase_solid, self.box, self.model, s.p]
 
     def _eos_inputs(self):
         s = self.state
@@ -244,7 +248,7 @@ class Solver:
 
     def _acceleration_inputs(self):
         s, nl = self.state, self.verlet
-        return [nl.nbr, nl.count, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
+        return [nl.nbr, nl.count, nl.cluster, s.x, s.v, s.mass, s.n, s.rho, s.p, s.phase, self.phase_solid, s.wall_normal,
                 s.wall_depth, s.pid, s.conc, self.box, self.model, self.clock_dt, self.clock_step, self.strength,
                 self.phase_mu, s.a, s.dcdt, s.dndt]
 
@@ -325,7 +329,7 @@ class Solver:
         s = self.state
         moment = wp.zeros(s.count, dtype=float, device=self.device)
         wp.launch(self.moment_kernel, dim=s.count, device=self.device,
-                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.n, s.phase, self.phase_solid, self.box,
+                  inputs=[self.verlet.nbr, self.verlet.count, self.verlet.cluster, s.x, s.n, s.phase, self.phase_solid, self.box,
                           self.model, float(self.cfg.dim), moment])
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
         return float(np.median(moment.numpy()[fluid_mask]))
@@ -397,7 +401,8 @@ class Solver:
         s = self.state
         virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
         wp.launch(self.virial_kernel, dim=s.count, device=self.device,
-                  inputs=[self.verlet.nbr, self.verlet.count, s.x, s.mass, s.n, s.p, s.phase, self.phase_solid, self.strength,
+                  inputs=[self.verlet.nbr, self.verlet.count, self.verlet.cluster, s.x, s.mass, s.n, s.p, s.phase,
+                          self.phase_solid, self.strength,
                           self.box, self.model, virial])
         v = s.v.numpy().astype(np.float64)
         fluid_mask = self.cfg.phase_solid_mask(s.phase.numpy()) == 0
