@@ -12,8 +12,8 @@ The SPH passes do not query the grid: they walk a Verlet list of every particle 
 ``r_c + skin``, built from the grid, with particles sorted into cell order at each build. The
 list is valid while no particle has moved more than skin / 2 since the build (checked in the
 drift); the solver rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger.
-Lists are stored column-major, ``nbr[k, i]``, so that the threads of a warp read their k-th
-neighbours from one cache line.
+Lists are stored column-major, ``nbr[k, c]`` for particle (or cluster of particles) c, so that
+the threads of a warp read their k-th neighbours from one cache line.
 """
 
 import math
