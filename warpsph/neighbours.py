@@ -138,9 +138,10 @@ class NeighbourGrid:
 class VerletList:
     """Neighbours within ``radius`` of every particle, one list per cluster of ``cluster``
     consecutive particles (the union of its members' neighbours; a pass skips j == i). With
-    particles sorted into cells, clusters of K share their index and position loads and need
-    about 1/K of the memory of per-particle lists for K = 1 ... 16 times 1 ... 2.7 the entries
-    per thread (bench/NOTES.md). The capacity grows to fit the longest list."""
+    particles sorted into cells the K threads of a cluster share their index and position
+    loads; in a 3D box a list of K = 8 (16) holds 2.3 (2.8) times the entries of one particle's
+    and takes 0.39 (0.22) of the memory (bench/NOTES.md). The capacity grows to fit the longest
+    list."""
 
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1):
         self.grid, self.box, self.device, self.cluster = grid, box, grid.device, int(cluster)
