@@ -26,6 +26,8 @@ from warpsph.kernels.geometry import Box, minimum_image, outside_box, wrap_perio
 from warpsph.kernels.multiphase import SHAPES, pairwise_force
 from warpsph.kernels.philox import pair_noise, vec2u
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
+
 EOS_LINEAR = 0
 EOS_TAIT = 1
 
@@ -219,7 +221,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
     def kernel_gradient(r_ij: wp.vec3, r: float, m: FluidModel) -> wp.vec3:
         return (m.grad_norm / r * wp.static(shape_dq)(r * m.inv_support)) * r_ij  # one division per pair
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def number_density(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                        x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), phase_rho0: wp.array(dtype=float), box: Box,
@@ -240,7 +242,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         rho[i] = mass[i] * s
         p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def equation_of_state(n: wp.array(dtype=float), mass: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                           phase_solid: wp.array(dtype=wp.int32), phase_rho0: wp.array(dtype=float), m: FluidModel,
                           rho: wp.array(dtype=float), p: wp.array(dtype=float)):
@@ -251,7 +253,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         rho[i] = mass[i] * n[i]
         p[i] = pressure_from_density(rho[i] / phase_rho0[phase[i]], m, wp.static(eos))
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def wall_pressure(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                       x: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                       phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, p: wp.array(dtype=float)):
@@ -280,7 +282,10 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         if weight > 0.0:
             p[i] = s / weight
 
-    @wp.kernel(module="unique")
+    # at most 64 registers: with the random stress and two phases the pass needs 79-82 (sm_90), which
+    # leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8 more
+    # instructions of spill code
+    @wp.kernel(module="unique", enable_backward=False, cuda_max_registers=64)
     def acceleration(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                      x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                      n: wp.array(dtype=float), rho: wp.array(dtype=float), p: wp.array(dtype=float),
@@ -374,7 +379,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         if wp.static(continuity):
             dndt[i] = dn
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def viscous_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                        x: wp.array(dtype=wp.vec3), n: wp.array(dtype=float), phase: wp.array(dtype=wp.int32),
                        phase_solid: wp.array(dtype=wp.int32), box: Box, m: FluidModel, dim: float,
@@ -402,7 +407,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             s -= wp.dot(r_ij, kernel_gradient(r_ij, r, m)) * r2 / ((r2 + m.eta2) * nj)
         moment[i] = s / dim
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def pair_virial(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32), cluster: int,
                     x: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), n: wp.array(dtype=float),
                     p: wp.array(dtype=float),

@@ -20,6 +20,8 @@ import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
+
 INTERIOR = 0
 DIRICHLET = 1
 NEUMANN = 2
@@ -38,7 +40,7 @@ def make_nonlocal_kernels(*, shape, shape_dq):
     def kernel_gradient(r_ij: wp.vec3, r: float, support: float, w_norm: float) -> wp.vec3:
         return (w_norm / (support * r) * wp.static(shape_dq)(r / support)) * r_ij
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def diffusion_rate(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                        x: wp.array(dtype=wp.vec3), kind: wp.array(dtype=wp.int32), k: wp.array(dtype=float),
                        c: wp.array(dtype=float), mirror: wp.array(dtype=wp.int32), offset: wp.array(dtype=float),
@@ -64,7 +66,7 @@ def make_nonlocal_kernels(*, shape, shape_dq):
                 rate += w * (c[i] - c[j])
         dcdt[i] = rate
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def operator_moment(nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
                         x: wp.array(dtype=wp.vec3), box: Box, support: float, w_norm: float, volume: float,
                         dim: float, moment: wp.array(dtype=float)):

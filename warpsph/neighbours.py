@@ -24,6 +24,8 @@ import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
+
 
 @wp.kernel
 def cell_order(grid: wp.uint64, order: wp.array(dtype=wp.int32)):
