@@ -7,7 +7,7 @@ import warp as wp
 
 from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
-from warpsph.params import resolve
+from warpsph.params import ParameterError, resolve
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import ParticleState
@@ -137,3 +137,12 @@ def test_cluster_lists_give_the_same_forces(name, overrides):
     (n1, a1), (n8, a8) = results
     assert np.allclose(n8, n1, rtol=1e-5)
     assert np.abs(a8 - a1).max() <= 1e-4 * np.abs(a1).max()
+
+
+@pytest.mark.parametrize("cluster,reorder", [(8, False), (0, True), (65, True)])
+def test_bad_cluster_is_rejected(cluster, reorder):
+    box = get_scenario("box")
+    setup = box.setup(resolve(box.params, {"dim": 2, "n_side": 8}))
+    with pytest.raises(ParameterError, match=f"parameter 'cluster' = {cluster}"):
+        Solver(ParticleState.from_numpy(setup.particles, "cpu"), setup.fluid, setup.domain, "cpu", reorder=reorder,
+               cluster=cluster)
