@@ -120,7 +120,10 @@ def test_list_rebuilt_only_when_particles_moved(v_rms, rebuilt):
 @pytest.mark.parametrize("name,overrides", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}),
                                             ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24})])
 def test_cluster_lists_give_the_same_forces(name, overrides):
-    # Shared lists change only the order of the pair sums: n and a agree to float32 rounding
+    # Shared lists change only the order of the pair sums: n and a agree to float32 rounding. n is
+    # a sum of positive terms (1e-5 relative, ~100 terms of 6e-8 each); a is a sum of pressure and
+    # viscous terms that cancel, so its rounding is measured against the largest |a| (1e-4); a
+    # missed or doubled neighbour changes n by one kernel value, ~1e-2
     sc = get_scenario(name)
     results = []
     for cluster in (1, 8):
