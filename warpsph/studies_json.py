@@ -127,6 +127,10 @@ def depinning_kT(overrides: dict, thermal_speed: float) -> float:
     return fluid.rho0 * fluid.dx**fluid.dim * (thermal_speed * fluid.v_max) ** 2
 
 
+WALL_DROP_STARTS = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
+                    150: ("block", "column")}  # a start below and one above theta0 for each angle
+
+
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
                    angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx dx in
@@ -136,8 +140,6 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
     random stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and
     both starts settle to one angle. The measured angle is the mean of the two settled angles
     (each the mean over the last fifth of the run), half their difference its uncertainty."""
-    starts = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "column"), 120: ("block", "column"),
-              150: ("block", "column")}
     r3 = radius_dx // 2
     cases = [(2, theta, {"n_x": 6 * radius_dx, "n_y": int(2.4 * radius_dx), "drop_radius": radius_dx * 1e-5})
              for theta in (30, 60, 90, 120, 150)]
@@ -146,7 +148,7 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
         if dim not in dims or theta not in angles:
             continue
         sides = []
-        for start in starts[theta]:
+        for start in WALL_DROP_STARTS[theta]:
             over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **extra}
             over["kT"] = depinning_kT(over, thermal_speed)
             run = relax("wall_drop", over, device, steps if dim == 2 else steps // 2, 50, wall_angle)
@@ -158,8 +160,8 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
                           "failure": run["failure"]})
             log(f"{dim}D theta0 = {theta}, from a {start}: theta = {last:.1f} (last fifth; {last - before:+.2f} over "
                 f"the one before: {'settled' if sides[-1]['settled'] else 'NOT settled'}) {run['failure']}")
-        mid = 0.5 * (sides[0]["theta"] + sides[1]["theta"])
-        half = 0.5 * abs(sides[0]["theta"] - sides[1]["theta"])
+        thetas = [side["theta"] for side in sides]
+        mid, half = 0.5 * (max(thetas) + min(thetas)), 0.5 * (max(thetas) - min(thetas))
         table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half, "sides": sides}
         log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
 
