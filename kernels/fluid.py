@@ -62,6 +62,7 @@ class FluidModel:
     key: vec2u  # Philox key of the run seed
     axes: wp.vec3  # 1 on the dim active axes, 0 on the others (2D: z)
     h_int: float  # pairwise-force cut-off [m]
+    inv_h_int: float  # 1 / h_int [1/m] (0 without pairwise forces)
     p_background: float  # background pressure added by the equation of state [Pa]
 
 
@@ -326,7 +327,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             grad_w = kernel_gradient(r_ij, r, m)
             if wp.static(pairwise):
                 if r < m.h_int:
-                    force += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r)
+                    force += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r * m.inv_h_int), r_ij, r)
             pj = float(0.0)
             nj = float(0.0)
             v_ij = wp.vec3(0.0)
@@ -434,7 +435,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             f = mass[i] * pressure_acceleration(p[i], n[i], p[j], n[j], mass[i], kernel_gradient(r_ij, r, m))
             if wp.static(pairwise):
                 if r < m.h_int:
-                    f += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r, m.h_int), r_ij, r)
+                    f += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r * m.inv_h_int), r_ij, r)
             w += 0.5 * wp.cw_mul(r_ij, f)
         virial[i] = w
 

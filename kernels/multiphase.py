@@ -8,23 +8,21 @@ import warp as wp
 
 
 @wp.func
-def cosine_shape(r: float, h_int: float) -> float:
-    """phi(r) = cos(3 pi r / (2 h_int)), r <= h_int (seed, slide 18)."""
-    if r > h_int:
+def cosine_shape(q: float) -> float:
+    """phi = cos(3 pi q / 2) at q = r / h_int <= 1 (seed, slide 18)."""
+    if q > 1.0:
         return 0.0
-    return wp.cos(4.71238898038469 * r / h_int)
+    return wp.cos(4.71238898038469 * q)
 
 
 @wp.func
-def gaussian_shape(r: float, h_int: float) -> float:
-    """Difference of gaussians, core eps0 = eps/2, eps = h_int/3, changing sign at h_int/3."""
-    if r > h_int:
+def gaussian_shape(q: float) -> float:
+    """Difference of gaussians at q = r / h_int <= 1, core eps0 = eps/2, eps = h_int/3, changing sign
+    at q = 1/3: e^(3/2) exp(-18 q^2) - exp(-9 q^2 / 2) = u (e^(3/2) u^3 - 1), u = exp(-9 q^2 / 2)."""
+    if q > 1.0:
         return 0.0
-    eps = h_int / 3.0
-    eps0 = 0.5 * eps
-    z0 = h_int / 3.0
-    amp = wp.exp(-z0 * z0 / (2.0 * eps * eps) + z0 * z0 / (2.0 * eps0 * eps0))
-    return amp * wp.exp(-r * r / (2.0 * eps0 * eps0)) - wp.exp(-r * r / (2.0 * eps * eps))
+    u = wp.exp(-4.5 * q * q)
+    return u * (4.4816890703380645 * u * u * u - 1.0)
 
 
 @wp.func

@@ -144,6 +144,7 @@ class FluidConfig:
         m.key = seed_key(self.seed)
         m.axes = wp.vec3(1.0, 1.0, 1.0 if self.dim == 3 else 0.0)
         m.h_int = self.h_int
+        m.inv_h_int = 1.0 / self.h_int if self.h_int > 0 else 0.0
         m.p_background = self.p_background
         return m
 
