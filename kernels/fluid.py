@@ -104,19 +104,25 @@ def pressure_from_density(rho_ratio: float, m: FluidModel, eos: int) -> float:
 
 
 @wp.func
-def pressure_acceleration(p_i: float, n_i: float, p_j: float, n_j: float, m_i: float,
-                          grad_w: wp.vec3) -> wp.vec3:
-    """Seed, SPH discretization: dv_i/dt = -sum_j (P_j/n_j^2 + P_i/n_i^2) grad W_ij / m_i.
-    Divided in the order P / (n m) / n: P / n^2 alone falls below float32's normal range at
-    micrometre spacings (n ~ 1e18 /m^3), where every operation on it takes a slow path."""
-    return -(p_j / (n_j * m_i) / n_j + p_i / (n_i * m_i) / n_i) * grad_w
+def pressure_per_n2m(p: float, inv_n: float, inv_m: float) -> float:
+    """P / (n^2 m_i) [m^(d+2)/s^2] from the reciprocals 1/n and 1/m_i, multiplied as P / (n m) / n:
+    P / n^2 alone falls below float32's normal range at micrometre spacings (n ~ 1e18 /m^3), where
+    every operation on it takes a slow path."""
+    return p * (inv_n * inv_m) * inv_n
 
 
 @wp.func
-def pair_friction(mu: float, n_i: float, n_j: float, r_ij: wp.vec3, grad_w: wp.vec3, eta2: float) -> float:
+def pressure_acceleration(coef_i: float, coef_j: float, grad_w: wp.vec3) -> wp.vec3:
+    """Seed, SPH discretization: dv_i/dt = -sum_j (P_j/n_j^2 + P_i/n_i^2) grad W_ij / m_i, with
+    coef = pressure_per_n2m(P, 1/n, 1/m_i) of each particle."""
+    return -(coef_j + coef_i) * grad_w
+
+
+@wp.func
+def pair_friction(mu: float, inv_n_i: float, inv_n_j: float, r_ij: wp.vec3, grad_w: wp.vec3, eta2: float) -> float:
     """Seed, nonlocal momentum eq., viscous term (Morris 1997 form) as a pair friction [kg/s]:
     gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j); F_ij = -gamma_ij (v_i - v_j)."""
-    return -2.0 * mu * wp.dot(r_ij, grad_w) / ((wp.dot(r_ij, r_ij) + eta2) * n_i * n_j)
+    return -2.0 * mu * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)
 
 
 @wp.func
@@ -126,11 +132,11 @@ def pair_viscosity(mu_i: float, mu_j: float) -> float:
 
 
 @wp.func
-def pair_conductance(diffusivity: float, rho_i: float, rho_j: float, n_i: float, n_j: float, r_ij: wp.vec3,
+def pair_conductance(diffusivity: float, rho_i: float, rho_j: float, inv_n_i: float, inv_n_j: float, r_ij: wp.vec3,
                      grad_w: wp.vec3, eta2: float) -> float:
     """Seed, nonlocal diffusion eq.: kappa_ij = -D (rho_i + rho_j) (r_ij . grad W_ij) / ((r_ij^2 + eta^2)
     n_i n_j) [kg/s]; m_i dC_i/dt = -sum_j kappa_ij (C_i - C_j)."""
-    return -diffusivity * (rho_i + rho_j) * wp.dot(r_ij, grad_w) / ((wp.dot(r_ij, r_ij) + eta2) * n_i * n_j)
+    return -diffusivity * (rho_i + rho_j) * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)
 
 
 @wp.func
@@ -305,9 +311,9 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             return
         xi = x[i]
         vi = v[i]
-        ni = n[i]
-        pi = p[i]
-        mi = mass[i]
+        inv_ni = 1.0 / n[i]
+        inv_mi = 1.0 / mass[i]
+        coef_i = pressure_per_n2m(p[i], inv_ni, inv_mi)
         acc = wp.vec3(0.0)  # pressure part [m/s^2]
         force = wp.vec3(0.0)  # pair forces (viscous, random, pairwise) [N], divided by m_i once at the end
         flux = float(0.0)  # solute mass rate into i [kg/s]
@@ -329,7 +335,7 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                 if r < m.h_int:
                     force += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r * m.inv_h_int), r_ij, r)
             pj = float(0.0)
-            nj = float(0.0)
+            inv_nj = float(0.0)
             v_ij = wp.vec3(0.0)
             solid = False
             if wp.static(walls):
@@ -339,14 +345,14 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                 normal = wall_normal[j]
                 d_j = wall_depth[j]
                 d_i = wp.max(wp.dot(r_ij, normal) - d_j, m.wall_dmin)
-                nj = ni
+                inv_nj = inv_ni
                 pj = p[j]  # the fluid's pressure field extrapolated into the wall (wall_pressure)
                 v_ij = wall_ghost_velocity_difference(vi, v[j], d_i, d_j, normal, m)
             else:
-                nj = n[j]
+                inv_nj = 1.0 / n[j]
                 pj = p[j]
                 v_ij = vi - v[j]
-            acc += pressure_acceleration(pi, ni, pj, nj, mi, grad_w)
+            acc += pressure_acceleration(coef_i, pressure_per_n2m(pj, inv_nj, inv_mi), grad_w)
             if wp.static(continuity):  # seed, continuity equation: dn_i/dt = sum_j (v_i - v_j) . grad W_ij
                 dn += wp.dot(v_ij, grad_w)
             noise = wp.vec4(0.0)
@@ -361,22 +367,22 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
                     mu = phase_mu[phase[i]]
                     if not solid:
                         mu = pair_viscosity(mu, phase_mu[phase[j]])
-                gamma = pair_friction(mu, ni, nj, r_ij, grad_w, m.eta2)
+                gamma = pair_friction(mu, inv_ni, inv_nj, r_ij, grad_w, m.eta2)
                 force -= gamma * v_ij
                 if wp.static(thermal):
                     force += random_pair_force(gamma, amplitude, noise, sign, m.axes)
             if wp.static(diffusion):
                 if not solid:  # walls are impermeable
-                    kappa = pair_conductance(m.diffusivity, rho[i], rho[j], ni, nj, r_ij, grad_w, m.eta2)
+                    kappa = pair_conductance(m.diffusivity, rho[i], rho[j], inv_ni, inv_nj, r_ij, grad_w, m.eta2)
                     flux -= kappa * (conc[i] - conc[j])
                     if wp.static(diffusion_noise):
                         flux += random_diffusion_flux(kappa, m.solute_mass, conc[i], conc[j], dt, noise[3], sign)
-        acc += force / mi
+        acc += force * inv_mi
         if wp.static(body_force):
             acc += m.g
         a[i] = acc
         if wp.static(diffusion):
-            dcdt[i] = flux / mi
+            dcdt[i] = flux * inv_mi
         if wp.static(continuity):
             dndt[i] = dn
 
@@ -432,7 +438,10 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             r = wp.length(r_ij)
             if r >= m.support:
                 continue
-            f = mass[i] * pressure_acceleration(p[i], n[i], p[j], n[j], mass[i], kernel_gradient(r_ij, r, m))
+            inv_m = 1.0 / mass[i]
+            coef_i = pressure_per_n2m(p[i], 1.0 / n[i], inv_m)
+            coef_j = pressure_per_n2m(p[j], 1.0 / n[j], inv_m)
+            f = mass[i] * pressure_acceleration(coef_i, coef_j, kernel_gradient(r_ij, r, m))
             if wp.static(pairwise):
                 if r < m.h_int:
                     f += pairwise_force(strength[phase[i], phase[j]], wp.static(phi)(r * m.inv_h_int), r_ij, r)
