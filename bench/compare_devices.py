@@ -1,7 +1,7 @@
 """CPU side of the CPU/GPU agreement check: rerun bench/gpu_check.py's cases on the CPU and
 compare the final states particle by particle (both stored in id order).
 
-    python bench/compare_devices.py GPU_OUTDIR
+    python -m bench.compare_devices GPU_OUTDIR     # from the repository root
 """
 
 import sys

@@ -1,6 +1,6 @@
 """GPU side of the CPU/GPU agreement check: run scenarios on CUDA and keep the final states.
 
-    python bench/gpu_check.py OUTDIR      # on a GPU machine; compare with bench/compare_devices.py
+    python bench/gpu_check.py OUTDIR      # on a GPU machine; compare with python -m bench.compare_devices
 """
 
 import json

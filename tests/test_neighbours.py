@@ -40,9 +40,10 @@ def brute_force(x, lo, hi, periodic, radius):
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True), (True, True, True)])
-def test_hash_grid_matches_brute_force(dim, periodic, device):
+@pytest.mark.parametrize("length_x", [1.3, 0.48])  # 0.48: 2.09 radii, the fewest cells a query spans
+def test_hash_grid_matches_brute_force(dim, periodic, length_x, device):
     rng = np.random.default_rng(7)
-    lo, hi = (0.0, -0.5, 0.25), (1.3, 0.6, 1.0)  # unequal lengths, not multiples of the radius
+    lo, hi = (0.0, -0.5, 0.25), (length_x, 0.6, 1.0)  # unequal lengths, not multiples of the radius
     hi = hi if dim == 3 else (hi[0], hi[1], lo[2])
     n = 600 if dim == 2 else 1500
     x = rng.uniform(lo, hi, size=(n, 3)).astype(np.float32)

@@ -1,12 +1,13 @@
 """Neighbour search: ``wp.HashGrid`` with periodic axes, and Verlet lists built from it.
 
 The grid is built on positions in *cell units*, ``q_a = (x_a - lo_a) / w_a``, with one cell
-width ``w_a >= r`` (r the search radius) per axis chosen so that every periodic length is a
+width ``w_a >= r / 2`` (r the search radius) per axis chosen so that every periodic length is a
 whole number of cells, ``L_a = dims_a * w_a``. HashGrid wraps cell indices modulo its
 dimensions, so a query near one periodic face visits the cells at the opposite face; the pair
 distance is then taken as the minimum image (``kernels.geometry.minimum_image``). Non-periodic
-axes get ``w_a = r`` and enough cells that the wrap never aliases a real neighbour. Queries use
-the radius ``r / min_a w_a`` (at most one cell), so they visit at most 3 cells per axis.
+axes get ``w_a = r / 2`` and enough cells that the wrap never aliases a real neighbour. Queries
+use the radius ``r / min_a w_a`` (at most two cells), so they visit at most 5 cells per axis:
+in 3D a cube of (5/2 r)^3 instead of (3 r)^3 with cells of width r, 0.58 of the candidates.
 
 The SPH passes do not query the grid: they walk a Verlet list of every particle within
 ``r_c + skin``, built from the grid, with particles sorted into cell order at each build. The
@@ -25,6 +26,8 @@ import warp as wp
 from warpsph.kernels.geometry import Box, minimum_image
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
+
+CELLS_PER_RADIUS = 2  # grid cells per search radius along each axis
 
 
 @wp.kernel
@@ -59,14 +62,15 @@ def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius:
     first = c * cluster
     last = wp.min(first + cluster, x.shape[0])
     capacity = nbr.shape[0]
+    radius2 = radius * radius  # squared distances: no root per candidate
     count = int(0)
     for m in range(first, last):
         xm = x[m]
         for j in wp.hash_grid_query(grid, q[m], query_radius):
-            if j != m and wp.length(minimum_image(xm - x[j], box)) < radius:
+            if j != m and wp.length_sq(minimum_image(xm - x[j], box)) < radius2:
                 listed = bool(False)  # already added by an earlier member
                 for e in range(first, m):
-                    if e != j and wp.length(minimum_image(x[e] - x[j], box)) < radius:
+                    if e != j and wp.length_sq(minimum_image(x[e] - x[j], box)) < radius2:
                         listed = True
                 if not listed:
                     if count < capacity:
@@ -82,7 +86,7 @@ def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), b
                  flag: wp.array(dtype=wp.int32)):
     """flag[0] = 1 when |x_i - x_built_i| (minimum image) > length [m] (a plain store: all writers store 1)."""
     i = wp.tid()
-    if wp.length(minimum_image(x[i] - x_built[i], box)) > length:
+    if wp.length_sq(minimum_image(x[i] - x_built[i], box)) > length * length:
         flag[0] = 1
 
 
@@ -95,19 +99,20 @@ class NeighbourGrid:
         length = hi - lo
         width = np.empty(3)
         dims = np.empty(3, dtype=int)
+        cell = radius / CELLS_PER_RADIUS
         for a in range(3):
             if a >= dim:
                 width[a], dims[a] = radius, 1
             elif periodic[a]:
-                dims[a] = int(math.floor(length[a] / radius * (1 + 1e-12)))
-                if dims[a] < 2:
+                if length[a] < 2 * radius * (1 - 1e-12):
                     raise ValueError(
                         f"the periodic length along axis {'xyz'[a]} is {length[a]:.6g} m; it must be "
                         f"at least 2 search radii ({2 * radius:.6g} m: support + skin) for minimum-image pairs")
+                dims[a] = int(math.floor(length[a] / cell * (1 + 1e-12)))
                 width[a] = length[a] / dims[a]
             else:
-                width[a] = radius
-                dims[a] = int(math.ceil(length[a] / radius)) + 3
+                width[a] = cell
+                dims[a] = int(math.ceil(length[a] / cell)) + 2 * CELLS_PER_RADIUS + 1
         self.radius = float(radius)
         self.query_radius = float(radius / width[:dim].min())
         self.inv_width = wp.vec3(*(1.0 / width))
