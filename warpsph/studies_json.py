@@ -32,10 +32,12 @@ NU = 1e-7  # m^2/s, see the module docstring
 SETTLED = 1.0  # degrees: the contact angle is settled when the means of the last two fifths differ less
 
 
-def relax(name: str, overrides: dict, device: str, steps: int, samples: int, measure, dt_factor: float = 1.0):
+def relax(name: str, overrides: dict, device: str, steps: int, samples: int, measure, dt_factor: float = 1.0,
+          max_wall_s: float = math.inf):
     """Run scenario ``name`` for ``steps`` steps of dt_factor x the stability limit, calling
-    ``measure(solver, params)`` ``samples`` times at even intervals. Returns a dict of the samples,
-    the wall-clock time [s] and, if the run went unstable, the solver's message."""
+    ``measure(solver, params)`` ``samples`` times at even intervals, or until ``max_wall_s``
+    seconds have passed. Returns a dict of the samples, the wall-clock time [s] and, if the run
+    went unstable or ran out of time, the message why."""
     sc = get_scenario(name)
     p = resolve(sc.params, {"nu": NU, **overrides})
     setup = sc.setup(p)
@@ -48,6 +50,9 @@ def relax(name: str, overrides: dict, device: str, steps: int, samples: int, mea
     t0 = time.perf_counter()
     try:
         for k in range(samples):
+            if time.perf_counter() - t0 > max_wall_s:
+                failure = f"stopped at the wall-clock limit of {max_wall_s:g} s after {k * every} steps"
+                break
             solver.advance(dt, k * every, every)
             solver.check()
             values.append(measure(solver, p))
@@ -132,7 +137,8 @@ WALL_DROP_STARTS = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "
 
 
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
-                   angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20):
+                   angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20,
+                   max_wall_s: float = math.inf):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx dx in
     a box of 6 R by 2.4 R) and 60, 90, 120 (3D, R = radius_dx / 2, box 4 R by 2.4 R), each relaxed
     from two starting shapes on either side of theta0. Without thermal motion the particle wall
@@ -151,7 +157,8 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
         for start in WALL_DROP_STARTS[theta]:
             over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **extra}
             over["kT"] = depinning_kT(over, thermal_speed)
-            run = relax("wall_drop", over, device, steps if dim == 2 else steps // 2, 50, wall_angle)
+            run = relax("wall_drop", over, device, steps if dim == 2 else steps // 2, 50, wall_angle,
+                        max_wall_s=max_wall_s)
             v = np.asarray(run["values"])
             fifth = max(len(v) // 5, 1)
             last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
