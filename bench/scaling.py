@@ -52,7 +52,7 @@ def worker(args):
     initial["mass"][:] = setup.fluid.densities()[initial["phase"]] / calibration[0]
     engine.distribute(initial)
     engine.initialise(dt)
-    warm = engine.solver.list_every(dt)  # warm-up over one check interval of the list, compilation included
+    warm = engine.solver.list_schedule(dt)[0]  # warm-up over one check interval of the list, compilation included
     engine.advance(dt, 0, warm)
     wp.synchronize_device(device)
     comm.Barrier()

@@ -7,9 +7,8 @@ the neighbouring ranks' particles within the Verlet-list radius r_list = r_c (1 
 slab edges. Across a periodic seam the copies carry positions shifted by the period, so the
 rank's own box is non-periodic along the split axis (the other axes keep their periodicity).
 
-Schedule (LAMMPS-like). At the check points of the one-rank run (every ``Solver.list_every``
-steps) each rank looks for an owned particle moved more than ``Solver.trigger`` since the last
-build; if any rank has one, all rebuild the Verlet list: particles that left their slab
+Schedule (LAMMPS-like). At the check points of the one-rank run (``Solver.list_schedule``)
+each rank looks for an owned particle moved more than the trigger since the last build; if any rank has one, all rebuild the Verlet list: particles that left their slab
 *migrate* to the neighbour (positions wrapped across the seam), the halo set is chosen and sent
 with every primary field, and the list is built over owned + halo particles. At the other steps
 the same halo set is refreshed by *forward communication*: x, v, C after the drift, and n, rho,
@@ -399,15 +398,15 @@ class SlabSolver:
 
     def advance(self, dt: float, first_step: int, count: int):
         """``count`` steps of dt [s] from ``first_step``; a list build (with migration) at the
-        check points where a particle of any rank has moved more than ``Solver.trigger``, as in
-        the one-rank run."""
+        check points where a particle of any rank has moved more than the trigger
+        (``Solver.list_schedule``), as in the one-rank run."""
         from mpi4py import MPI
 
-        every = self.solver.list_every(dt)
+        every, trigger = self.solver.list_schedule(dt)
         for step in range(first_step, first_step + count):
             if step % every == 0:
                 s, sv = self.state, self.solver
-                if self.comm.allreduce(sv.verlet.moved(s.x, s.x_built, sv.trigger, self.owned), op=MPI.MAX):
+                if self.comm.allreduce(sv.verlet.moved(s.x, s.x_built, trigger, self.owned), op=MPI.MAX):
                     self.check()  # a broken step must not migrate
                     self.rebuild()
             self.step(dt, step)

@@ -174,11 +174,11 @@ def fluid_kernels(cfg: FluidConfig):
 class Solver:
     """Kick-drift-kick integrator over a ``ParticleState``.
 
-    The SPH passes walk a Verlet list of radius r_c (1 + skin). At check points, the steps that
-    are multiples of ``list_every``, it is rebuilt if a particle has moved more than ``trigger``
-    = skin r_c / 5 since the last build; below SPEED_MARGIN v_max no particle then passes the
-    drift's limit, skin r_c / 2, before the next check. The decision reads only x, x_built and
-    the step index, so a restart makes the same ones. At every build the particles are sorted into
+    The SPH passes walk a Verlet list of radius r_c (1 + skin). At check points, every
+    ``list_schedule(dt)[0]`` steps, it is rebuilt if a particle has moved more than the trigger
+    (at least skin r_c / 5) since the last build; below SPEED_MARGIN v_max no particle then
+    passes the drift's limit, skin r_c / 2, before the next check. The decision reads only x,
+    x_built, dt and the step index, so a restart makes the same ones. At every build the particles are sorted into
     cell order (``reorder``), persistent ids carried along, and with ``density = continuity`` n is
     re-summed. On a CUDA
     device the step is captured once as a CUDA graph and replayed; the time step and the step
@@ -198,7 +198,6 @@ class Solver:
     def __post_init__(self):
         self.cfg.check()
         self.model = self.cfg.model()
-        self.trigger = 0.2 * self.skin * self.cfg.support  # displacement that rebuilds the list [m]
         self.builds = 0  # Verlet-list builds so far
         self.box = make_box(self.domain.lo, self.domain.hi, self.domain.periodic)
         self.grid = NeighbourGrid(lo=self.domain.lo, hi=self.domain.hi, periodic=self.domain.periodic,
@@ -264,12 +263,17 @@ class Solver:
             self._step_cmds = self._graph = None
         self.builds += 1
 
-    def list_every(self, dt: float) -> int:
-        """Steps between checks of the list: the most in which a particle at SPEED_MARGIN v_max
-        covers skin r_c / 2 - trigger, so that it stays within the drift's limit (skin r_c / 2) of
-        its position at the build."""
+    def list_schedule(self, dt: float) -> tuple:
+        """(steps between checks of the list, displacement [m] since the build that rebuilds it)
+        for steps of dt [s]. Checks come as often as a particle at SPEED_MARGIN v_max needs to
+        cover 3/10 of the skin (skin r_c / 2 - skin r_c / 5), at most every 50 steps; the trigger
+        takes what the whole number of steps leaves, skin r_c / 2 - every x reach (at least
+        skin r_c / 5), so that such a particle stays within the drift's limit (skin r_c / 2) of
+        its position at the build, with builds as rare as that allows."""
+        half, least = 0.5 * self.skin * self.cfg.support, 0.2 * self.skin * self.cfg.support
         reach = SPEED_MARGIN * self.cfg.v_max * dt
-        return int(np.clip((0.5 * self.skin * self.cfg.support - self.trigger) / max(reach, 1e-300), 1, 50))
+        every = int(np.clip((half - least) / max(reach, 1e-300), 1, 50))
+        return every, max(least, half - every * reach)
 
     @property
     def launches_per_step(self) -> int:
@@ -376,10 +380,10 @@ class Solver:
 
     def advance(self, dt: float, first_step: int, count: int):
         """Take ``count`` steps of dt [s], numbered from ``first_step``."""
-        s, every = self.state, self.list_every(dt)
+        s, (every, trigger) = self.state, self.list_schedule(dt)
         self.set_clock(dt, first_step)
         for step in range(first_step, first_step + count):
-            if step % every == 0 and self.verlet.moved(s.x, s.x_built, self.trigger, s.count):
+            if step % every == 0 and self.verlet.moved(s.x, s.x_built, trigger, s.count):
                 self.build_neighbours(sort=self.reorder)
                 if self.terms.continuity:  # n from the continuity equation, re-summed at every list build
                     self.number_density()
