@@ -56,3 +56,11 @@ def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():
 def test_bad_drop_parameters(name, overrides, message):
     with pytest.raises(ParameterError, match=message):
         resolve(get_scenario(name).params, overrides)
+
+
+def test_relaxation_stops_at_its_wall_clock_limit():
+    # a study run over its time budget keeps the samples it took and says why it stopped
+    run = relax("drop", drop_overrides(10), "cpu", 10**6, 10**4, drop_laplace, max_wall_s=0.5)
+    assert 0 < len(run["values"]) < 10**4
+    assert run["failure"].startswith("stopped at the wall-clock limit of 0.5 s after")
+    assert run["steps"][-1] == 100 * len(run["values"])
