@@ -8,8 +8,9 @@ slab edges. Across a periodic seam the copies carry positions shifted by the per
 rank's own box is non-periodic along the split axis (the other axes keep their periodicity).
 
 Schedule (LAMMPS-like). At the check points of the one-rank run (``Solver.list_schedule``)
-each rank looks for an owned particle moved more than the trigger since the last build; if any rank has one, all rebuild the Verlet list: particles that left their slab
-*migrate* to the neighbour (positions wrapped across the seam), the halo set is chosen and sent
+each rank looks for an owned particle moved more than the trigger since the last build; if
+any rank has one, all rebuild the Verlet list: particles that left their slab *migrate* to
+the neighbour (positions wrapped across the seam), the halo set is chosen and sent
 with every primary field, and the list is built over owned + halo particles. At the other steps
 the same halo set is refreshed by *forward communication*: x, v, C after the drift, and n, rho,
 P after the density pass (the force pass reads n_j and P_j of halo particles). This second

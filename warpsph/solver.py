@@ -178,11 +178,11 @@ class Solver:
     ``list_schedule(dt)[0]`` steps, it is rebuilt if a particle has moved more than the trigger
     (at least skin r_c / 5) since the last build; below SPEED_MARGIN v_max no particle then
     passes the drift's limit, skin r_c / 2, before the next check. The decision reads only x,
-    x_built, dt and the step index, so a restart makes the same ones. At every build the particles are sorted into
-    cell order (``reorder``), persistent ids carried along, and with ``density = continuity`` n is
-    re-summed. On a CUDA
-    device the step is captured once as a CUDA graph and replayed; the time step and the step
-    counter live in device arrays so the graph stays valid.
+    x_built, dt and the step index, so a restart makes the same ones. At every build the
+    particles are sorted into cell order (``reorder``), persistent ids carried along, and with
+    ``density = continuity`` n is re-summed. On a CUDA device the step is captured once as a
+    CUDA graph and replayed; the time step and the step counter live in device arrays so the
+    graph stays valid.
     """
 
     state: ParticleState
