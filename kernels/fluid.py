@@ -426,6 +426,8 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
         if phase_solid[phase[i]] != 0:
             return
         xi = x[i]
+        inv_m = 1.0 / mass[i]
+        coef_i = pressure_per_n2m(p[i], 1.0 / n[i], inv_m)
         w = wp.vec3(0.0)
         c = i // cluster
         for k in range(nbr_count[c]):
@@ -438,8 +440,6 @@ def make_fluid_kernels(*, shape, shape_dq, terms: Terms):
             r = wp.length(r_ij)
             if r >= m.support:
                 continue
-            inv_m = 1.0 / mass[i]
-            coef_i = pressure_per_n2m(p[i], 1.0 / n[i], inv_m)
             coef_j = pressure_per_n2m(p[j], 1.0 / n[j], inv_m)
             f = mass[i] * pressure_acceleration(coef_i, coef_j, kernel_gradient(r_ij, r, m))
             if wp.static(pairwise):
