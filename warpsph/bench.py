@@ -7,8 +7,9 @@ Every row is measured in the same process on the same device. The baseline is th
 bounds, kick, drift; threads in grid order, no particle reordering, no CUDA graph) on a lattice
 of spacing h/3 (about 113 neighbours inside its support h) with the same N. Speeds are
 reported as ns per particle-step and as ratios to the baseline, with the Verlet-list builds per
-100 timed steps; absolute times mean something only on a GPU (on the CPU Warp runs each kernel
-on one thread).
+100 timed steps and the time of one build (sort, list, and n re-summed with the continuity
+equation); absolute times mean something only on a GPU (on the CPU Warp runs each kernel on
+one thread).
 """
 
 import tempfile
@@ -90,8 +91,9 @@ def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, 
     counter = iter(range(10**9))
     elapsed, builds = _time(lambda: solver.step(dt, next(counter)), steps, device, lambda: solver.builds)
     solver.check()
+    build_s, _ = _time(solver.rebuild, 3, device)
     return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
-            "builds_per_100_steps": builds, "launches": solver.launches_per_step,
+            "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count}
 
 
@@ -128,7 +130,7 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
     elapsed, _ = _time(step, steps, device)
     r = np.linalg.norm(np.array(np.meshgrid(*[np.arange(-4, 5)] * 3, indexing="ij")).reshape(3, -1).T / 3, axis=1)
     return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
-            "builds_per_100_steps": 100.0,  # its grid, at every step
+            "builds_per_100_steps": 100.0, "s_per_build": np.nan,  # its grid, at every step, inside the step
             "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n}
 
 
@@ -164,7 +166,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
     log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
         f"baseline: Warp's example_sph.py kernels (3D)")
     log(f"{'variant':<26} {'N':>9} {'nbrs':>5} {'ms/step':>9} {'ns/particle-step':>16} {'interactions/s':>14} "
-        f"{'builds/100 steps':>16} {'launches':>8} {'B/particle':>10} {'speed-up':>8}")
+        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'speed-up':>8}")
     rows = []
     for n in sizes:
         base = time_warp_example(int(n), device=device, steps=steps) if dim == 3 else None
@@ -180,7 +182,8 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
                      interactions_per_s=2 * r["particles"] * r["neighbours"] / r["s_per_step"])
             rows.append(r)
             log(f"{name:<26} {r['particles']:>9d} {r['neighbours']:>5.0f} {r['s_per_step'] * 1e3:>9.3f} {ns:>16.2f} "
-                f"{r['interactions_per_s']:>14.3e} {r['builds_per_100_steps']:>16.1f} {r['launches']:>8d} "
+                f"{r['interactions_per_s']:>14.3e} {r['builds_per_100_steps']:>16.1f} {r['s_per_build'] * 1e3:>8.3f} "
+                f"{r['launches']:>8d} "
                 f"{r['bytes_per_particle']:>10.0f} {speedup:>8.2f}")
     if poiseuille:
         with tempfile.TemporaryDirectory() as out:

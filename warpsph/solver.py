@@ -263,6 +263,12 @@ class Solver:
             self._step_cmds = self._graph = None
         self.builds += 1
 
+    def rebuild(self):
+        """The list build of a step: sort, rebuild the list and, with the continuity equation, re-sum n."""
+        self.build_neighbours(sort=self.reorder)
+        if self.terms.continuity:
+            self.number_density()
+
     def list_schedule(self, dt: float) -> tuple:
         """(steps between checks of the list, displacement [m] since the build that rebuilds it)
         for steps of dt [s]. Checks come as often as a particle at SPEED_MARGIN v_max needs to
@@ -384,9 +390,7 @@ class Solver:
         self.set_clock(dt, first_step)
         for step in range(first_step, first_step + count):
             if step % every == 0 and self.verlet.moved(s.x, s.x_built, trigger, s.count):
-                self.build_neighbours(sort=self.reorder)
-                if self.terms.continuity:  # n from the continuity equation, re-summed at every list build
-                    self.number_density()
+                self.rebuild()
             if self._step_cmds is None:
                 self._record_step()
             if self._graph is not None:
