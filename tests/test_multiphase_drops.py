@@ -2,11 +2,13 @@
 bad input. The full studies (R/dx 10-30, five angles, 3D) are ``warpsph validate young-laplace |
 contact-angles``."""
 
+import numpy as np
 import pytest
 
 from warpsph.params import ParameterError, resolve
 from warpsph.scenarios import get_scenario
-from warpsph.studies_json import depinning_kT, drop_laplace, drop_overrides, laplace_summary, relax, wall_angle
+from warpsph.studies_json import (depinning_kT, drop_laplace, drop_overrides, laplace_summary, relax, relax_together,
+                                  wall_angle)
 
 
 def settled_angle(theta0: float, start: str) -> float:
@@ -60,7 +62,21 @@ def test_bad_drop_parameters(name, overrides, message):
 
 def test_relaxation_stops_at_its_wall_clock_limit():
     # a study run over its time budget keeps the samples it took and says why it stopped
-    run = relax("drop", drop_overrides(10), "cpu", 10**6, 10**4, drop_laplace, max_wall_s=0.5)
+    run = relax("drop", drop_overrides(10), "cpu", 10**5, 10**4, drop_laplace, max_wall_s=1.0)
     assert 0 < len(run["values"]) < 10**4
-    assert run["failure"].startswith("stopped at the wall-clock limit of 0.5 s after")
-    assert run["steps"][-1] == 100 * len(run["values"])
+    assert run["failure"].startswith("stopped at the wall-clock limit of 1 s after")
+    assert run["steps"][-1] == 10 * len(run["values"])
+
+
+def test_runs_taken_together_give_the_numbers_of_runs_alone():
+    # relax_together takes the runs in turns (on a GPU each on its own stream): the same trajectories
+    def velocities(solver, p):
+        return solver.state.v.numpy()[np.argsort(solver.state.pid.numpy())]
+
+    cases = [("drop", drop_overrides(6), 1.0), ("drop", drop_overrides(6, sigma=2e-5), 0.5)]
+    together = relax_together(cases, "cpu", 200, 4, velocities)
+    for (name, overrides, dt_factor), run in zip(cases, together):
+        alone = relax(name, overrides, "cpu", 200, 4, velocities, dt_factor=dt_factor)
+        assert run["steps"] == alone["steps"] == [50, 100, 150, 200]
+        assert np.abs(run["values"][-1]).max() > 0  # the drops move
+        assert np.array_equal(run["values"], alone["values"])

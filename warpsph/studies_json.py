@@ -21,6 +21,7 @@ import signal
 import time
 
 import numpy as np
+import warp as wp
 
 from warpsph.multiphase import contact_angle, laplace_jump
 from warpsph.params import resolve
@@ -38,28 +39,53 @@ def relax(name: str, overrides: dict, device: str, steps: int, samples: int, mea
     ``measure(solver, params)`` ``samples`` times at even intervals, or until ``max_wall_s``
     seconds have passed. Returns a dict of the samples, the wall-clock time [s] and, if the run
     went unstable or ran out of time, the message why."""
-    sc = get_scenario(name)
-    p = resolve(sc.params, {"nu": NU, **overrides})
-    setup = sc.setup(p)
-    solver = Solver(ParticleState.from_numpy(setup.particles, device), setup.fluid, setup.domain, device)
-    solver.calibrate_mass()
-    dt = dt_factor * min(setup.fluid.dt_limits().values())
-    solver.initialise(dt)
+    return relax_together([(name, overrides, dt_factor)], device, steps, samples, measure, max_wall_s)[0]
+
+
+def relax_together(cases, device: str, steps: int, samples: int, measure, max_wall_s: float = math.inf) -> list:
+    """``relax`` for several (name, overrides, dt_factor) cases side by side: one run each, the
+    same numbers as alone, taken in turns of one list-check interval. On a CUDA device each run
+    has its own stream, so that while the host waits on one run's check the GPU works on the
+    others (one small system fills a fraction of a GPU); on the CPU the turns run one after
+    another."""
+    cuda = wp.get_device(device).is_cuda
+    runs = []
+    for name, overrides, dt_factor in cases:
+        sc = get_scenario(name)
+        p = resolve(sc.params, {"nu": NU, **overrides})
+        setup = sc.setup(p)
+        stream = wp.Stream(device) if cuda else None
+        with wp.ScopedStream(stream):
+            solver = Solver(ParticleState.from_numpy(setup.particles, device), setup.fluid, setup.domain, device)
+            solver.calibrate_mass()
+            dt = dt_factor * min(setup.fluid.dt_limits().values())
+            solver.initialise(dt)
+        runs.append({"solver": solver, "p": p, "dt": dt, "stream": stream, "step": 0, "values": [], "failure": ""})
     every = steps // samples
-    values, failure = [], ""
     t0 = time.perf_counter()
-    try:
-        for k in range(samples):
-            if time.perf_counter() - t0 > max_wall_s:
-                failure = f"stopped at the wall-clock limit of {max_wall_s:g} s after {k * every} steps"
-                break
-            solver.advance(dt, k * every, every)
-            solver.check()
-            values.append(measure(solver, p))
-    except (InstabilityError, ValueError) as err:
-        failure = str(err)
-    return {"values": values, "steps": [(k + 1) * every for k in range(len(values))], "dt": dt,
-            "wall_s": time.perf_counter() - t0, "failure": failure, "particles": solver.state.count}
+    active = list(runs)
+    while active:
+        if time.perf_counter() - t0 > max_wall_s:
+            for r in active:
+                r["failure"] = f"stopped at the wall-clock limit of {max_wall_s:g} s after {r['step']} steps"
+            break
+        for r in list(active):
+            solver, sample_at = r["solver"], (len(r["values"]) + 1) * every
+            with wp.ScopedStream(r["stream"]):
+                try:
+                    count = min(solver.list_schedule(r["dt"])[0], sample_at - r["step"])
+                    solver.advance(r["dt"], r["step"], count)
+                    r["step"] += count
+                    if r["step"] == sample_at:
+                        solver.check()
+                        r["values"].append(measure(solver, r["p"]))
+                except (InstabilityError, ValueError) as err:
+                    r["failure"] = str(err)
+            if r["failure"] or len(r["values"]) == samples:
+                active.remove(r)
+    wall_s = time.perf_counter() - t0
+    return [{"values": r["values"], "steps": [(k + 1) * every for k in range(len(r["values"]))], "dt": r["dt"],
+             "wall_s": wall_s, "failure": r["failure"], "particles": r["solver"].state.count} for r in runs]
 
 
 def drop_laplace(solver: Solver, p: dict) -> list:
@@ -145,32 +171,36 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
     pins the contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a
     random stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and
     both starts settle to one angle. The measured angle is the mean of the two settled angles
-    (each the mean over the last fifth of the run), half their difference its uncertainty."""
+    (each the mean over the last fifth of the run), half their difference its uncertainty. The
+    runs of one dimension go side by side (``relax_together``; ``wall_s`` is theirs together)."""
     r3 = radius_dx // 2
-    cases = [(2, theta, {"n_x": 6 * radius_dx, "n_y": int(2.4 * radius_dx), "drop_radius": radius_dx * 1e-5})
-             for theta in (30, 60, 90, 120, 150)]
-    cases += [(3, theta, {"n_x": 4 * r3, "n_y": int(2.4 * r3), "drop_radius": r3 * 1e-5}) for theta in (60, 90, 120)]
-    for dim, theta, extra in cases:
-        if dim not in dims or theta not in angles:
-            continue
-        sides = []
-        for start in WALL_DROP_STARTS[theta]:
-            over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **extra}
+    boxes = {2: {"n_x": 6 * radius_dx, "n_y": int(2.4 * radius_dx), "drop_radius": radius_dx * 1e-5},
+             3: {"n_x": 4 * r3, "n_y": int(2.4 * r3), "drop_radius": r3 * 1e-5}}
+    for dim, thetas in ((2, (30, 60, 90, 120, 150)), (3, (60, 90, 120))):
+        cases = [(theta, start) for theta in thetas if dim in dims and theta in angles
+                 for start in WALL_DROP_STARTS[theta]]
+        runs = []
+        for theta, start in cases:
+            over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **boxes[dim]}
             over["kT"] = depinning_kT(over, thermal_speed)
-            run = relax("wall_drop", over, device, steps if dim == 2 else steps // 2, 50, wall_angle,
-                        max_wall_s=max_wall_s)
+            runs.append(("wall_drop", over, 1.0))
+        runs = relax_together(runs, device, steps if dim == 2 else steps // 2, 50, wall_angle, max_wall_s) if runs else []
+        sides = {}
+        for (theta, start), run in zip(cases, runs):
             v = np.asarray(run["values"])
             fifth = max(len(v) // 5, 1)
             last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
-            sides.append({"start": start, "theta": last, "drift": last - before, "settled": abs(last - before) < SETTLED,
-                          "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"],
-                          "failure": run["failure"]})
+            side = {"start": start, "theta": last, "drift": last - before, "settled": abs(last - before) < SETTLED,
+                    "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"], "failure": run["failure"]}
+            sides.setdefault(theta, []).append(side)
             log(f"{dim}D theta0 = {theta}, from a {start}: theta = {last:.1f} (last fifth; {last - before:+.2f} over "
-                f"the one before: {'settled' if sides[-1]['settled'] else 'NOT settled'}) {run['failure']}")
-        thetas = [side["theta"] for side in sides]
-        mid, half = 0.5 * (max(thetas) + min(thetas)), 0.5 * (max(thetas) - min(thetas))
-        table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half, "sides": sides}
-        log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
+                f"the one before: {'settled' if side['settled'] else 'NOT settled'}) {run['failure']}")
+        for theta, runs_of_theta in sides.items():
+            measured = [side["theta"] for side in runs_of_theta]
+            mid, half = 0.5 * (max(measured) + min(measured)), 0.5 * (max(measured) - min(measured))
+            table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half,
+                                        "sides": runs_of_theta}
+            log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
 
 
 def drop_stability(table: dict, device: str, log=print, steps: int = 20000, radius_dx: float = 10):
