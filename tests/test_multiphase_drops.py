@@ -68,15 +68,15 @@ def test_relaxation_stops_at_its_wall_clock_limit():
     assert run["steps"][-1] == 10 * len(run["values"])
 
 
-def test_runs_taken_together_give_the_numbers_of_runs_alone():
+def test_runs_taken_together_give_the_numbers_of_runs_alone(device):
     # relax_together takes the runs in turns (on a GPU each on its own stream): the same trajectories
     def velocities(solver, p):
         return solver.state.v.numpy()[np.argsort(solver.state.pid.numpy())]
 
     cases = [("drop", drop_overrides(6), 1.0), ("drop", drop_overrides(6, sigma=2e-5), 0.5)]
-    together = relax_together(cases, "cpu", 200, 4, velocities)
+    together = relax_together(cases, device, 200, 4, velocities)
     for (name, overrides, dt_factor), run in zip(cases, together):
-        alone = relax(name, overrides, "cpu", 200, 4, velocities, dt_factor=dt_factor)
+        alone = relax(name, overrides, device, 200, 4, velocities, dt_factor=dt_factor)
         assert run["steps"] == alone["steps"] == [50, 100, 150, 200]
         assert np.abs(run["values"][-1]).max() > 0  # the drops move
         assert np.array_equal(run["values"], alone["values"])

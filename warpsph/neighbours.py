@@ -90,6 +90,16 @@ def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), b
         flag[0] = 1
 
 
+def read_first(a: wp.array, host: wp.array) -> int:
+    """a[0] (an int32) on the host, copied on the current stream and waited for on that stream
+    alone (``array.numpy()`` copies on the CUDA default stream, which waits for every stream: it
+    would make runs on separate streams wait for each other; ``studies_json.relax_together``)."""
+    wp.copy(host, a, count=1)
+    if a.device.is_cuda:
+        wp.synchronize_stream(wp.get_stream(a.device))
+    return int(host.numpy()[0])
+
+
 class NeighbourGrid:
     """Hash grid over particle positions with periodic axes; ``radius`` is the search radius [m]."""
 
@@ -156,6 +166,7 @@ class VerletList:
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
         self._moved = wp.zeros(1, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
+        self._host = wp.zeros(1, dtype=wp.int32, device="cpu", pinned=wp.get_device(self.device).is_cuda)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
 
     def build(self, x: wp.array, x_built: wp.array) -> bool:
@@ -168,7 +179,7 @@ class VerletList:
             wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
                       inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x, self.box,
                               self.grid.radius, self.cluster, self.nbr, self.count, x_built, self._longest])
-            longest = int(self._longest.numpy()[0])
+            longest = read_first(self._longest, self._host)
             if longest <= self.nbr.shape[0]:
                 return grown
             self.nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
@@ -178,7 +189,7 @@ class VerletList:
         """True when one of the first ``count`` particles is more than ``length`` [m] (minimum
         image) from its position at the build, x_built (one int read back to the host)."""
         wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length, self._moved], device=self.device)
-        if not self._moved.numpy()[0]:
+        if not read_first(self._moved, self._host):
             return False
         self._moved.zero_()
         return True
