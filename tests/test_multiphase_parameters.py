@@ -68,8 +68,9 @@ def test_contact_angle_of_an_ideal_lattice_cap(dim, theta):
     # in 3D): lattice particles inside a circular (spherical) cap of angle theta on the wall y = 0
     # are fluid a; the circle (sphere) fit to the a-b interface midpoints above h_int = 4.5 dx,
     # mean of three placements against the lattice, reads within 1 degree of theta (measured
-    # 30.2, 90.3, 150.3 in 2D; 60.7, 120.2 in 3D). A wrong sign or a fit through the wall layer
-    # is off by tens of degrees; smaller drops read high (R = 12 dx, 30 degrees: 34.7).
+    # 30.2, 90.3, 150.3 in 2D; 60.7, 120.2 in 3D; the tolerance, 2, is twice the largest of those
+    # errors). A wrong sign or a fit through the wall layer is off by tens of degrees; smaller
+    # drops read high (R = 12 dx, 30 degrees: 34.7).
     dx, size = 1e-5, (20 if dim == 2 else 10)
     n = {2: 240 if theta < 45 else 120, 3: 48}[dim]
     axes = [np.arange(n), np.arange(48 if dim == 2 else 28)] + ([np.arange(n)] if dim == 3 else [])

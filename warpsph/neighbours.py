@@ -157,8 +157,8 @@ class VerletList:
     consecutive particles (the union of its members' neighbours; a pass skips j == i). With
     particles sorted into cells the K threads of a cluster share their index and position
     loads; in a 3D box a list of K = 8 (16) holds 2.3 (2.8) times the entries of one particle's
-    and takes 0.39 (0.22) of the memory (bench/NOTES.md). The capacity grows to fit the longest
-    list."""
+    and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
+    a memory option. The capacity grows to fit the longest list."""
 
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1):
         self.grid, self.box, self.device, self.cluster = grid, box, grid.device, int(cluster)
