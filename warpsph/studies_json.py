@@ -164,27 +164,28 @@ WALL_DROP_STARTS = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "
 
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
                    angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20,
-                   max_wall_s: float = math.inf):
+                   radii_3d=(10, 15), max_wall_s: float = math.inf):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx dx in
-    a box of 6 R by 2.4 R) and 60, 90, 120 (3D, R = radius_dx / 2, box 4 R by 2.4 R), each relaxed
-    from two starting shapes on either side of theta0. Without thermal motion the particle wall
-    pins the contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a
-    random stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and
-    both starts settle to one angle. The measured angle is the mean of the two settled angles
-    (each the mean over the last fifth of the run), half their difference its uncertainty. The
-    runs of one dimension go side by side (``relax_together``; ``wall_s`` is theirs together)."""
-    r3 = radius_dx // 2
-    boxes = {2: {"n_x": 6 * radius_dx, "n_y": int(2.4 * radius_dx), "drop_radius": radius_dx * 1e-5},
-             3: {"n_x": 4 * r3, "n_y": int(2.4 * r3), "drop_radius": r3 * 1e-5}}
-    for dim, thetas in ((2, (30, 60, 90, 120, 150)), (3, (60, 90, 120))):
+    a box of 6 R by 2.4 R, ``steps`` steps) and 60, 90, 120 (3D, R = each of ``radii_3d`` dx, box
+    4 R by 2.4 R, steps / 2 (R / 10)^2: the viscous time grows as R^2), each relaxed from two
+    starting shapes on either side of theta0. Without thermal motion the particle wall pins the
+    contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a random
+    stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and both
+    starts settle to one angle. The measured angle is the mean of the two settled angles (each the
+    mean over the last fifth of the run), half their difference its uncertainty. The runs of one
+    dimension and radius go side by side (``relax_together``; ``wall_s`` is theirs together)."""
+    groups = [(2, radius_dx, (30, 60, 90, 120, 150), steps)] + [(3, r, (60, 90, 120), int(steps / 2 * (r / 10) ** 2))
+                                                               for r in radii_3d]
+    for dim, radius, thetas, dim_steps in groups:
+        box = {"n_x": (6 if dim == 2 else 4) * radius, "n_y": int(2.4 * radius), "drop_radius": radius * 1e-5}
         cases = [(theta, start) for theta in thetas if dim in dims and theta in angles
                  for start in WALL_DROP_STARTS[theta]]
         runs = []
         for theta, start in cases:
-            over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **boxes[dim]}
+            over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **box}
             over["kT"] = depinning_kT(over, thermal_speed)
             runs.append(("wall_drop", over, 1.0))
-        runs = relax_together(runs, device, steps if dim == 2 else steps // 2, 50, wall_angle, max_wall_s) if runs else []
+        runs = relax_together(runs, device, dim_steps, 50, wall_angle, max_wall_s) if runs else []
         sides = {}
         for (theta, start), run in zip(cases, runs):
             v = np.asarray(run["values"])
@@ -193,14 +194,15 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
             side = {"start": start, "theta": last, "drift": last - before, "settled": abs(last - before) < SETTLED,
                     "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"], "failure": run["failure"]}
             sides.setdefault(theta, []).append(side)
-            log(f"{dim}D theta0 = {theta}, from a {start}: theta = {last:.1f} (last fifth; {last - before:+.2f} over "
-                f"the one before: {'settled' if side['settled'] else 'NOT settled'}) {run['failure']}")
+            log(f"{dim}D R = {radius} dx, theta0 = {theta}, from a {start}: theta = {last:.1f} (last fifth; "
+                f"{last - before:+.2f} over the one before: {'settled' if side['settled'] else 'NOT settled'}) "
+                f"{run['failure']}")
         for theta, runs_of_theta in sides.items():
             measured = [side["theta"] for side in runs_of_theta]
             mid, half = 0.5 * (max(measured) + min(measured)), 0.5 * (max(measured) - min(measured))
-            table[f"{dim}d-{theta}"] = {"theta0": theta, "dim": dim, "theta": mid, "hysteresis": half,
-                                        "sides": runs_of_theta}
-            log(f"{dim}D theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
+            table[f"{dim}d-{theta}-r{radius}"] = {"theta0": theta, "dim": dim, "radius_dx": radius, "theta": mid,
+                                                  "hysteresis": half, "sides": runs_of_theta}
+            log(f"{dim}D R = {radius} dx, theta0 = {theta}: theta = {mid:.1f} +- {half:.1f} (error {mid - theta:+.1f})")
 
 
 def drop_stability(table: dict, device: str, log=print, steps: int = 20000, radius_dx: float = 10):
@@ -299,22 +301,24 @@ def chart_young_laplace(tables: list, ax_pair):
 def chart_contact_angles(tables: list, ax_pair):
     table = tables[-1]
     ax, ax2 = ax_pair
-    for dim, marker in ((2, "o"), (3, "s")):
-        rows = [r for r in table.values() if r["dim"] == dim]
-        ax.errorbar([r["theta0"] for r in rows], [r["theta"] for r in rows], yerr=[r["hysteresis"] for r in rows],
-                    fmt=marker, ms=7, capsize=4, label=f"{dim}D (bar: the two starts)")
-    ax.plot([0, 180], [0, 180], "k--", lw=1, label="theta = theta0")
-    ax.fill_between([0, 180], [-5, 175], [5, 185], color="g", alpha=0.15, label="+- 5 degrees")
-    ax.set(xlabel="prescribed theta0 [deg]", ylabel="measured theta [deg] (circle fit)", xlim=(0, 180),
-           ylim=(0, 180), title="static contact angle")
-    ax.legend()
+    groups = sorted({(r["dim"], r["radius_dx"]) for r in table.values()})
+    for (dim, radius), marker in zip(groups, "osD^v"):
+        rows = [r for r in table.values() if (r["dim"], r["radius_dx"]) == (dim, radius)]
+        ax.errorbar([r["theta0"] + 2 * (dim - 2) for r in rows], [r["theta"] - r["theta0"] for r in rows],
+                    yerr=[r["hysteresis"] for r in rows], fmt=marker, ms=7, capsize=4,
+                    label=f"{dim}D, R = {radius} dx (bar: the two starts)")
+    ax.axhline(0, color="k", lw=1)
+    ax.axhspan(-5, 5, color="g", alpha=0.15, label="+- 5 degrees")
+    ax.set(xlabel="prescribed theta0 [deg] (3D points shifted 2 degrees)", ylabel="theta - theta0 [deg] (circle fit)",
+           xlim=(0, 180), ylim=(-10, 10), title="static contact angle: error")
+    ax.legend(fontsize=8)
     for k, r in enumerate(table.values()):
         for side in r["sides"]:
             ax2.plot(side["steps"], side["series"], "-" if r["dim"] == 2 else ":", color=f"C{k}",
-                     label=f"{r['dim']}D {r['theta0']}" if side is r["sides"][0] else None)
+                     label=f"{r['dim']}D R{r['radius_dx']} {r['theta0']}" if side is r["sides"][0] else None)
         ax2.axhline(r["theta0"], color="grey", lw=0.5)
     ax2.set(xlabel="step", ylabel="theta [deg]", title="settling of the wall drops")
-    ax2.legend(fontsize=7, ncol=2)
+    ax2.legend(fontsize=6, ncol=3)
 
 
 def chart_drop_stability(tables: list, ax_pair):
