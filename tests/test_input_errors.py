@@ -16,6 +16,7 @@ from warpsph.scenarios.channel import POISEUILLE, poiseuille_setup
 from warpsph.params import resolve
 from warpsph.solver import InstabilityError, Solver
 from warpsph.state import ParticleState
+from warpsph.studies_json import relax_together
 
 
 def run_poiseuille(tmp_path, **overrides):
@@ -42,6 +43,11 @@ def test_domain_too_small_for_support(tmp_path):
     with pytest.raises(ValueError, match=r"periodic length along axis x is 0.005 m; it must be at least 2 search radii"):
         run(get_scenario("box"), {"n_side": "5"}, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
     assert not os.listdir(tmp_path)
+
+
+def test_study_runs_shorter_than_their_samples_are_rejected():
+    with pytest.raises(ValueError, match=r"steps = 20: a run of 50 samples needs at least 50 steps"):
+        relax_together([("drop", {}, 1.0)], "cpu", 20, 50, lambda solver, p: 0.0)
 
 
 def test_unknown_scenario_on_the_command_line(capsys):

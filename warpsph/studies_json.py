@@ -48,6 +48,8 @@ def relax_together(cases, device: str, steps: int, samples: int, measure, max_wa
     has its own stream, so that while the host waits on one run's check the GPU works on the
     others (one small system fills a fraction of a GPU); on the CPU the turns run one after
     another."""
+    if steps < samples:
+        raise ValueError(f"steps = {steps}: a run of {samples} samples needs at least {samples} steps")
     cuda = wp.get_device(device).is_cuda
     runs = []
     for name, overrides, dt_factor in cases:
