@@ -149,3 +149,31 @@ def extrapolated_wall_pressure(p_f: float, rho_f: float, g: wp.vec3, r_wf: wp.ve
     at x_f + r_wf with its hydrostatic part, P_f + rho_f g . r_wf [Pa]; the wall's pressure is its
     kernel-weighted mean over the fluid around it."""
     return p_f + rho_f * wp.dot(g, r_wf)
+
+
+@wp.func
+def shift_stress_acceleration(rho_vv_i: wp.vec3, rho_vv_j: wp.vec3, inv_n_i: float, inv_n_j: float, inv_m_i: float,
+                              grad_w: wp.vec3) -> wp.vec3:
+    """Adami, Hu and Adams (2013), eq. 18: (1 / rho) div(rho v (x) du) of particles that drift at
+    v + du, as (1/m_i) sum_j (V_i^2 + V_j^2) (A_i + A_j) / 2 . grad W_ij with V = 1/n and
+    A . grad W = rho v (du . grad W), passed in as rho_vv = rho v (du . grad W_ij) of each
+    particle [kg m^(-d) m/s^2 ...]; antisymmetric per pair, so momentum is conserved."""
+    return (0.5 * (inv_n_i * inv_n_i + inv_n_j * inv_n_j) * inv_m_i) * (rho_vv_i + rho_vv_j)
+
+
+@wp.func
+def shifting_weight(w: float, inv_w_dx: float) -> float:
+    """Monaghan's anti-clumping factor 1 + R (W_ij / W(dx))^4, R = 0.2 (Lind et al. 2012, eq. 13):
+    it weighs close pairs more in the concentration gradient that the shift descends."""
+    q = w * inv_w_dx
+    q2 = q * q
+    return 1.0 + 0.2 * q2 * q2
+
+
+@wp.func
+def density_diffusion_rate(coef: float, n_i: float, n_j: float, inv_n_j: float, r_ij: wp.vec3, grad_w: wp.vec3,
+                           eta2: float) -> float:
+    """Molteni and Colagrossi (2009) delta-SPH term of the continuity equation in number density,
+    dn_i/dt += delta h c sum_j 2 (n_i - n_j) (r_ij . grad W_ij) / (r_ij^2 + eta^2) V_j, with
+    coef = delta h c [m^2/s]: a Laplacian of n that damps its acoustic noise."""
+    return 2.0 * coef * (n_i - n_j) * wp.dot(r_ij, grad_w) * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)

@@ -156,4 +156,4 @@ def ordered(terms) -> tuple:
 
 # the terms of warpsph, registered in the order of their pair contributions
 from warpsph.terms import (pairwise, pressure, continuity, viscosity, walls, random_stress, diffusion,  # noqa: E402,F401
-                           random_flux, body_force, transport_velocity)
+                           random_flux, body_force, transport_velocity, shifting, density_diffusion)

@@ -1,6 +1,7 @@
 """Number density by the continuity equation (seed: dn_i/dt = sum_j (v_i - v_j) . grad W_ij),
 summed in the force pass's loop and integrated by explicit Euler, so that a step needs no
-density pass; n is summed afresh at every list build."""
+density pass; n is summed afresh at every list build. Where a term shifts the drift to v + du
+(the transport velocity, particle shifting), n follows the particles: v + du in place of v."""
 
 from dataclasses import dataclass
 from typing import Any
@@ -9,11 +10,24 @@ import warp as wp
 
 from warpsph.kernels.integrate import fluid_euler
 from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms.shift import SHIFT_SUMS, shift_begin
+
+
+def shifted(model) -> bool:
+    """Whether a term of ``model`` shifts the drift (it has the field shift_velocity)."""
+    return any(f.name == "shift_velocity" for t in model.terms for f in t.fields)
 
 
 @wp.func
 def continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
     o.dn += wp.dot(p.v_ij, p.grad_w)
+    return o
+
+
+@wp.func
+def shifted_continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+    # dn_i/dt = sum_j (v_i + du_i - v_j - du_j) . grad W_ij (du_j = 0 for a solid)
+    o.dn += wp.dot(p.v_ij + o.du_i - s.shift_velocity[p.j], p.grad_w)
     return o
 
 
@@ -32,7 +46,13 @@ class Continuity(Term):
     fields = (Field("n", float, "m-d", "number density", halo="density", output="number_density"),
               Field("dndt", float, "m-d s-1", "dn/dt of the last force pass", primary=False))
 
+    def key(self, model) -> tuple:
+        return (shifted(model),)
+
     def hooks(self, model) -> Hooks:
+        if shifted(model):
+            return Hooks(sums={"dn": float, **SHIFT_SUMS}, begin=shift_begin, pair=shifted_continuity_pair,
+                         finish=continuity_finish)
         return Hooks(sums={"dn": float}, pair=continuity_pair, finish=continuity_finish)
 
     def stages(self, model) -> tuple:

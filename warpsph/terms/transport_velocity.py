@@ -1,11 +1,15 @@
 """The transport-velocity formulation (Adami, Hu and Adams 2013, JCP 241, 292): fluid particles
-drift with the transport velocity v~ = v + (dt/2) a_b instead of v, where a_b = -(p_b / m_i)
-sum_j (V_i^2 + V_j^2) grad W_ij (V = 1/n) is the acceleration a uniform background pressure p_b
-would give. It vanishes on a uniform particle distribution and pushes a disordered one back
+drift with the transport velocity v~ = v + du, du = (dt/2) a_b, instead of v, where a_b = -(p_b /
+m_i) sum_j (V_i^2 + V_j^2) grad W_ij (V = 1/n) is the acceleration a uniform background pressure
+p_b would give. It vanishes on a uniform particle distribution and pushes a disordered one back
 toward uniformity, next to walls too (solid neighbours count with V_j = V_i), so that particles
-carried past obstacles at low Reynolds number keep the lattice-like order the operators are
-accurate on. The momentum equation's extra stress rho v (v~ - v) is left out: it is of order
-v (v~ - v), negligible in the creeping flows this term is for. The shift is not part of a
+keep the lattice-like order the operators are accurate on. With ``stress`` the momentum equation
+takes the extra stress of drifting at v + du, (1/rho) div(rho v (x) du) (warpsph.terms.shift,
+which particle shifting shares); without it, as in creeping flow, it is left out (it is of order v du).
+
+Next to walls du is what the filled wall makes it (the wall counts as fluid at rest); at a free
+surface a_b points out of the fluid and the particles are pulled apart, so the term is for
+confined flows (particle shifting has a free-surface treatment). The shift is not part of a
 Hamiltonian dynamics, so the term refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
@@ -14,9 +18,9 @@ import math
 
 import warp as wp
 
-from warpsph.kernels.integrate import move
 from warpsph.params import ParameterError
 from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 
 @wp.struct
@@ -31,6 +35,11 @@ def background_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
 
 
 @wp.func
+def background_and_stress_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+    return shift_stress(background_pair(o, p, s, m, c), p, s, m, c)
+
+
+@wp.func
 def background_finish(o: Any, i: int, s: Any, m: Any, c: Any):
     # a_b = -(p_b / m_i) sum_j (V_i^2 + V_j^2) grad W_ij
     s.transport_acc[i] = -(m.transport_velocity.p_background * o.inv_mi) * o.background
@@ -39,11 +48,7 @@ def background_finish(o: Any, i: int, s: Any, m: Any, c: Any):
 
 @wp.func
 def transport_drift(i: int, s: Any, m: Any, c: Any):
-    """x += dt (v + dt/2 a_b) for a fluid particle, x += dt v for a solid one."""
-    velocity = s.v[i]
-    if m.phase_solid[s.phase[i]] == 0:
-        velocity = velocity + 0.5 * c.dt[0] * s.transport_acc[i]
-    move(i, s, m, c, velocity)
+    shifted_drift(i, s, m, c, 0.5 * c.dt[0] * s.transport_acc[i])
 
 
 @register
@@ -53,10 +58,14 @@ class TransportVelocity(Term):
 
     name = "transport_velocity"
     fields = (Field("transport_acc", wp.vec3, "m s-2", "the background pressure's acceleration a_b of the last "
-                    "force pass"),)
+                    "force pass"), SHIFT_VELOCITY)
     Constants = TransportConstants
 
     p_background: float = 0.0  # background pressure p_b [Pa in 3D, N/m in 2D]
+    stress: bool = False  # the momentum equation takes the extra stress rho v (x) (v~ - v)
+
+    def key(self, model) -> tuple:
+        return (self.stress,)
 
     def check(self, model):
         if not (math.isfinite(self.p_background) and self.p_background > 0):
@@ -71,6 +80,9 @@ class TransportVelocity(Term):
         return k
 
     def hooks(self, model) -> Hooks:
+        if self.stress:
+            return Hooks(sums={"background": wp.vec3, **SHIFT_SUMS}, begin=shift_begin,
+                         pair=background_and_stress_pair, finish=background_finish)
         return Hooks(sums={"background": wp.vec3}, pair=background_pair, finish=background_finish)
 
     def stages(self, model) -> tuple:

@@ -1,0 +1,133 @@
+"""The Taylor-Green vortex in a periodic box: the decay of a viscous vortex lattice at moderate
+Reynolds number, where plain weakly compressible SPH loses its particle order.
+
+2D: box side L, u = U (sin kx cos ky, -cos kx sin ky), k = 2 pi / L, p = p_b + (rho U^2 / 4)
+(cos 2kx + cos 2ky), Re = U L / nu. The exact solution decays as exp(-t / T), T = 1 / (2 nu k^2);
+times are in units of T. Results: the mode amplitude (the velocity field projected on the mode)
+over its exact value, the L2 velocity error against the exact field, the kinetic energy.
+
+3D: box side 2 pi L, u = U (sin x cos y cos z, -cos x sin y cos z, 0) with x in units of L,
+p = p_b + (rho U^2 / 16)(cos 2x + cos 2y)(cos 2z + 2), Re = U L / nu (1600 is the transition
+benchmark); times are in units of L / U. Results: the kinetic energy per unit mass and its
+dissipation rate -dE/dt (in U^3 / L) between outputs.
+
+The initial pressure is carried by the particle masses (rho_i = m_i n0 on the lattice). The
+regularisation terms are each off at 0: the transport velocity (``transport``, Adami et al. 2013,
+with its extra stress by ``transport_stress``), and those every fluid scenario has, particle
+shifting (``shifting``) and density diffusion (``delta``, with ``density = continuity``).
+"""
+
+import math
+
+import numpy as np
+
+from warpsph.geometry import lattice
+from warpsph.model import Fluid, Model
+from warpsph.params import Param
+from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms
+from warpsph.solver import Domain
+from warpsph.terms.transport_velocity import TransportVelocity
+
+PARAMS = {
+    **COMMON,
+    "n_side": Param(50, "", "particles along each side of the box", low=4, high=4096),
+    "Re": Param(100.0, "", "Reynolds number U L / nu", low=0.0, low_open=True),
+    "L": Param(1.0, "m", "2D: box side; 3D: length unit (the box side is 2 pi L)", low=0.0, low_open=True),
+    "U": Param(1.0, "m/s", "velocity amplitude", low=0.0, low_open=True),
+    "rho0": Param(1e3, "kg/m^3", "fluid density", low=0.0, low_open=True),
+    "t_end": Param(1.0, "", "end of the run, in units of T = 1 / (2 nu k^2) (2D) or L / U (3D)", low=0.0,
+                   low_open=True),
+    "outputs": Param(10, "", "output frames, evenly spaced up to t_end", low=1, high=100000),
+    "transport": Param(0.0, "", "background pressure of the transport velocity / (rho0 c^2); 0: off", low=0.0),
+    "transport_stress": Param(True, "", "with the transport velocity, its extra stress rho v (v~ - v)"),
+}
+
+
+def box_side(p: dict) -> float:
+    """Side of the periodic box [m]."""
+    return p["L"] if p["dim"] == 2 else 2 * math.pi * p["L"]
+
+
+def time_unit(p: dict) -> float:
+    """T = 1 / (2 nu k^2) in 2D, L / U in 3D [s]."""
+    if p["dim"] == 2:
+        return p["Re"] / (2 * p["U"] * p["L"] * (2 * math.pi / p["L"]) ** 2)
+    return p["L"] / p["U"]
+
+
+def exact_velocity(x: np.ndarray, p: dict, t: float) -> np.ndarray:
+    """The exact velocity [m/s] at points x (N, 3) and time t [s] (3D: the initial field's shape)."""
+    u = np.zeros_like(x)
+    if p["dim"] == 2:
+        k = 2 * math.pi / p["L"]
+        decay = p["U"] * math.exp(-t / time_unit(p))
+        u[:, 0] = decay * np.sin(k * x[:, 0]) * np.cos(k * x[:, 1])
+        u[:, 1] = -decay * np.cos(k * x[:, 0]) * np.sin(k * x[:, 1])
+        return u
+    a, b, c = (x / p["L"]).T
+    u[:, 0] = p["U"] * np.sin(a) * np.cos(b) * np.cos(c)
+    u[:, 1] = -p["U"] * np.cos(a) * np.sin(b) * np.cos(c)
+    return u
+
+
+def initial_pressure(x: np.ndarray, p: dict) -> np.ndarray:
+    """The exact initial pressure above the background [Pa in 3D, N/m in 2D]."""
+    q = p["rho0"] * p["U"] ** 2
+    if p["dim"] == 2:
+        k = 2 * math.pi / p["L"]
+        return q / 4 * (np.cos(2 * k * x[:, 0]) + np.cos(2 * k * x[:, 1]))
+    a, b, c = (x / p["L"]).T
+    return q / 16 * (np.cos(2 * a) + np.cos(2 * b)) * (np.cos(2 * c) + 2)
+
+
+def setup(p: dict) -> Setup:
+    dim, n, side = p["dim"], p["n_side"], box_side(p)
+    dx = side / n
+    x = lattice([n] * dim, dx, (0.0, 0.0, 0.0))
+    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0), periodic=(True, True, dim == 3))
+    sound = p["U"] / p["mach"]
+    fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"], sound_speed=sound,
+                  v_max=p["U"])
+    nu = p["U"] * p["L"] / p["Re"]
+    terms = fluid_terms(p, nu=nu)
+    if p["transport"] > 0:
+        terms.append(TransportVelocity(p_background=p["transport"] * p["rho0"] * sound ** 2,
+                                       stress=p["transport_stress"]))
+    model = Model(fluid=fluid, terms=terms)
+    t_end = p["t_end"] * time_unit(p)
+    t_out = tuple(t_end * (k + 1) / p["outputs"] for k in range(p["outputs"]))
+    density = model.term("pressure").density(initial_pressure(x, p), p["rho0"], model)
+    return Setup(particles={"x": x, "v": exact_velocity(x, p, 0.0)}, model=model, domain=domain, t_out=t_out,
+                 dt=p["dt"], density=density)
+
+
+def decay(p: dict, frames) -> dict:
+    """At each stored frame: time (in units of ``time_unit``), kinetic energy [J (3D), J/m (2D)], and in
+    2D the mode amplitude over its exact value and the L2 velocity error against the exact field;
+    in 3D the kinetic energy per unit mass over U^2 and its dissipation rate -dE/dt in U^3 / L at
+    the midpoints between frames."""
+    g = frames["particles/all"]
+    times = g["velocity/time"][:]
+    mass = g["mass"][:].astype(np.float64)
+    unit = time_unit(p)
+    out = {"time": times / unit, "kinetic_energy": [], "amplitude": [], "l2_error": []}
+    for k, t in enumerate(times):
+        x = g["position/value"][k].astype(np.float64)
+        v = g["velocity/value"][k].astype(np.float64)
+        out["kinetic_energy"].append(0.5 * np.sum(mass * np.sum(v * v, axis=1)))
+        if p["dim"] == 2:
+            mode = exact_velocity(x, p, 0.0) / p["U"]
+            exact = exact_velocity(x, p, t)
+            out["amplitude"].append(np.sum(v * mode) / np.sum(mode * mode) / (p["U"] * math.exp(-t / unit)))
+            out["l2_error"].append(math.sqrt(np.sum((v - exact) ** 2) / np.sum(exact ** 2)))
+    out = {k: np.asarray(v) for k, v in out.items() if len(v)}
+    if p["dim"] == 3:
+        e = out["kinetic_energy"] / mass.sum() / p["U"] ** 2
+        out["energy"] = e
+        out["dissipation_time"] = 0.5 * (out["time"][1:] + out["time"][:-1])
+        out["dissipation"] = -np.diff(e) / np.diff(out["time"])
+    return out
+
+
+TAYLOR_GREEN = Scenario("taylor_green", "decaying Taylor-Green vortex in a periodic box (2D or 3D)", PARAMS, setup,
+                        decay)

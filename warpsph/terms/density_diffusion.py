@@ -1,0 +1,66 @@
+"""Density diffusion (delta-SPH; Molteni and Colagrossi 2009, CPC 180, 861; Antuono et al. 2010,
+CPC 181, 532): the continuity equation takes a Laplacian of the number density,
+
+    dn_i/dt += delta h c sum_j 2 (n_i - n_j) (r_ij . grad W_ij) / r_ij^2 V_j,
+
+which damps the acoustic noise of n that the continuity equation otherwise keeps (delta = 0.1
+is usual). It acts between fluid particles of one phase: not with solid neighbours (a wall's n is
+not the fluid's), and not across a fluid-fluid interface, where n jumps with the Laplace pressure.
+It is Molteni and Colagrossi's form, without Antuono's correction of the hydrostatic gradient:
+where a body force holds a density gradient against a wall or a free surface, the truncated sum
+diffuses it. It damps density fluctuations that no noise partners, so it refuses the random
+stress (kT > 0)."""
+
+from dataclasses import dataclass
+from typing import Any
+import math
+
+import warp as wp
+
+from warpsph.kernels.fluid import density_diffusion_rate
+from warpsph.params import ParameterError
+from warpsph.terms import Hooks, Term, register
+
+
+@wp.struct
+class DensityDiffusionConstants:
+    coefficient: float  # delta h c [m^2/s]
+    eta2: float  # (0.1 h)^2: keeps 1/r^2 finite [m^2]
+
+
+@wp.func
+def density_diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+    if not p.solid and s.phase[p.j] == o.phase_i:
+        k = m.density_diffusion
+        o.dn += density_diffusion_rate(k.coefficient, 1.0 / o.inv_ni, 1.0 / p.inv_nj, p.inv_nj, p.r_ij, p.grad_w,
+                                       k.eta2)
+    return o
+
+
+@register
+@dataclass(frozen=True)
+class DensityDiffusion(Term):
+    """A diffusion of the number density of strength ``delta`` in the continuity equation."""
+
+    name = "density_diffusion"
+    requires = ("continuity",)
+    Constants = DensityDiffusionConstants
+
+    delta: float = 0.1
+
+    def check(self, model):
+        if not (math.isfinite(self.delta) and 0 < self.delta <= 1):
+            raise ParameterError(f"parameter 'delta' = {self.delta!r} is not allowed: must be in (0, 1]")
+        if model.has("random_stress"):
+            raise ParameterError("density diffusion damps density fluctuations that no noise balances: it cannot run "
+                                 "with kT > 0")
+
+    def constants(self, model, device):
+        f = model.fluid
+        k = DensityDiffusionConstants()
+        k.coefficient = self.delta * f.h * f.sound_speed
+        k.eta2 = (0.1 * f.h) ** 2
+        return k
+
+    def hooks(self, model) -> Hooks:
+        return Hooks(pair=density_diffusion_pair)

@@ -1,0 +1,114 @@
+"""Particle shifting (Lind, Xu, Stansby and Rogers 2012, JCP 231, 1499; the delta+-SPH form of
+Sun, Colagrossi, Marrone and Zhang 2017, CPC 215, 102): fluid particles drift at v + du with
+
+    du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j,
+
+the descent of the particle concentration's gradient with Monaghan's anti-clumping factor (R = 0.2),
+so a particle moves per step by A h v_max dt |grad C| (A = 2 is Sun et al.'s CFL Ma (2h)^2 with
+their h = 2 of ours at CFL 0.25; Lind et al. take 1 to 6). |du| is capped at v_max / 2. The
+momentum equation takes the extra stress of the shift, (1/rho) div(rho v (x) du), as the
+transport velocity does (warpsph.terms.shift).
+
+Neighbours that count: fluid particles of i's own phase and solid particles (a filled wall looks
+like fluid at rest, so a particle next to a wall shifts only to even out its spacing). Where i's
+kernel is not filled, sum_j W_ij V_j + W(0) / n_i < 0.9 (a free surface, or a fluid-fluid
+interface, where the other phase does not count), du keeps only its part tangential to the
+surface, whose normal is grad of that sum: particles do not leave the surface nor cross an
+interface (Lind et al. 2012, section 3.2). The shift is not part of a Hamiltonian dynamics, so
+the term refuses the random stress (kT > 0)."""
+
+from dataclasses import dataclass
+from typing import Any
+import math
+
+import warp as wp
+
+from warpsph.kernels.fluid import shifting_weight
+from warpsph.kernels.smoothing import get_kernel, kernel_value
+from warpsph.params import ParameterError
+from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
+
+SURFACE_COMPLETENESS = 0.9  # below this kernel sum a particle is at a surface or interface
+SHIFT_CAP = 0.5  # |du| <= SHIFT_CAP v_max (the Verlet list allows particles up to 1.5 v_max)
+
+
+@wp.struct
+class ShiftingConstants:
+    diffusivity: float  # A h v_max [m^2/s]
+    inv_w_dx: float  # 1 / W(dx) [m^d]
+    w0: float  # W(0) [1/m^d]
+    du_max: float  # cap on |du| [m/s]
+
+
+@wp.func
+def shifting_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+    if p.solid or s.phase[p.j] == o.phase_i:
+        w = kernel_value(p.r, m.kernel)
+        grad_v = p.inv_nj * p.grad_w
+        o.completeness += w * p.inv_nj
+        o.surface_normal -= grad_v
+        o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
+    return shift_stress(o, p, s, m, c)
+
+
+@wp.func
+def shifting_finish(o: Any, i: int, s: Any, m: Any, c: Any):
+    # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j, tangential at a surface, capped
+    du = -m.shifting.diffusivity * o.concentration_gradient
+    if o.completeness + m.shifting.w0 * o.inv_ni < wp.static(SURFACE_COMPLETENESS):
+        length = wp.length(o.surface_normal)
+        if length > 0.0:
+            normal = o.surface_normal / length
+            du = du - wp.dot(du, normal) * normal
+    speed = wp.length(du)
+    if speed > m.shifting.du_max:
+        du = du * (m.shifting.du_max / speed)
+    s.shift[i] = du
+    return o
+
+
+@wp.func
+def shifting_drift(i: int, s: Any, m: Any, c: Any):
+    shifted_drift(i, s, m, c, s.shift[i])
+
+
+@register
+@dataclass(frozen=True)
+class Shifting(Term):
+    """Particles drift at v + du, du down the gradient of their concentration (``coefficient`` A)."""
+
+    name = "shifting"
+    fields = (Field("shift", wp.vec3, "m s-1", "the shifting velocity du of the last force pass"), SHIFT_VELOCITY)
+    Constants = ShiftingConstants
+
+    coefficient: float = 2.0  # A: du = -A h v_max grad C
+
+    def check(self, model):
+        if not (math.isfinite(self.coefficient) and 0 < self.coefficient <= 10):
+            raise ParameterError(f"parameter 'shifting' (coefficient A) = {self.coefficient!r} is not allowed: "
+                                 "must be in (0, 10]")
+        if model.has("transport_velocity"):
+            raise ParameterError("particle shifting and the transport velocity each set the particles' drift: switch "
+                                 "one off (parameter 'shifting' = 0, or 'transport' = 0)")
+        if model.has("random_stress"):
+            raise ParameterError("particle shifting moves particles outside the Hamiltonian dynamics that the random "
+                                 "stress keeps at kB T: it cannot run with kT > 0")
+
+    def constants(self, model, device):
+        f = model.fluid
+        kernel = get_kernel(f.kernel)
+        w = kernel.norm(f.dim, f.h)
+        k = ShiftingConstants()
+        k.diffusivity = self.coefficient * f.h * f.v_max
+        k.inv_w_dx = 1.0 / (w * kernel.shape(f.dx / kernel.support(f.h)))
+        k.w0 = w * kernel.shape(0.0)
+        k.du_max = SHIFT_CAP * f.v_max
+        return k
+
+    def hooks(self, model):
+        return Hooks(sums={"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
+                           **SHIFT_SUMS}, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
+
+    def stages(self, model) -> tuple:
+        return (Stage("drift", "drift", "particles", (shifting_drift,)),)
