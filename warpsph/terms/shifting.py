@@ -9,12 +9,13 @@ their h = 2 of ours at CFL 0.25; Lind et al. take 1 to 6). |du| is capped at v_m
 momentum equation takes the extra stress of the shift, (1/rho) div(rho v (x) du), as the
 transport velocity does (warpsph.terms.shift).
 
-Neighbours that count: fluid particles of i's own phase and solid particles (a filled wall looks
-like fluid at rest, so a particle next to a wall shifts only to even out its spacing). Where i's
-kernel is not filled, sum_j W_ij V_j + W(0) / n_i < 0.9 (a free surface, or a fluid-fluid
-interface, where the other phase does not count), du keeps only its part tangential to the
-surface, whose normal is grad of that sum: particles do not leave the surface nor cross an
-interface (Lind et al. 2012, section 3.2). The shift is not part of a Hamiltonian dynamics, so
+Every neighbour counts, fluid of either phase and solid (a filled wall looks like fluid at rest,
+so a particle next to a wall shifts only to even out its spacing). Two kinds of surface keep only
+the tangential part of du (Lind et al. 2012, section 3.2): within r_c of a fluid-fluid interface
+(where i has neighbours of another phase; the normal is their colour gradient), so that particles
+do not cross it, and within about r_c of a free surface (where i's kernel is not filled, sum_j
+W_ij V_j + W(0) / n_i < 0.97; the normal is the gradient of that sum), so that particles are not
+pushed out of the fluid. The shift is not part of a Hamiltonian dynamics, so
 the term refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ from warpsph.params import ParameterError
 from warpsph.terms import Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
-SURFACE_COMPLETENESS = 0.9  # below this kernel sum a particle is at a surface or interface
+SURFACE_COMPLETENESS = 0.97  # below this kernel sum a particle is within about r_c of a free surface
 SHIFT_CAP = 0.5  # |du| <= SHIFT_CAP v_max (the Verlet list allows particles up to 1.5 v_max)
 
 
@@ -42,25 +43,34 @@ class ShiftingConstants:
 
 
 @wp.func
+def without_normal(du: wp.vec3, normal: wp.vec3) -> wp.vec3:
+    """du less its component along ``normal`` (unchanged where normal is zero)."""
+    length = wp.length(normal)
+    if length > 0.0:
+        n = normal / length
+        return du - wp.dot(du, n) * n
+    return du
+
+
+@wp.func
 def shifting_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    if p.solid or s.phase[p.j] == o.phase_i:
-        w = kernel_value(p.r, m.kernel)
-        grad_v = p.inv_nj * p.grad_w
-        o.completeness += w * p.inv_nj
-        o.surface_normal -= grad_v
-        o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
+    w = kernel_value(p.r, m.kernel)
+    grad_v = p.inv_nj * p.grad_w
+    o.completeness += w * p.inv_nj
+    o.surface_normal -= grad_v
+    o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
+    if not p.solid and s.phase[p.j] != o.phase_i:
+        o.interface_normal -= grad_v
     return shift_stress(o, p, s, m, c)
 
 
 @wp.func
 def shifting_finish(o: Any, i: int, s: Any, m: Any, c: Any):
-    # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j, tangential at a surface, capped
+    # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j; tangential near a surface or an interface; capped
     du = -m.shifting.diffusivity * o.concentration_gradient
+    du = without_normal(du, o.interface_normal)
     if o.completeness + m.shifting.w0 * o.inv_ni < wp.static(SURFACE_COMPLETENESS):
-        length = wp.length(o.surface_normal)
-        if length > 0.0:
-            normal = o.surface_normal / length
-            du = du - wp.dot(du, normal) * normal
+        du = without_normal(du, o.surface_normal)
     speed = wp.length(du)
     if speed > m.shifting.du_max:
         du = du * (m.shifting.du_max / speed)
@@ -108,7 +118,7 @@ class Shifting(Term):
 
     def hooks(self, model):
         return Hooks(sums={"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
-                           **SHIFT_SUMS}, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
+                           "interface_normal": wp.vec3, **SHIFT_SUMS}, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
 
     def stages(self, model) -> tuple:
         return (Stage("drift", "drift", "particles", (shifting_drift,)),)

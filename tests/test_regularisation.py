@@ -1,0 +1,127 @@
+"""The terms that regularise the particle distribution (particle shifting, the transport velocity,
+density diffusion): what they fix on the Taylor-Green vortex, what they conserve, and what they
+do next to walls and interfaces."""
+
+import numpy as np
+import pytest
+
+from warpsph.params import ParameterError, resolve
+from warpsph.run import run, solver_for
+from warpsph.scenarios import get_scenario
+
+
+def taylor_green(tmp_path, device, **overrides):
+    res = run(get_scenario("taylor_green"), overrides, out_dir=str(tmp_path), device=device, quiet=True,
+              log=lambda *_: None)
+    return res.results
+
+
+def test_taylor_green_at_re_10_decays_as_exact(tmp_path, device):
+    r = taylor_green(tmp_path, device, Re=10, n_side=30, t_end=0.3, outputs=3)
+    # measured: amplitude within 0.13% of exp(-t/T) at 50 across; 0.5% leaves room for 30 across
+    # and fails a wrong viscosity (1% off in nu is 0.3% in the amplitude at 0.3 T), time unit or mode
+    assert np.all(np.abs(r["amplitude"] - 1) < 5e-3), r["amplitude"]
+
+
+def test_shifting_keeps_the_taylor_green_mode_at_re_100(tmp_path, device):
+    plain = taylor_green(tmp_path / "plain", device, t_end=0.3, outputs=3)
+    shifted = taylor_green(tmp_path / "shifted", device, t_end=0.3, outputs=3, shifting=2.0)
+    print(f"\nTaylor-Green Re = 100, 50 across, amplitude / exact at t/T = {plain['time']}: plain "
+          f"{np.round(plain['amplitude'], 4)}, shifting {np.round(shifted['amplitude'], 4)}")
+    # measured: plain WCSPH 0.41 at 0.3 T (the particles line up along the stagnation points'
+    # outflow); with shifting 0.966. The bound 5% is met with room; plain misses it eightfold
+    assert plain["amplitude"][-1] < 0.6
+    assert np.all(np.abs(shifted["amplitude"] - 1) < 0.05), shifted["amplitude"]
+
+
+@pytest.mark.parametrize("terms", [{"shifting": 2.0}, {"transport": 1.0}, {"transport": 1.0, "density": "continuity"},
+                                   {"density": "continuity", "delta": 0.1},
+                                   {"shifting": 2.0, "density": "continuity", "delta": 0.1}],
+                         ids=["shifting", "transport", "transport+continuity", "delta", "shifting+delta"])
+def test_momentum_and_mass_conserved_with_each_term(terms, device):
+    solver, _, setup = solver_for("taylor_green", {"n_side": 20, **terms}, device)
+    state = solver.state
+    dt = min(setup.model.dt_limits().values())
+    solver.initialise(dt)
+
+    def momentum():
+        return (state.mass.numpy()[:, None] * state.v.numpy().astype(np.float64)).sum(axis=0)
+
+    scale = (state.mass.numpy() * np.linalg.norm(state.v.numpy(), axis=1)).sum()
+    mass, p0, x0 = state.mass.numpy().copy(), momentum(), state.x.numpy().copy()
+    solver.advance(dt, 0, 1000)
+    solver.check()
+    # every pair term is antisymmetric (the shift's extra stress too): what is left is the
+    # rounding of the per-particle sums, ~1e-7 relative each; the issue's bound is 1e-6 per 1000 steps
+    drift = np.linalg.norm(momentum() - p0) / scale
+    assert drift < 1e-6, drift
+    assert np.array_equal(np.sort(state.mass.numpy()), np.sort(mass))
+    assert np.abs(state.x.numpy() - x0).max() > 0.1 * setup.model.fluid.dx  # the particles did move
+
+
+def test_density_diffusion_damps_the_density_noise(device):
+    def density_spread(delta):
+        solver, _, setup = solver_for("box", {"n_side": 20, "v_rms": 1e-4, "density": "continuity", "delta": delta,
+                                              "nu": 1e-7}, device)
+        dt = min(setup.model.dt_limits().values())
+        solver.initialise(dt)
+        solver.advance(dt, 0, 300)
+        n = solver.state.n.numpy()
+        return n.std() / n.mean()
+
+    plain, damped = density_spread(0.0), density_spread(0.1)
+    print(f"\nrelative spread of n after 300 steps: delta = 0: {plain:.3e}, delta = 0.1: {damped:.3e}")
+    assert damped < 0.5 * plain
+
+
+@pytest.mark.parametrize("overrides", [{"shifting": 2.0}, {"density": "continuity", "delta": 0.1}],
+                         ids=["shifting", "delta"])
+def test_poiseuille_startup_keeps_its_bounds_with_the_term_next_to_walls(overrides, tmp_path, device):
+    res = run(get_scenario("poiseuille"), overrides, out_dir=str(tmp_path), device=device, quiet=True,
+              log=lambda *_: None)
+    e = res.results["l2_error"]
+    # the issue's bounds (2% at each time, 0.75% at steady state); measured 3.6e-4 ... 9.4e-5 with
+    # either term, as without: next to the filled wall the shift and the diffusion have nothing to do
+    assert np.all(e < 0.02) and e[-1] < 0.0075, e
+
+
+def test_shifting_does_not_carry_particles_across_an_interface(device):
+    from scipy.spatial import cKDTree
+
+    def run_slab(shifting):
+        solver, p, setup = solver_for("slab", {"shifting": shifting}, device)
+        s, dx = solver.state, p["dx"]
+        height, length = p["n_y"] * dx, p["n_x"] * dx
+        x = s.x.numpy()
+        x[:, :2] += np.random.default_rng(3).uniform(-0.2, 0.2, (len(x), 2)) * dx
+        x[:, 0] %= length
+        x[:, 1] %= height
+        s.x.assign(x)
+        solver.build_neighbours(sort=True)
+        dt = min(setup.model.dt_limits().values())
+        solver.initialise(dt)
+        solver.advance(dt, 0, 1000)
+        x, a = s.x.numpy(), s.phase.numpy() == 0
+        depth = height / 4 - np.abs(x[:, 1] - height / 2)  # > 0 inside fluid a's band
+        crossed = int(np.sum(depth[a] < -0.5 * dx) + np.sum(depth[~a] > 0.5 * dx))
+        closest = cKDTree(x[:, :2], boxsize=(length, height)).query(x[:, :2], 2)[0][:, 1].min() / dx
+        return crossed, closest
+
+    (crossed_plain, closest_plain), (crossed, closest) = run_slab(0.0), run_slab(2.0)
+    print(f"\nslab from a lattice disturbed by 0.2 dx, 1000 steps: crossed {crossed_plain} / {crossed}, "
+          f"closest pair {closest_plain:.3f} / {closest:.3f} dx (without / with shifting)")
+    # measured: none crosses either way; the closest pair 0.29 dx without shifting, 0.37 dx with it
+    assert crossed == 0
+    assert closest > closest_plain
+
+
+@pytest.mark.parametrize("scenario,overrides,message", [
+    ("thermal_box", {"shifting": 2.0}, "kT > 0"),
+    ("thermal_box", {"density": "continuity", "delta": 0.1}, "kT > 0"),
+    ("box", {"delta": 0.1}, "density = continuity"),
+    ("cylinder_array", {"shifting": 2.0}, "'transport' = 0"),
+])
+def test_terms_that_cannot_act_refuse_before_any_work(scenario, overrides, message):
+    sc = get_scenario(scenario)
+    with pytest.raises(ParameterError, match=message):
+        sc.setup(resolve(sc.params, overrides))
