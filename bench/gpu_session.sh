@@ -11,6 +11,7 @@
 #   bench   warpsph bench at $SIZES3 of $VARIANTS
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   slip    the slip-cylinders study on CUDA
+#   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -40,6 +41,10 @@ for step in $WHAT; do
       done ;;
     slip)
       $py -m warpsph.cli validate slip-cylinders --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/slip.txt ;;
+    regularise)
+      $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \
+          tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1 \
+          | tee $OUT/regularise.txt ;;
     bench)
       $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps 50 \
           --variants ${VARIANTS:-plain,reorder,reorder+graph,noise+graph} 2>&1 | tee $OUT/bench3d.txt ;;

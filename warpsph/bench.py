@@ -41,6 +41,12 @@ VARIANTS = {
     # one Verlet list per cluster of 8 or 16 cell-sorted particles: memory against speed
     "cluster8+continuity+graph": ({**GRAPH, "cluster": 8}, "box", {"density": "continuity"}, ()),
     "cluster16+continuity+graph": ({**GRAPH, "cluster": 16}, "box", {"density": "continuity"}, ()),
+    # the regularisation terms (warpsph.terms.shifting, transport_velocity, density_diffusion) on the fast path,
+    # against the same flow without them: the Taylor-Green vortex at Re = 100
+    "tg+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity"}, ()),
+    "tg+shifting+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "shifting": 2.0}, ()),
+    "tg+transport+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "transport": 1.0}, ()),
+    "tg+delta+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "delta": 0.1}, ()),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, ()),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, (RandomStress(kT=4.11e-21),)),
@@ -77,7 +83,7 @@ def _memory(device) -> int:
 
 def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, scenario: str, overrides: dict,
                  terms: tuple) -> dict:
-    """One variant: ``scenario`` (a periodic box or slab) of about n_target particles."""
+    """One variant: ``scenario`` (a periodic box, slab or Taylor-Green vortex) of about n_target particles."""
     sc = get_scenario(scenario)
     side = max(7, round(n_target ** (1.0 / dim)))
     size = {"n_x": side, "n_y": side} if scenario == "slab" else {"n_side": side}

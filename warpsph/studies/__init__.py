@@ -110,4 +110,4 @@ def run_study(name: str, out: str, device: str, log=print) -> dict:
     return table
 
 
-from warpsph.studies import channels, diffusion, fluctuations, multiphase, porous, slip  # noqa: E402,F401  (they register)
+from warpsph.studies import channels, diffusion, fluctuations, multiphase, porous, slip, taylor_green  # noqa: E402,F401  (they register)

@@ -1,0 +1,154 @@
+"""Validation studies of the 2D Taylor-Green vortex at moderate Reynolds number: the mode's decay
+and the velocity error with and without each regularisation term, the error against resolution,
+and the largest stable time step of each."""
+
+import tempfile
+
+import numpy as np
+
+from warpsph.measure import convergence_order
+from warpsph.run import run, solver_for
+from warpsph.scenarios import get_scenario
+from warpsph.scenarios.taylor_green import exact_velocity, time_unit
+from warpsph.solver import InstabilityError
+from warpsph.studies import register
+
+VARIANTS = {"plain": {}, "shifting": {"shifting": 2.0}, "transport": {"transport": 1.0},
+            "shifting+delta": {"shifting": 2.0, "density": "continuity", "delta": 0.1}}
+
+
+def decay_run(overrides: dict, device: str) -> dict:
+    """A taylor_green run: its results as lists, its wall time [s], or the fault that stopped it."""
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            res = run(get_scenario("taylor_green"), overrides, out_dir=tmp, device=device, quiet=True,
+                      log=lambda *_: None)
+        except InstabilityError as e:
+            return {"fault": str(e).split(";")[0]}
+    out = {k: np.asarray(v).tolist() for k, v in res.results.items()}
+    out["wall_s"] = res.wall_time
+    return out
+
+
+def taylor_green_2d(table: dict, device: str, log=print, Re: float = 100.0, n_side: int = 50, outputs: int = 20,
+                    resolutions=(25, 50, 100), refined: str = "shifting"):
+    """Each variant (VARIANTS) at ``n_side`` across to t = T, ``outputs`` frames; then ``refined``
+    at ``resolutions``."""
+    base = {"Re": Re, "t_end": 1.0, "outputs": outputs}
+    for name, terms in VARIANTS.items():
+        r = table.setdefault("variants", {})[name] = decay_run({**base, "n_side": n_side, **terms}, device)
+        log(f"{name}: " + (r["fault"] if "fault" in r else
+                           f"amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at T ({r['wall_s']:.0f} s)"))
+    for n in resolutions:
+        r = table.setdefault("resolutions", {})[str(n)] = decay_run({**base, "n_side": n, **VARIANTS[refined]}, device)
+        log(f"{refined} at {n} across: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at T")
+
+
+def summary_taylor_green_2d(table: dict) -> list:
+    p = table["parameters"]
+    rows = []
+    for name, r in table["variants"].items():
+        if "fault" in r:
+            rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}", r["fault"],
+                         "amplitude within 1% of exact to T, L2 below 3%"))
+            continue
+        worst = max(abs(a - 1) for a in r["amplitude"])
+        rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}: largest amplitude error; "
+                     "L2 error at T", f"{100 * worst:.1f}%; {100 * r['l2_error'][-1]:.1f}%",
+                     "1%; 3%"))
+    ns = [int(n) for n in table["resolutions"]]
+    errors = [table["resolutions"][str(n)]["l2_error"][-1] for n in ns]
+    rows.append((f"Taylor-Green 2D, {p['refined']}: L2 error at T at {' / '.join(map(str, ns))} across; order",
+                 " / ".join(f"{100 * e:.1f}%" for e in errors) + f"; {convergence_order(ns, errors):.2f}",
+                 "falls with resolution"))
+    return rows
+
+
+def chart_taylor_green_2d(tables: list, axes):
+    t = tables[-1]
+    p = t["parameters"]
+    for name, r in t["variants"].items():
+        if "fault" in r:
+            continue
+        axes[0].plot(r["time"], r["amplitude"], "o-", ms=3, label=name)
+        axes[1].semilogy(r["time"][1:], r["l2_error"][1:], "o-", ms=3, label=name)
+    axes[0].axhspan(0.99, 1.01, color="0.85", label="1% band")
+    axes[0].set(xlabel="t / T", ylabel="mode amplitude / exact", title=f"Taylor-Green 2D, Re = {p['Re']:g}, "
+                f"{p['n_side']} across")
+    axes[1].axhline(0.03, color="k", ls=":", label="3%")
+    axes[1].set(xlabel="t / T", ylabel="L2 velocity error", title="error against the exact field")
+    ns = [int(n) for n in t["resolutions"]]
+    errors = [t["resolutions"][str(n)]["l2_error"][-1] for n in ns]
+    axes[2].loglog(ns, errors, "o-", label=f"{p['refined']} (order {convergence_order(ns, errors):.2f})")
+    axes[2].loglog(ns, [errors[0] * (ns[0] / n) ** 2 for n in ns], "k:", label="order 2")
+    axes[2].set(xlabel="particles across", ylabel="L2 error at T", title="against resolution")
+    for ax in axes:
+        ax.legend(fontsize=7)
+
+
+def amplitude_at(solver, p: dict, t: float) -> float:
+    """The mode amplitude of the solver's velocity field over its exact value at time t [s]."""
+    host = solver.state.to_numpy(["x", "v"])
+    x, v = host["x"].astype(np.float64), host["v"].astype(np.float64)
+    mode = exact_velocity(x, p, 0.0) / p["U"]
+    return float(np.sum(v * mode) / np.sum(mode * mode) / (p["U"] * np.exp(-t / time_unit(p))))
+
+
+def stable_to_end(overrides: dict, factor: float, device: str, samples: int = 5) -> dict:
+    """A taylor_green run to its t_end at ``factor`` x the acoustic limit (beyond what ``run``
+    allows): the largest amplitude error of ``samples`` evenly spaced checks, or the fault."""
+    solver, p, setup = solver_for("taylor_green", overrides, device)
+    dt = factor * setup.model.dt_limits()["acoustic CFL"]
+    steps = int(np.ceil(setup.t_out[-1] / dt))
+    solver.initialise(dt)
+    error, step = 0.0, 0
+    try:
+        for k in range(1, samples + 1):
+            count = k * steps // samples - step
+            solver.advance(dt, step, count)
+            step += count
+            solver.check()
+            error = max(error, abs(amplitude_at(solver, p, step * dt) - 1))
+    except InstabilityError as e:
+        return {"dt": dt, "fault": str(e), "amplitude_error": None}
+    return {"dt": dt, "fault": "", "amplitude_error": error}
+
+
+def taylor_green_stability(table: dict, device: str, log=print, Re: float = 100.0, n_side: int = 50,
+                           factors=(0.5, 1.0, 1.5, 2.0, 3.0), tolerance: float = 0.05):
+    """For each variant, runs to T at time steps of ``factors`` x the acoustic limit 0.25 h / (c + U):
+    stable if it reaches T with no fault and the mode amplitude within ``tolerance`` of exact."""
+    for name, terms in VARIANTS.items():
+        rows = table.setdefault("variants", {}).setdefault(name, [])
+        for f in factors:
+            r = stable_to_end({"Re": Re, "n_side": n_side, "t_end": 1.0, **terms}, f, device)
+            rows.append({"factor": f, **r, "stable": r["amplitude_error"] is not None
+                         and r["amplitude_error"] < tolerance})
+            log(f"{name} at {f:g} x the acoustic limit: "
+                + (r["fault"] if r["fault"] else f"amplitude error {r['amplitude_error']:.3f}"))
+
+
+def summary_taylor_green_stability(table: dict) -> list:
+    rows = []
+    for name, runs in table["variants"].items():
+        stable = [r["factor"] for r in runs if r["stable"]]
+        rows.append((f"Taylor-Green 2D, Re = {table['parameters']['Re']:g}: largest stable dt / acoustic limit, {name}",
+                     f"{max(stable):g}" if stable else "none stable", "reaches T, amplitude error < 5%"))
+    return rows
+
+
+def chart_taylor_green_stability(tables: list, axes):
+    (ax,) = axes
+    t = tables[-1]
+    for k, (name, runs) in enumerate(t["variants"].items()):
+        for r in runs:
+            marker = "o" if r["stable"] else ("x" if r["fault"] else "s")
+            ax.plot(r["factor"], k, marker, color="g" if r["stable"] else "r", ms=8, mfc="none")
+    ax.set_yticks(range(len(t["variants"])), list(t["variants"]))
+    ax.set(xlabel="dt / acoustic limit 0.25 h / (c + U)", title="Taylor-Green 2D, Re = 100: stable (o), inaccurate "
+           "(square), fault (x)")
+
+
+register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 3, summary_taylor_green_2d)
+register("taylor-green-stability", taylor_green_stability, chart_taylor_green_stability, 1,
+         summary_taylor_green_stability)
