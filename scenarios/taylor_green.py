@@ -11,7 +11,11 @@ p = p_b + (rho U^2 / 16)(cos 2x + cos 2y)(cos 2z + 2), Re = U L / nu (1600 is th
 benchmark); times are in units of L / U. Results: the kinetic energy per unit mass and its
 dissipation rate -dE/dt (in U^3 / L) between outputs.
 
-The initial pressure is carried by the particle masses (rho_i = m_i n0 on the lattice). The
+The initial pressure is carried by the particle masses (rho_i = m_i n0 on the lattice). A strain
+flow keeps a perfect lattice's symmetry, so that a central-pair regulariser (shifting, the
+transport velocity) sees no gradient to act on until the lattice has been drawn into lines along
+the outflow of the stagnation points and breaks up at once; ``perturb`` displaces the particles
+a little at the start so that it acts from the start. The
 regularisation terms are each off at 0: the transport velocity (``transport``, Adami et al. 2013,
 with its extra stress by ``transport_stress``), and those every fluid scenario has, particle
 shifting (``shifting``) and density diffusion (``delta``, with ``density = continuity``).
@@ -38,6 +42,9 @@ PARAMS = {
     "t_end": Param(1.0, "", "end of the run, in units of T = 1 / (2 nu k^2) (2D) or L / U (3D)", low=0.0,
                    low_open=True),
     "outputs": Param(10, "", "output frames, evenly spaced up to t_end", low=1, high=100000),
+    "perturb": Param(0.0, "", "random displacement of each lattice particle, uniform within +-perturb dx per axis",
+                     low=0.0, high=0.3),
+    "seed": Param(1, "", "seed of the displacements", low=0),
     "transport": Param(0.0, "", "background pressure of the transport velocity / (rho0 c^2); 0: off", low=0.0),
     "transport_stress": Param(True, "", "with the transport velocity, its extra stress rho v (v~ - v)"),
 }
@@ -84,6 +91,9 @@ def setup(p: dict) -> Setup:
     dim, n, side = p["dim"], p["n_side"], box_side(p)
     dx = side / n
     x = lattice([n] * dim, dx, (0.0, 0.0, 0.0))
+    if p["perturb"] > 0:  # break the lattice's symmetry, which a strain flow keeps (see the module docstring)
+        x[:, :dim] += p["perturb"] * dx * np.random.default_rng(p["seed"]).uniform(-1.0, 1.0, (len(x), dim))
+        x[:, :dim] %= side
     domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0), periodic=(True, True, dim == 3))
     sound = p["U"] / p["mach"]
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"], sound_speed=sound,

@@ -13,8 +13,15 @@ from warpsph.scenarios.taylor_green import exact_velocity, time_unit
 from warpsph.solver import InstabilityError
 from warpsph.studies import register
 
-VARIANTS = {"plain": {}, "shifting": {"shifting": 2.0}, "transport": {"transport": 1.0},
-            "shifting+delta": {"shifting": 2.0, "density": "continuity", "delta": 0.1}}
+# the kernel and start of the regularised runs: Wendland C2 with support 4 dx (as delta+-SPH takes
+# it), and the lattice displaced by up to 0.05 dx (scenarios.taylor_green: a perfect lattice keeps
+# its symmetry in the strain flow, and shifting cannot act on it until it breaks up)
+SETTING = {"kernel": "wendland_c2", "h_over_dx": 2.0, "perturb": 0.05}
+VARIANTS = {"plain, quintic h = dx": {},
+            "plain": SETTING,
+            "shifting": {**SETTING, "shifting": 1.5},
+            "transport": {**SETTING, "transport": 1.0},
+            "shifting+delta": {**SETTING, "shifting": 1.5, "density": "continuity", "delta": 0.1}}
 
 
 def decay_run(overrides: dict, device: str) -> dict:
@@ -149,6 +156,35 @@ def chart_taylor_green_stability(tables: list, axes):
            "(square), fault (x)")
 
 
+def taylor_green_re1000(table: dict, device: str, log=print, Re: float = 1000.0, n_side: int = 100, outputs: int = 10,
+                        variant: str = "shifting"):
+    """``variant`` at Re = 1000, ``n_side`` across, to t = T."""
+    r = table["run"] = decay_run({"Re": Re, "n_side": n_side, "t_end": 1.0, "outputs": outputs, **VARIANTS[variant]},
+                                 device)
+    log(f"{variant} at Re = {Re:g}, {n_side} across: " + (r["fault"] if "fault" in r else
+                                                          f"amplitude {r['amplitude'][-1]:.4f} at T"))
+
+
+def summary_taylor_green_re1000(table: dict) -> list:
+    p, r = table["parameters"], table["run"]
+    what = f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}: largest amplitude error to T"
+    if "fault" in r:
+        return [(what, r["fault"], "3%")]
+    return [(what, f"{100 * max(abs(a - 1) for a in r['amplitude']):.1f}%", "3%")]
+
+
+def chart_taylor_green_re1000(tables: list, axes):
+    (ax,) = axes
+    t = tables[-1]
+    if "fault" not in t["run"]:
+        ax.plot(t["run"]["time"], t["run"]["amplitude"], "o-", ms=3, label=t["parameters"]["variant"])
+    ax.axhspan(0.97, 1.03, color="0.85", label="3% band")
+    ax.set(xlabel="t / T", ylabel="mode amplitude / exact", title=f"Taylor-Green 2D, Re = {t['parameters']['Re']:g}, "
+           f"{t['parameters']['n_side']} across")
+    ax.legend(fontsize=7)
+
+
+register("taylor-green-re1000", taylor_green_re1000, chart_taylor_green_re1000, 1, summary_taylor_green_re1000)
 register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 3, summary_taylor_green_2d)
 register("taylor-green-stability", taylor_green_stability, chart_taylor_green_stability, 1,
          summary_taylor_green_stability)
