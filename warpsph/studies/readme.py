@@ -26,6 +26,7 @@ VALIDATION = ("channel-convergence", "poiseuille-accuracy-speed", "equilibrium",
 SOLIDS = ("cylinder-array", "sphere-array", "disc-pack", "thermal-walls")
 # ... and the slip table
 SLIP = ("slip-channels", "slip-channels-order", "slip-startup-order", "slip-cylinders", "thermal-slip-walls")
+MODERATE_RE = ("taylor-green-2d", "taylor-green-re1000", "taylor-green-stability", "taylor-green-3d")
 BLOCK = re.compile(r"(<!-- results: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /results: (?P=name) -->)", re.S)
 
 
@@ -69,6 +70,10 @@ def solids(root: str) -> str:
 
 def slip(root: str) -> str:
     return markdown(("check", "measured", "bound", "result of"), study_rows(root, SLIP))
+
+
+def moderate_re(root: str) -> str:
+    return markdown(("check", "measured", "bound", "result of"), study_rows(root, MODERATE_RE))
 
 
 def validation(root: str) -> str:
@@ -125,7 +130,8 @@ def speed(root: str) -> str:
     return markdown(("variant", "ns per particle-step", "against the baseline", "result of"), rows)
 
 
-MAKERS = {"validation": validation, "engine": engine, "speed": speed, "solids": solids, "slip": slip}
+MAKERS = {"validation": validation, "engine": engine, "speed": speed, "solids": solids, "slip": slip,
+          "moderate-re": moderate_re}
 
 
 def update(text: str, root: str) -> str:

@@ -188,3 +188,50 @@ register("taylor-green-re1000", taylor_green_re1000, chart_taylor_green_re1000, 
 register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 3, summary_taylor_green_2d)
 register("taylor-green-stability", taylor_green_stability, chart_taylor_green_stability, 1,
          summary_taylor_green_stability)
+
+
+# the 512^3 spectral DNS of the High-Order CFD Workshop (case C3.5, Brachet et al. 1983's flow): the
+# peak of the dissipation rate -dE/dt [V0^3 / L] and its time [L / V0], read from its published chart
+REFERENCE_PEAK_3D = (0.0127, 9.0)
+
+
+def taylor_green_3d(table: dict, device: str, log=print, Re: float = 1600.0, resolutions=(24,), t_end: float = 12.0,
+                    outputs: int = 48, variant: str = "shifting"):
+    """The 3D vortex at Re = 1600 to t_end L / V0 at each resolution (particles along the box side
+    2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. On a GPU: resolutions 64, 128, 256."""
+    for n in resolutions:
+        r = table.setdefault("runs", {})[str(n)] = decay_run(
+            {"dim": 3, "Re": Re, "n_side": n, "t_end": t_end, "outputs": outputs, **VARIANTS[variant]}, device)
+        if "fault" in r:
+            log(f"{n}^3: {r['fault']}")
+            continue
+        k = int(np.argmax(r["dissipation"]))
+        r["peak"] = [r["dissipation"][k], r["dissipation_time"][k]]
+        log(f"{n}^3: peak -dE/dt {r['peak'][0]:.5f} at t = {r['peak'][1]:.2f} ({r['wall_s']:.0f} s)")
+
+
+def summary_taylor_green_3d(table: dict) -> list:
+    rate, time = REFERENCE_PEAK_3D
+    rows = []
+    for n, r in table["runs"].items():
+        what = f"Taylor-Green 3D, Re = {table['parameters']['Re']:g}, {n}^3: peak -dE/dt; its time"
+        if "peak" not in r:
+            rows.append((what, r.get("fault", "did not reach the peak"), f"within 10% of {rate:g}; of {time:g}"))
+            continue
+        rows.append((what, f"{r['peak'][0]:.4f} ({100 * (r['peak'][0] / rate - 1):+.0f}%); {r['peak'][1]:.2f} "
+                     f"({100 * (r['peak'][1] / time - 1):+.0f}%)", f"within 10% of {rate:g}; of {time:g} (256^3)"))
+    return rows
+
+
+def chart_taylor_green_3d(tables: list, axes):
+    (ax,) = axes
+    for t in tables:
+        for n, r in t["runs"].items():
+            if "dissipation" in r:
+                ax.plot(r["dissipation_time"], r["dissipation"], "-", label=f"{n}^3 ({t['device']})")
+    ax.plot(*REFERENCE_PEAK_3D[::-1], "k*", ms=12, label="spectral DNS peak")
+    ax.set(xlabel="t V0 / L", ylabel="-dE/dt [V0^3 / L]", title="Taylor-Green 3D, Re = 1600")
+    ax.legend(fontsize=7)
+
+
+register("taylor-green-3d", taylor_green_3d, chart_taylor_green_3d, 1, summary_taylor_green_3d)
