@@ -122,7 +122,7 @@ def stable_to_end(overrides: dict, factor: float, device: str, samples: int = 5)
 
 
 def taylor_green_stability(table: dict, device: str, log=print, Re: float = 100.0, n_side: int = 50,
-                           factors=(0.5, 1.0, 1.5, 2.0, 3.0), tolerance: float = 0.05):
+                           factors=(1.0, 2.0, 3.0, 4.0, 6.0), tolerance: float = 0.05):
     """For each variant, runs to T at time steps of ``factors`` x the acoustic limit 0.25 h / (c + U):
     stable if it reaches T with no fault and the mode amplitude within ``tolerance`` of exact."""
     for name, terms in VARIANTS.items():
