@@ -2,6 +2,10 @@
 and the velocity error with and without each regularisation term, the error against resolution,
 and the largest stable time step of each."""
 
+import json
+import os
+import subprocess
+import sys
 import tempfile
 
 import numpy as np
@@ -60,8 +64,8 @@ def summary_taylor_green_2d(table: dict) -> list:
                          "amplitude within 1% of exact to T, L2 below 3%"))
             continue
         worst = max(abs(a - 1) for a in r["amplitude"])
-        rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}: largest amplitude error; "
-                     "L2 error at T", f"{100 * worst:.1f}%; {100 * r['l2_error'][-1]:.1f}%",
+        rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}: largest amplitude error and "
+                     f"L2 error of the {len(r['time']) - 1} outputs to T", f"{100 * worst:.1f}%; {100 * max(r['l2_error']):.1f}%",
                      "1%; 3%"))
     ns = [int(n) for n in table["resolutions"]]
     errors = [table["resolutions"][str(n)]["l2_error"][-1] for n in ns]
@@ -139,8 +143,10 @@ def summary_taylor_green_stability(table: dict) -> list:
     rows = []
     for name, runs in table["variants"].items():
         stable = [r["factor"] for r in runs if r["stable"]]
-        rows.append((f"Taylor-Green 2D, Re = {table['parameters']['Re']:g}: largest stable dt / acoustic limit, {name}",
-                     f"{max(stable):g}" if stable else "none stable", "reaches T, amplitude error < 5%"))
+        running = [r["factor"] for r in runs if not r["fault"]]
+        rows.append((f"Taylor-Green 2D, Re = {table['parameters']['Re']:g}, {name}: largest stable dt / acoustic "
+                     "limit (largest without a fault)", (f"{max(stable):g}" if stable else "none")
+                     + (f" ({max(running):g})" if running else ""), "reaches T, amplitude error < 5%"))
     return rows
 
 
@@ -235,3 +241,56 @@ def chart_taylor_green_3d(tables: list, axes):
 
 
 register("taylor-green-3d", taylor_green_3d, chart_taylor_green_3d, 1, summary_taylor_green_3d)
+
+
+def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, nx: int = 50, t_end: float = 1.0,
+                       schemes=("wcsph", "tvf")):
+    """PySPH's own taylor_green example (its wcsph and tvf schemes, its defaults: quintic spline,
+    h = dx, c = 10 U) at the same Re and resolution, measured as taylor_green is
+    (bench/pysph_decay.py), beside warpsph's regularised run in the same process. PySPH runs in
+    the Python of $PYSPH_PYTHON (an environment with PySPH 1.0b2: pip install pysph)."""
+    python = os.environ.get("PYSPH_PYTHON", sys.executable)
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "pysph_decay.py")
+    if not os.path.exists(script):
+        raise FileNotFoundError(f"{script}: run from a source checkout (bench/ is not installed)")
+    for scheme in schemes:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = subprocess.run([python, script, scheme, str(nx), str(Re), str(t_end), tmp], check=True,
+                                 capture_output=True, text=True).stdout.strip().splitlines()[-1]
+        r = table.setdefault("pysph", {})[scheme] = json.loads(out)
+        log(f"PySPH {r['pysph']} {scheme}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at "
+            f"t/T = {r['time'][-1]:.2f} ({r['wall_s']:.0f} s)")
+    for name in ("plain, quintic h = dx", "shifting", "transport"):
+        r = table.setdefault("warpsph", {})[name] = decay_run(
+            {"Re": Re, "n_side": nx, "t_end": t_end, "outputs": 10, **VARIANTS[name]}, device)
+        log(f"warpsph {name}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} ({r['wall_s']:.0f} s)")
+
+
+def summary_pysph_taylor_green(table: dict) -> list:
+    p = table["parameters"]
+    rows = []
+    for code, runs in (("PySPH", table["pysph"]), ("warpsph", table["warpsph"])):
+        for name, r in runs.items():
+            if "fault" in r:
+                continue
+            rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['nx']} across, {code} {name}: amplitude; L2 error at "
+                         f"t/T = {r['time'][-1]:.2f}", f"{r['amplitude'][-1]:.3f}; {100 * r['l2_error'][-1]:.1f}%",
+                         "side by side, same machine"))
+    return rows
+
+
+def chart_pysph_taylor_green(tables: list, axes):
+    t = tables[-1]
+    for code, style in (("pysph", "--"), ("warpsph", "-")):
+        for name, r in t[code].items():
+            if "fault" in r:
+                continue
+            axes[0].plot(r["time"], r["amplitude"], style, label=f"{code} {name}")
+            axes[1].semilogy(r["time"][1:], r["l2_error"][1:], style, label=f"{code} {name}")
+    axes[0].set(xlabel="t / T", ylabel="mode amplitude / exact", title="Taylor-Green 2D, Re = 100: PySPH and warpsph")
+    axes[1].set(xlabel="t / T", ylabel="L2 velocity error")
+    for ax in axes:
+        ax.legend(fontsize=7)
+
+
+register("pysph-taylor-green", pysph_taylor_green, chart_pysph_taylor_green, 2, summary_pysph_taylor_green)
