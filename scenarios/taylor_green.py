@@ -15,10 +15,10 @@ The initial pressure is carried by the particle masses (rho_i = m_i n0 on the la
 flow keeps a perfect lattice's symmetry, so that a central-pair regulariser (shifting, the
 transport velocity) sees no gradient to act on until the lattice has been drawn into lines along
 the outflow of the stagnation points and breaks up at once; ``perturb`` displaces the particles
-a little at the start so that it acts from the start. The
-regularisation terms are each off at 0: the transport velocity (``transport``, Adami et al. 2013,
-with its extra stress by ``transport_stress``), and those every fluid scenario has, particle
-shifting (``shifting``) and density diffusion (``delta``, with ``density = continuity``).
+a little at the start so that it acts from the start. The regularisation terms are each off at 0:
+the transport velocity (``transport``, Adami et al. 2013, with its extra stress by
+``transport_stress``), and those every fluid scenario has, particle shifting (``shifting``) and
+density diffusion (``delta``, with ``density = continuity``).
 """
 
 import math

@@ -14,8 +14,6 @@ from warpsph.terms import Field
 # du of the fluid's drift, v~ - v, set by the drift and read by the next force pass (0 for solids)
 SHIFT_VELOCITY = Field("shift_velocity", wp.vec3, "m s-1", "the drift velocity less v of the last drift",
                        primary=False, halo="drift")
-
-
 SHIFT_SUMS = {"du_i": wp.vec3}  # the force pass's du of particle i (set by shift_begin)
 
 

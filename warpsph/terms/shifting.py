@@ -4,8 +4,8 @@ Sun, Colagrossi, Marrone and Zhang 2017, CPC 215, 102): fluid particles drift at
     du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j,
 
 the descent of the particle concentration's gradient with Monaghan's anti-clumping factor (R = 0.2),
-so a particle moves per step by A h v_max dt |grad C| (A = 2 is Sun et al.'s CFL Ma (2h)^2 with
-their h = 2 of ours at CFL 0.25; Lind et al. take 1 to 6). |du| is capped at v_max / 2. The
+so a particle moves per step by A h v_max dt |grad C| (Lind et al. take A from 1 to 6; Sun et
+al.'s CFL Ma (2h)^2 is such a coefficient). |du| is capped at v_max / 2. The
 momentum equation takes the extra stress of the shift, (1/rho) div(rho v (x) du), as the
 transport velocity does (warpsph.terms.shift).
 
@@ -15,8 +15,8 @@ the tangential part of du (Lind et al. 2012, section 3.2): within r_c of a fluid
 (where i has neighbours of another phase; the normal is their colour gradient), so that particles
 do not cross it, and within about r_c of a free surface (where i's kernel is not filled, sum_j
 W_ij V_j + W(0) / n_i < 0.97; the normal is the gradient of that sum), so that particles are not
-pushed out of the fluid. The shift is not part of a Hamiltonian dynamics, so
-the term refuses the random stress (kT > 0)."""
+pushed out of the fluid. The shift is not part of a Hamiltonian dynamics, so the term refuses the
+random stress (kT > 0)."""
 
 from dataclasses import dataclass
 from typing import Any
@@ -117,8 +117,9 @@ class Shifting(Term):
         return k
 
     def hooks(self, model):
-        return Hooks(sums={"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
-                           "interface_normal": wp.vec3, **SHIFT_SUMS}, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
+        sums = {"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
+                "interface_normal": wp.vec3, **SHIFT_SUMS}
+        return Hooks(sums=sums, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
 
     def stages(self, model) -> tuple:
         return (Stage("drift", "drift", "particles", (shifting_drift,)),)

@@ -5,12 +5,14 @@ p_b would give. It vanishes on a uniform particle distribution and pushes a diso
 toward uniformity, next to walls too (solid neighbours count with V_j = V_i), so that particles
 keep the lattice-like order the operators are accurate on. With ``stress`` the momentum equation
 takes the extra stress of drifting at v + du, (1/rho) div(rho v (x) du) (warpsph.terms.shift,
-which particle shifting shares); without it, as in creeping flow, it is left out (it is of order v du).
+which particle shifting shares); without it, as in creeping flow, it is left out (it is of order
+v du).
 
-Next to walls du is what the filled wall makes it (the wall counts as fluid at rest); at a free
-surface a_b points out of the fluid and the particles are pulled apart, so the term is for
-confined flows (particle shifting has a free-surface treatment). The shift is not part of a
-Hamiltonian dynamics, so the term refuses the random stress (kT > 0)."""
+Next to walls du is what the filled wall makes it (the wall counts as fluid at rest). Every
+fluid neighbour counts, of either phase, so du does not stop at a fluid-fluid interface, and at a
+free surface a_b pushes the particles out of the fluid: the term is for confined flows of one
+fluid (particle shifting has an interface and a free-surface treatment). The shift is not part
+of a Hamiltonian dynamics, so the term refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
 from typing import Any
