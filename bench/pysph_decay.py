@@ -29,9 +29,9 @@ def main():
                     "--re", str(re), "--tf", str(t_end * T), "-d", out, "--pfreq", "200", "-q"], check=True,
                    stdout=subprocess.DEVNULL)
     wall = time.perf_counter() - t0
-    files = sorted(glob.glob(os.path.join(out, "*.hdf5")) + glob.glob(os.path.join(out, "*.npz")),
-                   key=lambda f: int(f.rsplit("_", 1)[1].split(".")[0]))
-    files = [f for f in files if "results" not in f]
+    files = [f for f in glob.glob(os.path.join(out, "*.hdf5")) + glob.glob(os.path.join(out, "*.npz"))
+             if os.path.basename(f).startswith("taylor_green_")]
+    files.sort(key=lambda f: int(os.path.basename(f).rsplit("_", 1)[1].split(".")[0]))
     times, amplitude, l2 = [], [], []
     k = 2 * math.pi
     for solver_data, fluid in iter_output(files, "fluid"):
