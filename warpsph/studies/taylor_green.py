@@ -261,7 +261,7 @@ def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, n
         log(f"PySPH {r['pysph']} {scheme}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at "
             f"t/T = {r['time'][-1]:.2f} ({r['wall_s']:.0f} s)")
     for name in ("plain, quintic h = dx", "shifting", "transport"):
-        r = table.setdefault("warpsph", {})[name] = decay_run(
+        r = table.setdefault("this", {})[name] = decay_run(
             {"Re": Re, "n_side": nx, "t_end": t_end, "outputs": 10, **VARIANTS[name]}, device)
         log(f"warpsph {name}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} ({r['wall_s']:.0f} s)")
 
@@ -269,7 +269,7 @@ def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, n
 def summary_pysph_taylor_green(table: dict) -> list:
     p = table["parameters"]
     rows = []
-    for code, runs in (("PySPH", table["pysph"]), ("warpsph", table["warpsph"])):
+    for code, runs in (("PySPH", table["pysph"]), ("warpsph", table["this"])):
         for name, r in runs.items():
             if "fault" in r:
                 continue
@@ -281,8 +281,8 @@ def summary_pysph_taylor_green(table: dict) -> list:
 
 def chart_pysph_taylor_green(tables: list, axes):
     t = tables[-1]
-    for code, style in (("pysph", "--"), ("warpsph", "-")):
-        for name, r in t[code].items():
+    for code, key, style in (("PySPH", "pysph", "--"), ("warpsph", "this", "-")):
+        for name, r in t[key].items():
             if "fault" in r:
                 continue
             axes[0].plot(r["time"], r["amplitude"], style, label=f"{code} {name}")
