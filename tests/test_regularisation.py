@@ -120,8 +120,18 @@ def test_shifting_does_not_carry_particles_across_an_interface(device):
     ("thermal_box", {"density": "continuity", "delta": 0.1}, "kT > 0"),
     ("box", {"delta": 0.1}, "density = continuity"),
     ("cylinder_array", {"shifting": 2.0}, "'transport' = 0"),
+    ("drop", {"density": "continuity", "delta": 0.1}, "Laplace pressure jump"),
 ])
 def test_terms_that_cannot_act_refuse_before_any_work(scenario, overrides, message):
     sc = get_scenario(scenario)
     with pytest.raises(ParameterError, match=message):
         sc.setup(resolve(sc.params, overrides))
+
+
+def test_the_transport_velocity_refuses_two_fluids():
+    from warpsph.terms.transport_velocity import TransportVelocity
+
+    sc = get_scenario("slab")
+    model = sc.setup(resolve(sc.params, {})).model
+    with pytest.raises(ParameterError, match="fluid-fluid interface"):
+        model.replace(terms=model.terms + (TransportVelocity(p_background=1.0),))

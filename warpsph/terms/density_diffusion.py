@@ -4,9 +4,10 @@ CPC 181, 532): the continuity equation takes a Laplacian of the number density,
     dn_i/dt += delta h c sum_j 2 (n_i - n_j) (r_ij . grad W_ij) / r_ij^2 V_j,
 
 which damps the acoustic noise of n that the continuity equation otherwise keeps (delta = 0.1
-is usual). It acts between fluid particles of one phase: not with solid neighbours (a wall's n is
-not the fluid's), and not across a fluid-fluid interface, where n jumps with the Laplace pressure.
-It is Molteni and Colagrossi's form, without Antuono's correction of the hydrostatic gradient:
+is usual). It acts between fluid particles, not with solid neighbours (a wall's n is not the
+fluid's). It refuses two fluids: across their interface n jumps with the Laplace pressure, and a
+PF-SPH drop with it lost that jump (3.9 sigma / R for sigma / R after 3000 steps, R = 10 dx; by the
+continuity equation alone the drop went unstable). It is Molteni and Colagrossi's form, without Antuono's correction of the hydrostatic gradient:
 where a body force holds a density gradient against a wall or a free surface, the truncated sum
 diffuses it. It damps density fluctuations that no noise partners, so it refuses the random
 stress (kT > 0)."""
@@ -30,7 +31,7 @@ class DensityDiffusionConstants:
 
 @wp.func
 def density_diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    if not p.solid and s.phase[p.j] == o.phase_i:
+    if not p.solid:
         k = m.density_diffusion
         o.dn += density_diffusion_rate(k.coefficient, 1.0 / o.inv_ni, 1.0 / p.inv_nj, p.inv_nj, p.r_ij, p.grad_w,
                                        k.eta2)
@@ -51,6 +52,9 @@ class DensityDiffusion(Term):
     def check(self, model):
         if not (math.isfinite(self.delta) and 0 < self.delta <= 1):
             raise ParameterError(f"parameter 'delta' = {self.delta!r} is not allowed: must be in (0, 1]")
+        if model.has("pairwise"):
+            raise ParameterError("density diffusion does not hold the Laplace pressure jump at a fluid-fluid "
+                                 "interface: with two fluids set delta = 0")
         if model.has("random_stress"):
             raise ParameterError("density diffusion damps density fluctuations that no noise balances: it cannot run "
                                  "with kT > 0")

@@ -9,9 +9,9 @@ which particle shifting shares); without it, as in creeping flow, it is left out
 v du).
 
 Next to walls du is what the filled wall makes it (the wall counts as fluid at rest). Every
-fluid neighbour counts, of either phase, so du does not stop at a fluid-fluid interface, and at a
-free surface a_b pushes the particles out of the fluid: the term is for confined flows of one
-fluid (particle shifting has an interface and a free-surface treatment). The shift is not part
+fluid neighbour counts, of either phase, so du would not stop at a fluid-fluid interface (the term
+refuses two fluids), and at a free surface a_b pushes the particles out of the fluid: the term is
+for confined flows of one fluid (particle shifting has an interface and a free-surface treatment). The shift is not part
 of a Hamiltonian dynamics, so the term refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
@@ -72,6 +72,9 @@ class TransportVelocity(Term):
     def check(self, model):
         if not (math.isfinite(self.p_background) and self.p_background > 0):
             raise ParameterError(f"parameter 'p_background' = {self.p_background!r} is not allowed: must be > 0")
+        if model.has("pairwise"):
+            raise ParameterError("the transport velocity does not stop at a fluid-fluid interface (it would carry "
+                                 "particles across): with two fluids use particle shifting (parameter 'shifting')")
         if model.has("random_stress"):
             raise ParameterError("the transport velocity shifts particles outside the Hamiltonian dynamics that the "
                                  "random stress keeps at kB T: it cannot run with kT > 0")
