@@ -2,7 +2,7 @@
 amplitude over its exact value and the L2 velocity error at each output). Runs in an environment
 with PySPH, called by ``warpsph validate pysph-taylor-green``:
 
-    python bench/pysph_decay.py SCHEME NX RE T_END OUT_DIR
+    python bench/pysph_decay.py SCHEME NX RE T_END OUT_DIR [EXTRA ARGUMENTS OF THE EXAMPLE ...]
 
 prints one JSON line: times [in units of T], amplitude, l2_error, wall_s, pysph version.
 """
@@ -20,13 +20,14 @@ import numpy as np
 
 def main():
     scheme, nx, re, t_end, out = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
+    extra = sys.argv[6:]
     import pysph
     from pysph.solver.utils import iter_output
 
     T = re / (8 * math.pi ** 2)  # 1 / (2 nu k^2) with L = U = 1, k = 2 pi
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "pysph.examples.taylor_green", "--scheme", scheme, "--nx", str(nx),
-                    "--re", str(re), "--tf", str(t_end * T), "-d", out, "--pfreq", "200", "-q"], check=True,
+                    "--re", str(re), "--tf", str(t_end * T), "-d", out, "--pfreq", "200", "-q", *extra], check=True,
                    stdout=subprocess.DEVNULL)
     wall = time.perf_counter() - t0
     files = [f for f in glob.glob(os.path.join(out, "*.hdf5")) + glob.glob(os.path.join(out, "*.npz"))

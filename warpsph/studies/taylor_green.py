@@ -243,22 +243,29 @@ def chart_taylor_green_3d(tables: list, axes):
 register("taylor-green-3d", taylor_green_3d, chart_taylor_green_3d, 1, summary_taylor_green_3d)
 
 
+# PySPH's cases: label -> (scheme, extra arguments of its example); its kernel is the quintic spline
+PYSPH_CASES = {"wcsph": ("wcsph", ()), "tvf": ("tvf", ()),
+               "tvf, h = 1.33 dx, perturbed by 0.05 dx": ("tvf", ("--hdx", "1.3333", "--perturb", "0.05"))}
+
+
 def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, nx: int = 50, t_end: float = 1.0,
-                       schemes=("wcsph", "tvf")):
-    """PySPH's own taylor_green example (its wcsph and tvf schemes, its defaults: quintic spline,
-    h = dx, c = 10 U) at the same Re and resolution, measured as taylor_green is
-    (bench/pysph_decay.py), beside warpsph's regularised run in the same process. PySPH runs in
-    the Python of $PYSPH_PYTHON (an environment with PySPH 1.0b2: pip install pysph)."""
+                       cases=tuple(PYSPH_CASES)):
+    """PySPH's own taylor_green example (PYSPH_CASES: its wcsph and tvf schemes at its defaults,
+    quintic spline, h = dx, c = 10 U, and tvf with the support of 4 dx and a perturbed start) at
+    the same Re and resolution, measured as taylor_green is (bench/pysph_decay.py), beside
+    warpsph's runs in the same process. PySPH runs in the Python of $PYSPH_PYTHON (an environment
+    with PySPH 1.0b2: pip install pysph)."""
     python = os.environ.get("PYSPH_PYTHON", sys.executable)
     script = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "pysph_decay.py")
     if not os.path.exists(script):
         raise FileNotFoundError(f"{script}: run from a source checkout (bench/ is not installed)")
-    for scheme in schemes:
+    for case in cases:
+        scheme, extra = PYSPH_CASES[case]
         with tempfile.TemporaryDirectory() as tmp:
-            out = subprocess.run([python, script, scheme, str(nx), str(Re), str(t_end), tmp], check=True,
+            out = subprocess.run([python, script, scheme, str(nx), str(Re), str(t_end), tmp, *extra], check=True,
                                  capture_output=True, text=True).stdout.strip().splitlines()[-1]
-        r = table.setdefault("pysph", {})[scheme] = json.loads(out)
-        log(f"PySPH {r['pysph']} {scheme}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at "
+        r = table.setdefault("pysph", {})[case] = json.loads(out)
+        log(f"PySPH {r['pysph']} {case}: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at "
             f"t/T = {r['time'][-1]:.2f} ({r['wall_s']:.0f} s)")
     for name in ("plain, quintic h = dx", "shifting", "transport"):
         r = table.setdefault("this", {})[name] = decay_run(
