@@ -1,6 +1,7 @@
-"""Validation studies of the 2D Taylor-Green vortex at moderate Reynolds number: the mode's decay
-and the velocity error with and without each regularisation term, the error against resolution,
-and the largest stable time step of each."""
+"""Validation studies of the Taylor-Green vortex at moderate Reynolds number: in 2D the mode's
+decay and the velocity error with and without each regularisation term, the error against
+resolution, Re = 1000, the largest stable time step of each, and PySPH's own example beside it;
+in 3D (a GPU's) the dissipation rate at Re = 1600 against the spectral DNS's peak."""
 
 import json
 import os
@@ -48,8 +49,8 @@ def taylor_green_2d(table: dict, device: str, log=print, Re: float = 100.0, n_si
     base = {"Re": Re, "t_end": 1.0, "outputs": outputs}
     for name, terms in VARIANTS.items():
         r = table.setdefault("variants", {})[name] = decay_run({**base, "n_side": n_side, **terms}, device)
-        log(f"{name}: " + (r["fault"] if "fault" in r else
-                           f"amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at T ({r['wall_s']:.0f} s)"))
+        log(f"{name}: " + (r["fault"] if "fault" in r else f"amplitude {r['amplitude'][-1]:.4f}, "
+                           f"L2 {r['l2_error'][-1]:.4f} at T ({r['wall_s']:.0f} s)"))
     for n in resolutions:
         r = table.setdefault("resolutions", {})[str(n)] = decay_run({**base, "n_side": n, **VARIANTS[refined]}, device)
         log(f"{refined} at {n} across: amplitude {r['amplitude'][-1]:.4f}, L2 {r['l2_error'][-1]:.4f} at T")
@@ -65,8 +66,8 @@ def summary_taylor_green_2d(table: dict) -> list:
             continue
         worst = max(abs(a - 1) for a in r["amplitude"])
         rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}: largest amplitude error and "
-                     f"L2 error of the {len(r['time']) - 1} outputs to T", f"{100 * worst:.1f}%; {100 * max(r['l2_error']):.1f}%",
-                     "1%; 3%"))
+                     f"L2 error of the {len(r['time']) - 1} outputs to T",
+                     f"{100 * worst:.1f}%; {100 * max(r['l2_error']):.1f}%", "1%; 3%"))
     ns = [int(n) for n in table["resolutions"]]
     errors = [table["resolutions"][str(n)]["l2_error"][-1] for n in ns]
     rows.append((f"Taylor-Green 2D, {p['refined']}: L2 error at T at {' / '.join(map(str, ns))} across; order",

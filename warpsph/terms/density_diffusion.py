@@ -7,10 +7,10 @@ which damps the acoustic noise of n that the continuity equation otherwise keeps
 is usual). It acts between fluid particles, not with solid neighbours (a wall's n is not the
 fluid's). It refuses two fluids: across their interface n jumps with the Laplace pressure, and a
 PF-SPH drop with it lost that jump (3.9 sigma / R for sigma / R after 3000 steps, R = 10 dx; by the
-continuity equation alone the drop went unstable). It is Molteni and Colagrossi's form, without Antuono's correction of the hydrostatic gradient:
-where a body force holds a density gradient against a wall or a free surface, the truncated sum
-diffuses it. It damps density fluctuations that no noise partners, so it refuses the random
-stress (kT > 0)."""
+continuity equation alone the drop went unstable). It is Molteni and Colagrossi's form, without
+Antuono's correction of the hydrostatic gradient: where a body force holds a density gradient
+against a wall or a free surface, the truncated sum diffuses it. It damps density fluctuations
+that no noise partners, so it refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
 from typing import Any
