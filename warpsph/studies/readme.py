@@ -99,8 +99,8 @@ def engine(root: str) -> str:
         differ = {n: max(v["max_relative"] for v in values) for n, values in arrays.items() if n not in bitwise}
         rows.append((f"{t['this']} against {t['against']}: {len(arrays)} runs through the command line, every "
                      "result and the final positions and velocities",
-                     f"{len(bitwise)} bitwise equal; largest relative difference of the others: " + ", ".join(
-                         f"{n} {w:.1e}" for n, w in differ.items()),
+                     f"{len(bitwise)} bitwise equal" + ("; largest relative difference of the others: " + ", ".join(
+                         f"{n} {w:.1e}" for n, w in differ.items()) if differ else ""),
                      f"`python -m bench.agreement --against {t['against']}` ({t['device']}, {t['date'][:10]})"))
     return markdown(("comparison", "result", "result of"), rows)
 
