@@ -12,6 +12,7 @@
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
+#   tg3d    the 3D Taylor-Green study (Re = 1600, 64^3 and 128^3) on CUDA
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -41,6 +42,8 @@ for step in $WHAT; do
       done ;;
     slip)
       $py -m warpsph.cli validate slip-cylinders --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/slip.txt ;;
+    tg3d)
+      $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
     regularise)
       $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \
           tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1 \
