@@ -23,6 +23,20 @@ def test_taylor_green_at_re_10_decays_as_exact(tmp_path, device):
     assert np.all(np.abs(r["amplitude"] - 1) < 5e-3), r["amplitude"]
 
 
+def test_3d_taylor_green_at_re_100_loses_energy_at_its_viscous_rate(tmp_path, device):
+    # every Fourier mode of the 3D field has |k|^2 = 3 / L^2, so that until the nonlinear transfer
+    # matters E(t) = E0 exp(-6 nu t); E0 = U^2 / 8 on the lattice. Measured at 16^3 with the
+    # Wendland C2 kernel (support 4 dx): 0.9450 against 0.9418 at t = L / U (0.03% off at 24^3);
+    # the quintic at h = dx breaks up as in 2D (0.819). A viscosity 10% off moves it by 0.6% at t = L / U
+    r = taylor_green(tmp_path, device, dim=3, n_side=16, Re=100, t_end=1.0, outputs=4, kernel="wendland_c2",
+                     h_over_dx=2.0)
+    exact = np.exp(-6 * 0.01 * r["time"])
+    print(f"\n3D Taylor-Green Re = 100, 16^3: E / E0 {np.round(r['energy'] / r['energy'][0], 4)}, exact "
+          f"{np.round(exact, 4)}")
+    assert abs(r["energy"][0] - 0.125) < 1e-4
+    assert np.all(np.abs(r["energy"] / r["energy"][0] / exact - 1) < 5e-3)
+
+
 def test_shifting_keeps_the_taylor_green_mode_at_re_100(tmp_path, device):
     plain = taylor_green(tmp_path / "plain", device, t_end=0.3, outputs=3)
     shifted = taylor_green(tmp_path / "shifted", device, t_end=0.3, outputs=3, shifting=2.0)
