@@ -205,10 +205,10 @@ REFERENCE_PEAK_3D = (0.0127, 9.0)
 def taylor_green_3d(table: dict, device: str, log=print, Re: float = 1600.0, resolutions=None, t_end: float = 12.0,
                     outputs: int = 48, variant: str = "shifting"):
     """The 3D vortex at Re = 1600 to t_end L / V0 at each resolution (particles along the box side
-    2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. ``resolutions`` default to 24 on a
+    2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. ``resolutions`` default to 24 and 32 on a
     CPU, 64 and 128 on a GPU (256^3 takes about 16,000 steps: checkpointed calls of
     ``warpsph run taylor_green --set dim=3 --set n_side=256 ... --restart``)."""
-    for n in resolutions or ((64, 128) if device.startswith("cuda") else (24,)):
+    for n in resolutions or ((64, 128) if device.startswith("cuda") else (24, 32)):
         r = table.setdefault("runs", {})[str(n)] = decay_run(
             {"dim": 3, "Re": Re, "n_side": n, "t_end": t_end, "outputs": outputs, **VARIANTS[variant]}, device)
         if "fault" in r:
