@@ -198,7 +198,8 @@ register("taylor-green-stability", taylor_green_stability, chart_taylor_green_st
 
 
 # the 512^3 spectral DNS of the High-Order CFD Workshop (case C3.5, Brachet et al. 1983's flow): the
-# peak of the dissipation rate -dE/dt [V0^3 / L] and its time [L / V0], read from its published chart
+# peak of the dissipation rate -dE/dt [V0^3 / L] and its time [L / V0], near these values (the
+# workshop's file spectral_Re1600_512.gdiag, which holds the whole curve, is not in this repository)
 REFERENCE_PEAK_3D = (0.0127, 9.0)
 
 
