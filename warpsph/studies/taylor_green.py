@@ -260,6 +260,9 @@ def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, n
     warpsph's runs in the same process. PySPH runs in the Python of $PYSPH_PYTHON (an environment
     with PySPH 1.0b2: pip install pysph)."""
     python = os.environ.get("PYSPH_PYTHON", sys.executable)
+    if subprocess.run([python, "-c", "import pysph"], capture_output=True).returncode != 0:
+        raise RuntimeError(f"PySPH does not import in {python}: install it (pip install pysph) and set PYSPH_PYTHON "
+                           "to that environment's python")
     script = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "pysph_decay.py")
     if not os.path.exists(script):
         raise FileNotFoundError(f"{script}: run from a source checkout (bench/ is not installed)")
