@@ -283,7 +283,7 @@ def pysph_taylor_green(table: dict, device: str, log=print, Re: float = 100.0, n
 def summary_pysph_taylor_green(table: dict) -> list:
     p = table["parameters"]
     rows = []
-    for code, runs in (("PySPH", table["pysph"]), ("warpsph", table["this"])):
+    for code, runs in (("PySPH", table.get("pysph", {})), ("warpsph", table.get("this", {}))):
         for name, r in runs.items():
             if "fault" in r:
                 continue
@@ -296,7 +296,7 @@ def summary_pysph_taylor_green(table: dict) -> list:
 def chart_pysph_taylor_green(tables: list, axes):
     t = tables[-1]
     for code, key, style in (("PySPH", "pysph", "--"), ("warpsph", "this", "-")):
-        for name, r in t[key].items():
+        for name, r in t.get(key, {}).items():
             if "fault" in r:
                 continue
             axes[0].plot(r["time"], r["amplitude"], style, label=f"{code} {name}")
