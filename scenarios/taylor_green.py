@@ -111,6 +111,13 @@ def setup(p: dict) -> Setup:
                  dt=p["dt"], density=density)
 
 
+def mode_amplitude(x: np.ndarray, v: np.ndarray, p: dict, t: float) -> float:
+    """The 2D velocity field v at points x (N, 3) projected on the Taylor-Green mode, over the
+    exact amplitude U exp(-t / T) at time t [s]."""
+    mode = exact_velocity(x, p, 0.0) / p["U"]
+    return float(np.sum(v * mode) / np.sum(mode * mode) / (p["U"] * math.exp(-t / time_unit(p))))
+
+
 def decay(p: dict, frames) -> dict:
     """At each stored frame: time (in units of ``time_unit``), kinetic energy [J (3D), J/m (2D)], and in
     2D the mode amplitude over its exact value and the L2 velocity error against the exact field;
@@ -126,9 +133,8 @@ def decay(p: dict, frames) -> dict:
         v = g["velocity/value"][k].astype(np.float64)
         out["kinetic_energy"].append(0.5 * np.sum(mass * np.sum(v * v, axis=1)))
         if p["dim"] == 2:
-            mode = exact_velocity(x, p, 0.0) / p["U"]
             exact = exact_velocity(x, p, t)
-            out["amplitude"].append(np.sum(v * mode) / np.sum(mode * mode) / (p["U"] * math.exp(-t / unit)))
+            out["amplitude"].append(mode_amplitude(x, v, p, t))
             out["l2_error"].append(math.sqrt(np.sum((v - exact) ** 2) / np.sum(exact ** 2)))
     out = {k: np.asarray(v) for k, v in out.items() if len(v)}
     if p["dim"] == 3:

@@ -99,6 +99,8 @@ def test_density_diffusion_damps_the_density_noise(device):
 
     plain, damped = density_spread(0.0), density_spread(0.1)
     print(f"\nrelative spread of n after 300 steps: delta = 0: {plain:.3e}, delta = 0.1: {damped:.3e}")
+    # measured 2.6e-2 without and 9.9e-3 with delta = 0.1: the diffusion more than halves the spread;
+    # a term that does not act, or acts with the wrong sign, leaves it at or above the undamped one
     assert damped < 0.5 * plain
 
 

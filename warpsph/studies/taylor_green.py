@@ -14,7 +14,7 @@ import numpy as np
 from warpsph.measure import convergence_order
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
-from warpsph.scenarios.taylor_green import exact_velocity, time_unit
+from warpsph.scenarios.taylor_green import mode_amplitude
 from warpsph.solver import InstabilityError
 from warpsph.studies import register
 
@@ -98,14 +98,6 @@ def chart_taylor_green_2d(tables: list, axes):
         ax.legend(fontsize=7)
 
 
-def amplitude_at(solver, p: dict, t: float) -> float:
-    """The mode amplitude of the solver's velocity field over its exact value at time t [s]."""
-    host = solver.state.to_numpy(["x", "v"])
-    x, v = host["x"].astype(np.float64), host["v"].astype(np.float64)
-    mode = exact_velocity(x, p, 0.0) / p["U"]
-    return float(np.sum(v * mode) / np.sum(mode * mode) / (p["U"] * np.exp(-t / time_unit(p))))
-
-
 def stable_to_end(overrides: dict, factor: float, device: str, samples: int = 5) -> dict:
     """A taylor_green run to its t_end at ``factor`` x the acoustic limit (beyond what ``run``
     allows): the largest amplitude error of ``samples`` evenly spaced checks, or the fault."""
@@ -120,7 +112,9 @@ def stable_to_end(overrides: dict, factor: float, device: str, samples: int = 5)
             solver.advance(dt, step, count)
             step += count
             solver.check()
-            error = max(error, abs(amplitude_at(solver, p, step * dt) - 1))
+            host = solver.state.to_numpy(["x", "v"])
+            amplitude = mode_amplitude(host["x"].astype(np.float64), host["v"].astype(np.float64), p, step * dt)
+            error = max(error, abs(amplitude - 1))
     except InstabilityError as e:
         return {"dt": dt, "fault": str(e), "amplitude_error": None}
     return {"dt": dt, "fault": "", "amplitude_error": error}
