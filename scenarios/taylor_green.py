@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from warpsph.analytic import shear_amplitude
 from warpsph.geometry import lattice
 from warpsph.model import Fluid, Model
 from warpsph.params import Param
@@ -120,14 +121,16 @@ def mode_amplitude(x: np.ndarray, v: np.ndarray, p: dict, t: float) -> float:
 
 def decay(p: dict, frames) -> dict:
     """At each stored frame: time (in units of ``time_unit``), kinetic energy [J (3D), J/m (2D)], and in
-    2D the mode amplitude over its exact value and the L2 velocity error against the exact field;
-    in 3D the kinetic energy per unit mass over U^2 and its dissipation rate -dE/dt in U^3 / L at
-    the midpoints between frames."""
+    2D the mode amplitude over its exact value, the L2 velocity error against the exact field, and
+    the amplitude of the box's shear modes in the error v - exact over U exp(-t / T) (``shear``,
+    analytic.shear_amplitude: the modes to which the vortex is unstable above Re of a few hundred); in 3D
+    the kinetic energy per unit mass over U^2 and its dissipation rate -dE/dt in U^3 / L at the
+    midpoints between frames."""
     g = frames["particles/all"]
     times = g["velocity/time"][:]
     mass = g["mass"][:].astype(np.float64)
     unit = time_unit(p)
-    out = {"time": times / unit, "kinetic_energy": [], "amplitude": [], "l2_error": []}
+    out = {"time": times / unit, "kinetic_energy": [], "amplitude": [], "l2_error": [], "shear": []}
     for k, t in enumerate(times):
         x = g["position/value"][k].astype(np.float64)
         v = g["velocity/value"][k].astype(np.float64)
@@ -136,6 +139,8 @@ def decay(p: dict, frames) -> dict:
             exact = exact_velocity(x, p, t)
             out["amplitude"].append(mode_amplitude(x, v, p, t))
             out["l2_error"].append(math.sqrt(np.sum((v - exact) ** 2) / np.sum(exact ** 2)))
+            shear = shear_amplitude(x[:, :2] / p["L"], (v - exact)[:, :2])
+            out["shear"].append(shear / (p["U"] * math.exp(-t / unit)))
     out = {k: np.asarray(v) for k, v in out.items() if len(v)}
     if p["dim"] == 3:
         e = out["kinetic_energy"] / mass.sum() / p["U"] ** 2

@@ -134,3 +134,63 @@ def simple_cubic_drag(c: float, tolerance: float = 1e-3) -> float:
         if abs(c - fraction) <= tolerance:
             return k
     return float("nan")
+
+
+def taylor_green_seeded(Re: float, seed: float, times, *, n: int = 64, cfl: float = 0.2) -> dict:
+    """The 2D Taylor-Green vortex of scenarios.taylor_green (box side 1, U = 1, Re = 1 / nu) started
+    with the box's two shear modes added, u += seed sin(2 pi y + 0.3), v += seed sin(2 pi x + 1.1):
+    the incompressible Navier-Stokes equations in vorticity form, pseudo-spectral on n^2 points
+    (2/3 de-aliased), RK4 at a CFL number ``cfl``. At ``times`` (in units of T = 1 / (2 nu k^2),
+    k = 2 pi), the vortex's mode amplitude over its exact value exp(-t / T) and the shear modes'
+    amplitude over exp(-t / T) (``shear_amplitude``). Above Re of a few hundred the vortex lattice is
+    unstable to the shear modes, which take its energy."""
+    k0, nu = 2 * np.pi, 1.0 / Re
+    x = np.arange(n) / n
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    kx = np.fft.fftfreq(n, 1.0 / n) * k0
+    KX, KY = np.meshgrid(kx, kx, indexing="ij")
+    k2 = KX ** 2 + KY ** 2
+    inv_k2 = np.where(k2 > 0, 1.0 / np.where(k2 > 0, k2, 1.0), 0.0)
+    keep = (np.abs(KX) < k0 * n / 3) & (np.abs(KY) < k0 * n / 3)
+    mode_u, mode_v = np.sin(k0 * X) * np.cos(k0 * Y), -np.cos(k0 * X) * np.sin(k0 * Y)
+    u, v = mode_u + seed * np.sin(k0 * Y + 0.3), mode_v + seed * np.sin(k0 * X + 1.1)
+    w = 1j * KX * np.fft.fft2(v) - 1j * KY * np.fft.fft2(u)  # vorticity, Fourier
+
+    def velocity(w):
+        psi = w * inv_k2
+        return np.real(np.fft.ifft2(1j * KY * psi)), np.real(np.fft.ifft2(-1j * KX * psi))
+
+    def rate(w):  # dw/dt = -(u . grad) w + nu lap w
+        u, v = velocity(w)
+        wx, wy = np.real(np.fft.ifft2(1j * KX * w)), np.real(np.fft.ifft2(1j * KY * w))
+        return -np.fft.fft2(u * wx + v * wy) * keep - nu * k2 * w
+
+    T = 1.0 / (2 * nu * k0 ** 2)
+    dt_max = cfl * (1.0 / n) / (1.0 + 2 * seed)
+    out = {"time": [], "amplitude": [], "shear": []}
+    t = 0.0
+    for target in np.asarray(times, dtype=float) * T:
+        steps = int(np.ceil((target - t) / dt_max - 1e-9))
+        for _ in range(steps):
+            dt = (target - t) / steps
+            a = rate(w)
+            b = rate(w + 0.5 * dt * a)
+            c = rate(w + 0.5 * dt * b)
+            d = rate(w + dt * c)
+            w = w + dt / 6 * (a + 2 * b + 2 * c + d)
+        t = target
+        u, v = velocity(w)
+        decay = np.exp(-t / T)
+        out["time"].append(t / T)
+        out["amplitude"].append(float(np.sum(u * mode_u + v * mode_v) / np.sum(mode_u ** 2 + mode_v ** 2) / decay))
+        out["shear"].append(shear_amplitude(np.c_[X.ravel(), Y.ravel()], np.c_[u.ravel(), v.ravel()]) / decay)
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+def shear_amplitude(x, v) -> float:
+    """The amplitude of the box's shear modes in the 2D velocity field v (N, 2) at points x (N, 2)
+    of the unit box sampled uniformly: sqrt((a_u^2 + a_v^2) / 2), with a_u the amplitude of the
+    sinusoid u(y) with one wavelength across the box and a_v that of v(x)."""
+    a_u = 2 * abs(np.mean(v[:, 0] * np.exp(-2j * np.pi * x[:, 1])))
+    a_v = 2 * abs(np.mean(v[:, 1] * np.exp(-2j * np.pi * x[:, 0])))
+    return float(np.sqrt((a_u ** 2 + a_v ** 2) / 2))

@@ -11,6 +11,7 @@ import tempfile
 
 import numpy as np
 
+from warpsph.analytic import taylor_green_seeded
 from warpsph.measure import convergence_order
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
@@ -18,10 +19,11 @@ from warpsph.scenarios.taylor_green import mode_amplitude
 from warpsph.solver import InstabilityError
 from warpsph.studies import register
 
-# the kernel and start of the regularised runs: Wendland C2 with support 4 dx (as delta+-SPH takes
-# it), and the lattice displaced by up to 0.05 dx (scenarios.taylor_green: a perfect lattice keeps
-# its symmetry in the strain flow, and shifting cannot act on it until it breaks up)
-SETTING = {"kernel": "wendland_c2", "h_over_dx": 2.0, "perturb": 0.05}
+# the kernel and start of the regularised runs: Wendland C2 with support 4.5 dx (h = 2.25 dx, the
+# smallest L2 error of the taylor-green-smoothing study; delta+-SPH takes 4 dx), and the lattice
+# displaced by up to 0.05 dx (scenarios.taylor_green: a perfect lattice keeps its symmetry in the
+# strain flow, and shifting cannot act on it until it breaks up)
+SETTING = {"kernel": "wendland_c2", "h_over_dx": 2.25, "perturb": 0.05}
 VARIANTS = {"plain, quintic h = dx": {},
             "plain": SETTING,
             "shifting": {**SETTING, "shifting": 1.5},
@@ -64,7 +66,7 @@ def summary_taylor_green_2d(table: dict) -> list:
             rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}", r["fault"],
                          "amplitude within 1% of exact to T, L2 below 3%"))
             continue
-        worst = max(abs(a - 1) for a in r["amplitude"])
+        worst = max_error(r["amplitude"])
         rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {name}: largest amplitude error and "
                      f"L2 error of the {len(r['time']) - 1} outputs to T",
                      f"{100 * worst:.1f}%; {100 * max(r['l2_error']):.1f}%", "1%; 3%"))
@@ -157,38 +159,128 @@ def chart_taylor_green_stability(tables: list, axes):
            "(square), fault (x)")
 
 
+def taylor_green_smoothing(table: dict, device: str, log=print, Re: float = 100.0, n_side: int = 50,
+                           outputs: int = 20, ratios=(1.5, 1.75, 2.0, 2.25, 2.5, 3.0), variant: str = "shifting"):
+    """``variant`` at each h / dx of ``ratios`` (the seed's error: the smoothing's O(h^2) against the
+    quadrature's O(dx / h)): the largest amplitude and L2 errors of ``outputs`` frames to T, and the
+    wall time over that of h = 2 dx in the same study."""
+    for ratio in ratios:
+        r = decay_run({"Re": Re, "n_side": n_side, "t_end": 1.0, "outputs": outputs, **VARIANTS[variant],
+                       "h_over_dx": ratio}, device)
+        table.setdefault("runs", {})[f"{ratio:g}"] = r
+        log(f"h = {ratio:g} dx: " + (r["fault"] if "fault" in r else
+                                    f"amplitude error {max_error(r['amplitude']):.4f}, L2 {max(r['l2_error']):.4f} "
+                                    f"({r['wall_s']:.0f} s)"))
+
+
+def max_error(amplitude) -> float:
+    """The largest |amplitude / exact - 1| of a run."""
+    return max(abs(a - 1) for a in amplitude)
+
+
+def summary_taylor_green_smoothing(table: dict) -> list:
+    p, runs = table["parameters"], table["runs"]
+    base = runs.get("2", {}).get("wall_s")
+    rows = []
+    for ratio, r in runs.items():
+        if "fault" in r:
+            rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}, h = {ratio} dx",
+                         r["fault"], "none: the smoothing length's trade-off"))
+            continue
+        cost = f"; {r['wall_s'] / base:.2f}x the time of h = 2 dx" if base else ""
+        rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}, h = {ratio} dx: "
+                     "largest amplitude error; L2 error to T", f"{100 * max_error(r['amplitude']):.1f}%; "
+                     f"{100 * max(r['l2_error']):.1f}%{cost}", "1%; 3%"))
+    return rows
+
+
+def chart_taylor_green_smoothing(tables: list, axes):
+    t = tables[-1]
+    runs = {float(k): r for k, r in t["runs"].items() if "fault" not in r}
+    ratios = sorted(runs)
+    axes[0].plot(ratios, [100 * max_error(runs[h]["amplitude"]) for h in ratios], "o-", label="amplitude")
+    axes[0].plot(ratios, [100 * max(runs[h]["l2_error"]) for h in ratios], "s-", label="L2")
+    axes[0].axhline(1, color="C0", ls=":", label="1%")
+    axes[0].axhline(3, color="C1", ls=":", label="3%")
+    axes[0].set(xlabel="h / dx (support 2 h)", ylabel="largest error to T [%]",
+                title=f"Taylor-Green 2D, Re = {t['parameters']['Re']:g}, {t['parameters']['n_side']} across")
+    axes[1].plot([runs[h]["wall_s"] for h in ratios], [100 * max(runs[h]["l2_error"]) for h in ratios], "o-")
+    for h in ratios:
+        axes[1].annotate(f"{h:g}", (runs[h]["wall_s"], 100 * max(runs[h]["l2_error"])), fontsize=7)
+    axes[1].set(xlabel=f"wall time to T [s] ({t['device_name']})", ylabel="largest L2 error [%]",
+                title="accuracy against time, by h / dx")
+    axes[0].legend(fontsize=7)
+
+
 def taylor_green_re1000(table: dict, device: str, log=print, Re: float = 1000.0, n_side: int = 100, outputs: int = 10,
-                        variant: str = "shifting"):
-    """``variant`` at Re = 1000, ``n_side`` across, to t = T."""
+                        variant: str = "shifting", seeds=(1e-4, 1e-3, 1e-2), tolerance: float = 0.03):
+    """``variant`` at Re = 1000, ``n_side`` across, to t = T, with the amplitude of the box's shear
+    modes; beside it the pseudo-spectral solution started from the vortex with shear modes of each
+    amplitude in ``seeds`` (analytic.taylor_green_seeded), and the largest seed that keeps the
+    vortex's amplitude within ``tolerance`` to T."""
     r = table["run"] = decay_run({"Re": Re, "n_side": n_side, "t_end": 1.0, "outputs": outputs, **VARIANTS[variant]},
                                  device)
     log(f"{variant} at Re = {Re:g}, {n_side} across: " + (r["fault"] if "fault" in r else
                                                           f"amplitude {r['amplitude'][-1]:.4f} at T"))
+    times = np.linspace(0.0, 1.0, outputs + 1)
+    for seed in seeds:
+        table.setdefault("spectral", {})[f"{seed:g}"] = {k: v.tolist() for k, v in
+                                                         taylor_green_seeded(Re, seed, times).items()}
+    table["largest_seed"] = largest_seed(Re, tolerance)
+    log(f"spectral: shear modes seeded at {seeds[0]:g} grow to {table['spectral'][f'{seeds[0]:g}']['shear'][-1]:.3g} "
+        f"at T; the vortex stays within {tolerance:.0%} to T for seeds below {table['largest_seed']:.2g}")
+
+
+def largest_seed(Re: float, tolerance: float, lo: float = 1e-5, hi: float = 1e-1, steps: int = 10) -> float:
+    """The largest shear-mode seed (analytic.taylor_green_seeded) whose vortex amplitude is within
+    ``tolerance`` of exact at T, by bisection in log(seed) (the amplitude falls monotonically with it)."""
+    for _ in range(steps):
+        mid = float(np.sqrt(lo * hi))
+        if abs(taylor_green_seeded(Re, mid, [1.0])["amplitude"][-1] - 1) < tolerance:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 def summary_taylor_green_re1000(table: dict) -> list:
     p, r = table["parameters"], table["run"]
-    what = f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}: largest amplitude error to T"
+    what = f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}"
     if "fault" in r:
         return [(what, r["fault"], "3%")]
-    return [(what, f"{100 * max(abs(a - 1) for a in r['amplitude']):.1f}%", "3%")]
+    seed = f"{p['seeds'][0]:g}"
+    growth = table["spectral"][seed]["shear"][-1] / p["seeds"][0]
+    return [(f"{what}: largest amplitude error to T", f"{100 * max_error(r['amplitude']):.1f}%", "3%"),
+            (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = {r['time'][1]:.1f}; at T",
+             f"{r['shear'][1]:.2g}; {r['shear'][-1]:.2g}",
+             f"below {table['largest_seed']:.1g} at the start (the spectral solution's bound for 3% at T)"),
+            (f"Taylor-Green 2D, Re = {p['Re']:g}, pseudo-spectral 64^2: growth of the shear modes to T, relative to "
+             "the vortex", f"{growth:.0f}x", "none: the vortex lattice is unstable")]
 
 
 def chart_taylor_green_re1000(tables: list, axes):
-    (ax,) = axes
     t = tables[-1]
-    if "fault" not in t["run"]:
-        ax.plot(t["run"]["time"], t["run"]["amplitude"], "o-", ms=3, label=t["parameters"]["variant"])
-    ax.axhspan(0.97, 1.03, color="0.85", label="3% band")
-    ax.set(xlabel="t / T", ylabel="mode amplitude / exact", title=f"Taylor-Green 2D, Re = {t['parameters']['Re']:g}, "
-           f"{t['parameters']['n_side']} across")
-    ax.legend(fontsize=7)
+    r = t["run"]
+    if "fault" not in r:
+        axes[0].plot(r["time"], r["amplitude"], "o-", ms=3, label=f"warpsph {t['parameters']['variant']}")
+        axes[1].semilogy(r["time"][1:], r["shear"][1:], "o-", ms=3, label=f"warpsph {t['parameters']['variant']}")
+    for seed, s in t["spectral"].items():
+        axes[0].plot(s["time"], s["amplitude"], "--", label=f"spectral, shear seeded at {seed}")
+        axes[1].semilogy(s["time"], s["shear"], "--", label=f"spectral, shear seeded at {seed}")
+    axes[0].axhspan(0.97, 1.03, color="0.85", label="3% band")
+    axes[0].set(xlabel="t / T", ylabel="mode amplitude / exact",
+                title=f"Taylor-Green 2D, Re = {t['parameters']['Re']:g}, {t['parameters']['n_side']} across")
+    axes[1].set(xlabel="t / T", ylabel="shear modes / vortex amplitude", title="the box's shear modes")
+    for ax in axes:
+        ax.legend(fontsize=7)
 
 
-register("taylor-green-re1000", taylor_green_re1000, chart_taylor_green_re1000, 1, summary_taylor_green_re1000)
+register("taylor-green-re1000", taylor_green_re1000, chart_taylor_green_re1000, 2, summary_taylor_green_re1000)
 register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 3, summary_taylor_green_2d)
 register("taylor-green-stability", taylor_green_stability, chart_taylor_green_stability, 1,
          summary_taylor_green_stability)
+register("taylor-green-smoothing", taylor_green_smoothing, chart_taylor_green_smoothing, 2,
+         summary_taylor_green_smoothing)
 
 
 # the 512^3 spectral DNS of the High-Order CFD Workshop (case C3.5, Brachet et al. 1983's flow): the
@@ -198,14 +290,16 @@ REFERENCE_PEAK_3D = (0.0127, 9.0)
 
 
 def taylor_green_3d(table: dict, device: str, log=print, Re: float = 1600.0, resolutions=None, t_end: float = 12.0,
-                    outputs: int = 48, variant: str = "shifting"):
+                    outputs: int = 48, variant: str = "shifting", h_over_dx: float = 2.0):
     """The 3D vortex at Re = 1600 to t_end L / V0 at each resolution (particles along the box side
-    2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. ``resolutions`` default to 24 and 32 on a
-    CPU, 64 and 128 on a GPU (256^3 takes about 16,000 steps: checkpointed calls of
-    ``warpsph run taylor_green --set dim=3 --set n_side=256 ... --restart``)."""
+    2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. ``variant`` at ``h_over_dx``
+    (support 4 dx: 270 neighbours, where the 2D setting's 4.5 dx would take 380). ``resolutions``
+    default to 24 and 32 on a CPU, 64 and 128 on a GPU (256^3 takes about 16,000 steps:
+    checkpointed calls of ``warpsph run taylor_green --set dim=3 --set n_side=256 ... --restart``)."""
     for n in resolutions or ((64, 128) if device.startswith("cuda") else (24, 32)):
         r = table.setdefault("runs", {})[str(n)] = decay_run(
-            {"dim": 3, "Re": Re, "n_side": n, "t_end": t_end, "outputs": outputs, **VARIANTS[variant]}, device)
+            {"dim": 3, "Re": Re, "n_side": n, "t_end": t_end, "outputs": outputs, **VARIANTS[variant],
+             "h_over_dx": h_over_dx}, device)
         if "fault" in r:
             log(f"{n}^3: {r['fault']}")
             continue
