@@ -45,9 +45,10 @@ for step in $WHAT; do
     tg3d)
       $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
     regularise)
-      $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \
-          tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1 \
-          | tee $OUT/regularise.txt ;;
+      { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
+        $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \
+          tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1
+      } | tee $OUT/regularise.txt ;;
     bench)
       $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps 50 \
           --variants ${VARIANTS:-plain,reorder,reorder+graph,noise+graph} 2>&1 | tee $OUT/bench3d.txt ;;
