@@ -31,6 +31,8 @@ def run_poiseuille(tmp_path, **overrides):
     ({"kernel": "cubic"}, r"parameter 'kernel' = 'cubic' is not allowed: must be one of quintic, wendland_c2"),
     ({"n_across": "ten"}, r"parameter 'n_across': cannot read 'ten' as int"),
     ({"dt": "1e-3"}, r"parameter 'dt' = 0.001 s is above the viscous stability limit 7.8\d*e-05 s"),
+    ({"n_across": 20.5}, r"parameter 'n_across' = 20.5 is not allowed: must be a whole number"),
+    ({"kernel": 3}, r"parameter 'kernel' = 3 is not allowed: must be a str, like the default 'quintic'"),
 ])
 def test_bad_parameter_is_named(tmp_path, overrides, message):
     with pytest.raises(ParameterError, match=message):

@@ -86,8 +86,16 @@ def resolve(spec: dict, overrides: dict | None = None) -> dict:
         if name not in spec:
             raise ParameterError(f"unknown parameter {name!r}; allowed: {', '.join(sorted(spec))}")
         value = spec[name].parse(name, value) if isinstance(value, str) else value
-        if isinstance(spec[name].default, float) and isinstance(value, int) and not isinstance(value, bool):
+        default = spec[name].default
+        if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)  # a whole number where a float belongs (a TOML 1 for 1.0)
+        elif isinstance(default, int) and not isinstance(default, bool) and isinstance(value, float):
+            if not value.is_integer():
+                raise ParameterError(f"parameter {name!r} = {value!r} is not allowed: must be a whole number")
+            value = int(value)  # a TOML 2.0 for 2
+        elif isinstance(default, (bool, str)) and not isinstance(value, type(default)):
+            raise ParameterError(f"parameter {name!r} = {value!r} is not allowed: must be a "
+                                 f"{type(default).__name__}, like the default {default!r}")
         values[name] = value
     for name, value in values.items():
         spec[name].check(name, value)
