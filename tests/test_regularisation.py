@@ -56,9 +56,9 @@ def test_the_regularised_setting_holds_the_mode_within_one_percent(term, tmp_pat
     print(f"\nTaylor-Green Re = 100, 50 across, {term}: amplitude {np.round(r['amplitude'], 4)}, "
           f"L2 {np.round(r['l2_error'], 4)}")
     # the study's setting (Wendland C2, support 4.5 dx, start perturbed by 0.05 dx): measured within
-    # 0.5% (shifting) and 0.4% (transport) to T; the same kernel and start without a term falls
-    # 10% or more by 0.3 T. The bound is 1%; the L2 error (at most 2.4% and 3.5% in the
-    # study) is bounded at 5%
+    # 0.5% (shifting) and 0.4% (transport) to T; the same kernel and start without a term is 7.5%
+    # low at 0.3 T. The bound is 1%; the L2 error (at most 2.4% and 3.5% in the study) is
+    # bounded at 5%
     assert np.all(np.abs(r["amplitude"] - 1) < 0.01), r["amplitude"]
     assert np.all(r["l2_error"] < 0.05), r["l2_error"]
 

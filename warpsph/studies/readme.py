@@ -26,8 +26,8 @@ VALIDATION = ("channel-convergence", "poiseuille-accuracy-speed", "equilibrium",
 SOLIDS = ("cylinder-array", "sphere-array", "disc-pack", "thermal-walls")
 # ... and the slip table
 SLIP = ("slip-channels", "slip-channels-order", "slip-startup-order", "slip-cylinders", "thermal-slip-walls")
-MODERATE_RE = ("taylor-green-2d", "taylor-green-re1000", "taylor-green-stability", "taylor-green-3d",
-               "pysph-taylor-green")
+MODERATE_RE = ("taylor-green-2d", "taylor-green-smoothing", "taylor-green-re1000", "taylor-green-stability",
+               "taylor-green-3d", "pysph-taylor-green")
 BLOCK = re.compile(r"(<!-- results: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /results: (?P=name) -->)", re.S)
 
 
