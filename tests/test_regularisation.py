@@ -166,3 +166,19 @@ def test_the_transport_velocity_refuses_two_fluids():
     model = sc.setup(resolve(sc.params, {})).model
     with pytest.raises(ParameterError, match="fluid-fluid interface"):
         model.replace(terms=model.terms + (TransportVelocity(p_background=1.0),))
+
+
+def test_the_vortex_lattice_is_unstable_at_re_1000_to_the_box_shear_modes():
+    from warpsph.analytic import shear_amplitude, taylor_green_seeded
+
+    x = np.random.default_rng(0).uniform(0.0, 1.0, (20000, 2))
+    v = np.c_[0.3 * np.sin(2 * np.pi * x[:, 1] + 0.7), 0.4 * np.cos(2 * np.pi * x[:, 0])]
+    assert abs(shear_amplitude(x, v) - np.sqrt((0.3 ** 2 + 0.4 ** 2) / 2)) < 0.01
+    # the unseeded vortex is an exact solution: it decays as exp(-t / T) to rounding
+    exact = taylor_green_seeded(1000.0, 0.0, [1.0], n=32)
+    assert abs(exact["amplitude"][-1] - 1) < 1e-9 and exact["shear"][-1] < 1e-12
+    # seeded shear modes decay viscously at Re = 100 (exp(t / 2T) relative to the vortex, 1.65 at T;
+    # measured 2.3) and grow 215-fold (32^2; 258 at 64^2) at Re = 1000, taking the vortex's energy
+    stable, unstable = (taylor_green_seeded(Re, 1e-4, [1.0], n=32) for Re in (100.0, 1000.0))
+    assert stable["shear"][-1] < 3e-4 and abs(stable["amplitude"][-1] - 1) < 1e-6
+    assert unstable["shear"][-1] > 1e-2 and unstable["amplitude"][-1] < 1 - 1e-4
