@@ -213,22 +213,26 @@ def chart_taylor_green_smoothing(tables: list, axes):
 
 
 def taylor_green_re1000(table: dict, device: str, log=print, Re: float = 1000.0, n_side: int = 100, outputs: int = 10,
-                        variant: str = "shifting", seeds=(1e-4, 1e-3, 1e-2), tolerance: float = 0.03):
-    """``variant`` at Re = 1000, ``n_side`` across, to t = T, with the amplitude of the box's shear
-    modes; beside it the pseudo-spectral solution started from the vortex with shear modes of each
-    amplitude in ``seeds`` (analytic.taylor_green_seeded), and the largest seed that keeps the
+                        variant: str = "shifting", starts=(1, 2, 3), shear_seeds=(1e-4, 1e-3, 1e-2),
+                        tolerance: float = 0.03):
+    """``variant`` at Re = 1000, ``n_side`` across, to t = T, from each of the perturbed lattices
+    ``starts`` (the displacements' seeds), with the amplitude of the box's shear modes; beside it
+    the pseudo-spectral solution started from the vortex with shear modes of each amplitude in
+    ``shear_seeds`` (analytic.taylor_green_seeded), and the largest of those seeds that keeps the
     vortex's amplitude within ``tolerance`` to T."""
-    r = table["run"] = decay_run({"Re": Re, "n_side": n_side, "t_end": 1.0, "outputs": outputs, **VARIANTS[variant]},
-                                 device)
-    log(f"{variant} at Re = {Re:g}, {n_side} across: " + (r["fault"] if "fault" in r else
-                                                          f"amplitude {r['amplitude'][-1]:.4f} at T"))
+    for start in starts:
+        r = table.setdefault("runs", {})[str(start)] = decay_run(
+            {"Re": Re, "n_side": n_side, "t_end": 1.0, "outputs": outputs, "seed": start, **VARIANTS[variant]}, device)
+        log(f"{variant} at Re = {Re:g}, {n_side} across, start {start}: " + (
+            r["fault"] if "fault" in r else f"amplitude {r['amplitude'][-1]:.4f} at T"))
     times = np.linspace(0.0, 1.0, outputs + 1)
-    for seed in seeds:
+    for seed in shear_seeds:
         table.setdefault("spectral", {})[f"{seed:g}"] = {k: v.tolist() for k, v in
                                                          taylor_green_seeded(Re, seed, times).items()}
     table["largest_seed"] = largest_seed(Re, tolerance)
-    log(f"spectral: shear modes seeded at {seeds[0]:g} grow to {table['spectral'][f'{seeds[0]:g}']['shear'][-1]:.3g} "
-        f"at T; the vortex stays within {tolerance:.0%} to T for seeds below {table['largest_seed']:.2g}")
+    first = table["spectral"][f"{shear_seeds[0]:g}"]["shear"][-1]
+    log(f"spectral: shear modes seeded at {shear_seeds[0]:g} grow to {first:.3g} at T; the vortex stays within "
+        f"{tolerance:.0%} to T for seeds below {table['largest_seed']:.2g}")
 
 
 def largest_seed(Re: float, tolerance: float, lo: float = 1e-5, hi: float = 1e-1, steps: int = 10) -> float:
@@ -244,26 +248,31 @@ def largest_seed(Re: float, tolerance: float, lo: float = 1e-5, hi: float = 1e-1
 
 
 def summary_taylor_green_re1000(table: dict) -> list:
-    p, r = table["parameters"], table["run"]
+    p = table["parameters"]
     what = f"Taylor-Green 2D, Re = {p['Re']:g}, {p['n_side']} across, {p['variant']}"
-    if "fault" in r:
-        return [(what, r["fault"], "3%")]
-    seed = f"{p['seeds'][0]:g}"
-    growth = table["spectral"][seed]["shear"][-1] / p["seeds"][0]
-    return [(f"{what}: largest amplitude error to T", f"{100 * max_error(r['amplitude']):.1f}%", "3%"),
-            (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = {r['time'][1]:.1f}; at T",
-             f"{r['shear'][1]:.2g}; {r['shear'][-1]:.2g}",
-             f"below {table['largest_seed']:.1g} at the start (the spectral solution's bound for 3% at T)"),
-            (f"Taylor-Green 2D, Re = {p['Re']:g}, pseudo-spectral 64^2: growth of the shear modes to T, relative to "
-             "the vortex", f"{growth:.0f}x", "none: the vortex lattice is unstable")]
+    runs = {k: r for k, r in table["runs"].items() if "fault" not in r}
+    faults = [f"start {k}: {r['fault']}" for k, r in table["runs"].items() if "fault" in r]
+    rows = [(f"{what}: largest amplitude error to T, from the starts " + " / ".join(runs),
+             " / ".join(f"{100 * max_error(r['amplitude']):.1f}%" for r in runs.values()) + "".join(
+                 f"; {f}" for f in faults), "3%"),
+            (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = 0.1, from the same starts",
+             " / ".join(f"{r['shear'][1]:.1g}" for r in runs.values()),
+             f"below {table['largest_seed']:.1g} at the start (the spectral solution's bound for 3% at T)")]
+    seed = f"{p['shear_seeds'][0]:g}"
+    growth = table["spectral"][seed]["shear"][-1] / p["shear_seeds"][0]
+    rows.append((f"Taylor-Green 2D, Re = {p['Re']:g}, pseudo-spectral 64^2: growth of the shear modes to T, relative "
+                 "to the vortex", f"{growth:.0f}x", "none: the vortex lattice is unstable"))
+    return rows
 
 
 def chart_taylor_green_re1000(tables: list, axes):
     t = tables[-1]
-    r = t["run"]
-    if "fault" not in r:
-        axes[0].plot(r["time"], r["amplitude"], "o-", ms=3, label=f"warpsph {t['parameters']['variant']}")
-        axes[1].semilogy(r["time"][1:], r["shear"][1:], "o-", ms=3, label=f"warpsph {t['parameters']['variant']}")
+    for (start, r), marker in zip(t["runs"].items(), "os^v"):
+        if "fault" in r:
+            continue
+        label = f"warpsph {t['parameters']['variant']}, start {start}"
+        axes[0].plot(r["time"], r["amplitude"], marker + "-", ms=3, label=label)
+        axes[1].semilogy(r["time"][1:], r["shear"][1:], marker + "-", ms=3, label=label)
     for seed, s in t["spectral"].items():
         axes[0].plot(s["time"], s["amplitude"], "--", label=f"spectral, shear seeded at {seed}")
         axes[1].semilogy(s["time"], s["shear"], "--", label=f"spectral, shear seeded at {seed}")
