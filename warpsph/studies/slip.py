@@ -224,9 +224,11 @@ def chart_slip_cylinders(tables: list, axes):
     for (n, runs), marker in zip(t["runs"].items(), "os^"):
         ratios = sorted(float(r) for r in runs if float(r) < float("inf"))
         shown = [max(r, 1e-3) for r in ratios]  # l = 0 drawn at the left edge
-        ax.semilogx(shown, [k_mean(runs[str(r)]) for r in ratios], marker + "-", label=f"{n} per diameter")
+        (line,) = ax.semilogx(shown, [k_mean(runs[str(r)]) for r in ratios], marker + "-",
+                              label=f"{n} per diameter")
         if "inf" in runs:
-            ax.axhline(k_mean(runs["inf"]), ls=":", color="k", label=f"free slip (beta = 0), {n} per diameter")
+            ax.axhline(k_mean(runs["inf"]), ls=":", color=line.get_color(),
+                       label=f"free slip (beta = 0), {n} per diameter")
     c = math.pi * t["radius"] ** 2 / 0.1 ** 2
     grid = np.logspace(-3, 1, 60)
     ax.semilogx(grid, [kuwabara_slip_drag(c, r) for r in grid], "k--", lw=0.8, label="Kuwabara's cell model with slip")
