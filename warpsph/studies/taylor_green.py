@@ -256,7 +256,7 @@ def summary_taylor_green_re1000(table: dict) -> list:
              " / ".join(f"{100 * max_error(r['amplitude']):.1f}%" for r in runs.values()) + "".join(
                  f"; {f}" for f in faults), "3%"),
             (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = 0.1, from the same starts",
-             " / ".join(f"{r['shear'][1]:.1g}" for r in runs.values()),
+             " / ".join(f"{r['shear'][1]:.2g}" for r in runs.values()),
              f"below {table['largest_seed']:.1g} at the start (the spectral solution's bound for 3% at T)")]
     seed = f"{p['shear_seeds'][0]:g}"
     growth = table["spectral"][seed]["shear"][-1] / p["shear_seeds"][0]
