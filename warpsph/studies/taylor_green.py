@@ -255,7 +255,8 @@ def summary_taylor_green_re1000(table: dict) -> list:
     rows = [(f"{what}: largest amplitude error to T, from the starts " + " / ".join(runs),
              " / ".join(f"{100 * max_error(r['amplitude']):.1f}%" for r in runs.values()) + "".join(
                  f"; {f}" for f in faults), "3%"),
-            (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = 0.1, from the same starts",
+            (f"{what}: amplitude of the box's shear modes / the vortex's at t/T = "
+             f"{1 / p['outputs']:.2g}, from the same starts",
              " / ".join(f"{r['shear'][1]:.2g}" for r in runs.values()),
              f"below {table['largest_seed']:.1g} at the start (the spectral solution's bound for 3% at T)")]
     seed = f"{p['shear_seeds'][0]:g}"
