@@ -20,12 +20,13 @@ FAULT_NAMES = {FAULT_NAN: "a position, velocity or acceleration is not finite",
 
 
 @wp.func
-def record_fault(fault: wp.array(dtype=wp.int32), step: int, particle: int, code: int):
-    """Keep the first fault: (flag, step, particle id, criterion)."""
+def record_fault(fault: wp.array(dtype=wp.int32), step: int, index: int, particle: int, code: int):
+    """Keep the first fault: (flag, step, particle id, criterion, index of the particle in the state)."""
     if wp.atomic_cas(fault, 0, 0, 1) == 0:
         fault[1] = step
         fault[2] = particle
         fault[3] = code
+        fault[4] = index
 
 
 @wp.func
@@ -37,7 +38,7 @@ def kick(i: int, s: Any, m: Any, c: Any):
         dv = 0.5 * c.dt[0] * s.a[i] - s.v_carry[i]
         vi = s.v[i] + dv
         if not (wp.isfinite(vi[0]) and wp.isfinite(vi[1]) and wp.isfinite(vi[2])):
-            record_fault(c.fault, c.step[0], s.pid[i], FAULT_NAN)
+            record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_NAN)
         s.v_carry[i] = (vi - s.v[i]) - dv
         s.v[i] = vi
 
@@ -48,10 +49,10 @@ def move(i: int, s: Any, m: Any, c: Any, velocity: wp.vec3):
     half the skin since it was built."""
     xi = s.x[i] + c.dt[0] * velocity
     if outside_box(xi, m.box):
-        record_fault(c.fault, c.step[0], s.pid[i], FAULT_LEFT_DOMAIN)
+        record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_LEFT_DOMAIN)
     xi = wrap_periodic(xi, m.box)
     if wp.length(minimum_image(xi - s.x_built[i], m.box)) > m.half_skin:
-        record_fault(c.fault, c.step[0], s.pid[i], FAULT_STALE_LIST)
+        record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_STALE_LIST)
     s.x[i] = xi
 
 

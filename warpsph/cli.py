@@ -10,7 +10,7 @@ from warpsph.params import ParameterError, parse_assignments, read_toml
 
 def cmd_run(args) -> int:
     """``run``: on one device; over MPI ranks when started by mpirun (``--ranks N`` re-launches
-    under it); ``--ensemble N``: N realisations."""
+    under it); ``--ensemble N``: N realisations, one batch on the device (a batch per rank under mpirun)."""
     from warpsph.parallel.launch import launched_ranks, relaunch, world
     from warpsph.run import run
     from warpsph.scenarios import get_scenario
@@ -27,7 +27,7 @@ def cmd_run(args) -> int:
         raise ParameterError(f"--ranks {args.ranks}: allowed: an integer >= 1")
     if args.ranks is not None and not launched_ranks():
         return relaunch(args.ranks, args.argv)
-    comm = world() if launched_ranks() or args.ensemble is not None else None
+    comm = world() if launched_ranks() else None
     if comm is not None and args.ranks is not None and args.ranks != comm.Get_size():
         raise ParameterError(f"--ranks {args.ranks} under an mpirun of {comm.Get_size()} ranks; allowed: "
                              f"--ranks {comm.Get_size()} or no --ranks")
@@ -144,7 +144,8 @@ def main(argv=None) -> int:
     p.add_argument("--split-axis", choices=("x", "y", "z"), default=None,
                    help="axis cut into slabs with --ranks (default: the longest)")
     p.add_argument("--ensemble", type=int, default=None, metavar="N",
-                   help="N independent realisations (seeds seed, seed+1, ...) over the ranks; writes "
+                   help="N independent realisations (seeds seed, seed+1, ...) advanced together in the same "
+                        "launches (with --ranks: a batch of consecutive members per rank); writes "
                         "NAME.ensemble.h5 with the mean and standard error of the results")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("render", parents=[common], help="render a run's frames to a movie or PNGs, off-screen")

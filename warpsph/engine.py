@@ -38,6 +38,7 @@ CORE_SUMS = {"i": wp.int32,
              "inv_mi": float,  # 1 / m_i [1/kg]
              "phase_i": wp.int32,
              "pid_i": wp.int32,  # id of i (the pair noise's counter)
+             "key": vec2u,  # Philox key of i's run seed (its member's, in a batched ensemble)
              "step": wp.int32,  # index of the step (the pair noise's counter)
              "acc": wp.vec3,  # acceleration [m/s^2]: of the pairs (pressure) in the loop; all of it at the finish
              "force": wp.vec3,  # sum of pair forces [N], divided by m_i at the end
@@ -98,7 +99,7 @@ def noise_of_pair(p: Any, o: Any, s: Any, m: Any):
     counted by the ids and the step), and its sign for i; a solid neighbour's pair draws it too
     (the fluid-solid friction's random partner)."""
     pid_j = s.pid[p.j]
-    p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.key)
+    p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, o.key)
     p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
     return p
 
@@ -124,7 +125,8 @@ def make_types(model, hooks) -> Types:
     constants = {"kernel": get_kernel(model.fluid.kernel).Constants, "box": Box,
                  "half_skin": float,  # half the Verlet skin [m]: the drift's limit
                  "axes": wp.vec3,  # 1 on the dim active axes, 0 on the others (2D: z)
-                 "key": vec2u,  # Philox key of the run seed
+                 "keys": wp.array(dtype=vec2u),  # per member: Philox key of its run seed
+                 "member_built": wp.array(dtype=wp.int32),  # per member: 1 when a build-stage pass acts on it
                  "phase_solid": wp.array(dtype=wp.int32),  # per phase: 1 for a solid
                  "phase_rho0": wp.array(dtype=float)}  # per phase: reference density [kg/m^d]
     constants.update({t.name: t.Constants for t in model.terms if t.Constants is not None})
@@ -143,6 +145,21 @@ def make_kernels(model, module: str) -> Kernels:
     Sums, Pair = types.Sums, types.Pair
     view = views[0] if views else fluid_view
     noise = any(t.pair_noise for t in model.terms)
+    batched = model.batched
+
+    @wp.func(module=module, name="member_of")
+    def member_of(i: int, s: Any):
+        if wp.static(batched):
+            return s.member[i]
+        return 0
+
+    @wp.func(module=module, name="density_select")
+    def density_select(i: int, s: Any, m: Any):
+        # a batched ensemble's list build re-sums n (the continuity equation) of the members rebuilt only
+        if wp.static(batched):
+            return fluid_particles(i, s, m) and m.member_built[s.member[i]] != 0
+        return fluid_particles(i, s, m)
+
     def hooks_of(kind):
         return chain([getattr(h, kind) for h in hooks if getattr(h, kind) is not None], module=module,
                      name=f"{kind}_hooks")
@@ -165,6 +182,7 @@ def make_kernels(model, module: str) -> Kernels:
         if wp.static(noise):
             o.pid_i = s.pid[i]
             o.step = c.step[0]
+            o.key = m.keys[member_of(i, s)]
         return wp.static(begins)(o, i, s, m, c)
 
     @wp.func(module=module, name="pair_of")
@@ -275,7 +293,7 @@ def make_kernels(model, module: str) -> Kernels:
     # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8
     # more instructions of spill code
     return Kernels(types=types,
-                   density=neighbours("number_density", fluid_particles, density_begin, density_pair, density_finish),
+                   density=neighbours("number_density", density_select, density_begin, density_pair, density_finish),
                    state_from_n=particles("state_from_n", state_from_n),
                    force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64),
                    virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,

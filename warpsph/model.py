@@ -14,7 +14,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.geometry import Box
-from warpsph.kernels.philox import seed_key
+from warpsph.kernels.philox import seed_key, vec2u
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
 from warpsph.terms import Field, ordered
@@ -81,14 +81,32 @@ class Fluid:
         return float(self.densities()[self.solid() == 0].min())
 
 
-class Model:
-    """A fluid and its terms (keyword arguments ``fluid``, ``terms``); see the module docstring."""
+MEMBER = Field("member", wp.int32, "", "ensemble member (a batched ensemble's particle group)", primary=False)
 
-    def __init__(self, *, fluid: Fluid, terms):
+
+class Model:
+    """A fluid and its terms (keyword arguments ``fluid``, ``terms``); see the module docstring.
+
+    ``seeds``: the run seeds of the members of a batched ensemble, one set of particles each in the
+    same launches (warpsph.run); None: one run, of ``fluid.seed``. Batched models have the particle
+    field ``member`` and one Philox key per member."""
+
+    def __init__(self, *, fluid: Fluid, terms, seeds=None):
         self.fluid = fluid
         self.terms = ordered(terms)
+        self.seeds = (fluid.seed,) if seeds is None else tuple(int(s) for s in seeds)
         self.check()
-        self.fields = merge_fields(CORE_FIELDS, [f for t in self.terms for f in t.fields])
+        fields = [f for t in self.terms for f in t.fields] + ([MEMBER] if self.batched else [])
+        self.fields = merge_fields(CORE_FIELDS, fields)
+
+    @property
+    def members(self) -> int:
+        return len(self.seeds)
+
+    @property
+    def batched(self) -> bool:
+        """Several members in one state (the neighbour search, noise keys and list builds per member)."""
+        return len(self.seeds) > 1
 
     def check(self):
         f = self.fluid
@@ -113,7 +131,12 @@ class Model:
 
     def replace(self, *, fluid=None, terms=None) -> "Model":
         """A model with another fluid or other terms."""
-        return Model(fluid=fluid or self.fluid, terms=self.terms if terms is None else terms)
+        return Model(fluid=fluid or self.fluid, terms=self.terms if terms is None else terms,
+                     seeds=self.seeds if self.batched else None)
+
+    def batch(self, seeds) -> "Model":
+        """This model for the members of seeds ``seeds`` (a batched ensemble when more than one)."""
+        return Model(fluid=replace(self.fluid, seed=int(seeds[0])), terms=self.terms, seeds=seeds)
 
     def with_fluid(self, **changes) -> "Model":
         return self.replace(fluid=replace(self.fluid, **changes))
@@ -140,7 +163,7 @@ class Model:
     def signature(self) -> tuple:
         """What the compiled kernels depend on."""
         return (self.fluid.kernel, tuple((f.name, str(f.dtype)) for f in self.fields),
-                tuple((t.name, type(t).__qualname__, t.key(self)) for t in self.terms))
+                tuple((t.name, type(t).__qualname__, t.key(self)) for t in self.terms), self.batched)
 
     def constants(self, types, *, box: Box, half_skin: float, device):
         """The device constants (``types.Constants``, warpsph.engine): the kernel, the box, the
@@ -151,7 +174,9 @@ class Model:
         m.box = box
         m.half_skin = half_skin
         m.axes = wp.vec3(1.0, 1.0, 1.0 if f.dim == 3 else 0.0)
-        m.key = seed_key(f.seed)
+        m.keys = wp.array(np.array([tuple(seed_key(seed)) for seed in self.seeds], dtype=np.uint32), dtype=vec2u,
+                          device=device)
+        m.member_built = wp.ones(self.members, dtype=wp.int32, device=device)
         m.phase_solid = wp.array(f.solid(), dtype=wp.int32, device=device)
         m.phase_rho0 = wp.array(f.densities().astype(np.float32), dtype=float, device=device)
         for t in self.terms:

@@ -15,6 +15,13 @@ list is valid while no particle has moved more than skin / 2 since the build (ch
 drift); the solver rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger.
 Lists are stored column-major, ``nbr[k, c]`` for particle (or cluster of particles) c, so that
 the threads of a warp read their k-th neighbours from one cache line.
+
+A batched ensemble (several members, each a run of its own seed, in one state) builds the grid
+with the members as Warp's point groups: a query visits only its own member's points, each
+member wraps on its own periodic box, and the members may overlap in space. Each member keeps
+the list builds and the particle order of its run alone: the lists, and the sort into cells, are
+redone only for the members whose particles moved past the trigger (``rebuild``), and each
+member's particles keep their own range of the state.
 """
 
 import math
@@ -44,6 +51,26 @@ def gather(src: wp.array(dtype=Any), order: wp.array(dtype=wp.int32), dst: wp.ar
 
 
 @wp.kernel
+def member_keys(order: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32), keys: wp.array(dtype=wp.int32),
+                values: wp.array(dtype=wp.int32)):
+    """(member, particle) of place k of the cell order: sorted stably by member, each member's
+    particles in cell order."""
+    k = wp.tid()
+    keys[k] = member[order[k]]
+    values[k] = order[k]
+
+
+@wp.kernel
+def keep_members(sorted_ids: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
+                 rebuild: wp.array(dtype=wp.int32), order: wp.array(dtype=wp.int32)):
+    """order[k]: the particle at place k, in cell order for a member being rebuilt, k itself for
+    the others (their order stays that of their last build)."""
+    k = wp.tid()
+    i = sorted_ids[k]
+    order[k] = wp.where(rebuild[member[i]] != 0, i, k)
+
+
+@wp.kernel
 def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3, q: wp.array(dtype=wp.vec3)):
     """q_i = (x_i - lo) / w, per axis."""
     i = wp.tid()
@@ -52,21 +79,29 @@ def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3
 
 @wp.kernel
 def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
-                      box: Box, radius: float, cluster: int, nbr: wp.array2d(dtype=wp.int32),
+                      box: Box, radius: float, cluster: int, member: wp.array(dtype=wp.int32),
+                      rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
                       nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
                       longest: wp.array(dtype=wp.int32)):
     """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
     ``radius`` (minimum image) of a member other than j, once, added by the first such member in
-    the grid's query order. K = 1: every j != i with |r_ij| < radius."""
+    the grid's query order. K = 1: every j != i with |r_ij| < radius. ``member`` (batched
+    ensembles, K = 1; empty otherwise): i's group in the grid; its list is rebuilt only where
+    ``rebuild[member]`` is set."""
     c = wp.tid()
     first = c * cluster
+    group = int(0)
+    if member.shape[0] > 0:
+        group = member[first]
+        if rebuild[group] == 0:
+            return
     last = wp.min(first + cluster, x.shape[0])
     capacity = nbr.shape[0]
     radius2 = radius * radius  # squared distances: no root per candidate
     count = int(0)
     for m in range(first, last):
         xm = x[m]
-        for j in wp.hash_grid_query(grid, q[m], query_radius):
+        for j in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points where the grid has no groups
             if j != m and wp.length_sq(minimum_image(xm - x[j], box)) < radius2:
                 listed = bool(False)  # already added by an earlier member
                 for e in range(first, m):
@@ -83,21 +118,25 @@ def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius:
 
 @wp.kernel
 def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), box: Box, length: float,
-                 flag: wp.array(dtype=wp.int32)):
-    """flag[0] = 1 when |x_i - x_built_i| (minimum image) > length [m] (a plain store: all writers store 1)."""
+                 member: wp.array(dtype=wp.int32), flag: wp.array(dtype=wp.int32)):
+    """flag[g] = 1 when |x_i - x_built_i| (minimum image) > length [m], g the member of i (0 where
+    ``member`` is empty; a plain store: all writers store 1)."""
     i = wp.tid()
     if wp.length_sq(minimum_image(x[i] - x_built[i], box)) > length * length:
-        flag[0] = 1
+        if member.shape[0] > 0:
+            flag[member[i]] = 1
+        else:
+            flag[0] = 1
 
 
-def read_first(a: wp.array, host: wp.array) -> int:
-    """a[0] (an int32) on the host, copied on the current stream and waited for on that stream
-    alone (``array.numpy()`` copies on the CUDA default stream, which waits for every stream: it
-    would make runs on separate streams wait for each other; ``studies_json.relax_together``)."""
-    wp.copy(host, a, count=1)
+def read_back(a: wp.array, host: wp.array) -> np.ndarray:
+    """The int32 array a on the host (into the pinned ``host``), copied on the current stream and
+    waited for on that stream alone (``array.numpy()`` copies on the CUDA default stream, which
+    waits for every stream)."""
+    wp.copy(host, a, count=a.shape[0])
     if a.device.is_cuda:
         wp.synchronize_stream(wp.get_stream(a.device))
-    return int(host.numpy()[0])
+    return host.numpy()[:a.shape[0]].copy()
 
 
 class NeighbourGrid:
@@ -135,17 +174,25 @@ class NeighbourGrid:
         self._order = wp.empty(count, dtype=wp.int32, device=device)
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
-    def build(self, x: wp.array):
-        """Rebuild the grid from positions x [m]."""
+    def build(self, x: wp.array, member: wp.array | None = None):
+        """Rebuild the grid from positions x [m]; ``member``: each particle's group (batched ensembles)."""
         wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.lo, self.inv_width, self.points],
                   device=self.device)
-        self.grid.build(self.points, 1.0)
+        self.grid.build(self.points, 1.0, groups=member)
 
-    def sort_by_cell(self, arrays):
+    def sort_by_cell(self, arrays, member: wp.array | None = None, rebuild: wp.array | None = None):
         """Reorder every array in ``arrays`` (in place) into the grid's cell order, so that
-        neighbours lie close in memory; the grid must be built on the current positions."""
+        neighbours lie close in memory; the grid must be built on the current positions (with
+        ``member`` as its groups, where given: then each member keeps its range of places, in
+        cell order where ``rebuild[member]`` is set, as it was elsewhere)."""
         n = self.points.shape[0]
         wp.launch(cell_order, dim=n, inputs=[self.grid.id, self._order], device=self.device)
+        if member is not None:
+            keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+            ids = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+            wp.launch(member_keys, dim=n, inputs=[self._order, member, keys, ids], device=self.device)
+            wp.utils.radix_sort_pairs(keys, ids, n)  # stable
+            wp.launch(keep_members, dim=n, inputs=[ids, member, rebuild, self._order], device=self.device)
         for a in arrays:
             scratch = self._scratch.get(a.dtype)
             if scratch is None:
@@ -162,39 +209,49 @@ class VerletList:
     and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
     a memory option. The capacity grows to fit the longest list."""
 
-    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1):
+    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1,
+                 members: int = 1):
         self.grid, self.box, self.device, self.cluster = grid, box, grid.device, int(cluster)
         clusters = -(-count // self.cluster)
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
-        self._moved = wp.zeros(1, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
-        self._host = wp.zeros(1, dtype=wp.int32, device="cpu", pinned=wp.get_device(self.device).is_cuda)
+        self._moved = wp.zeros(members, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
+        self.rebuild = wp.ones(members, dtype=wp.int32, device=self.device)  # the members a build redoes
+        self._host = wp.zeros(members, dtype=wp.int32, device="cpu", pinned=wp.get_device(self.device).is_cuda)
+        self._none = wp.empty(0, dtype=wp.int32, device=self.device)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
 
-    def build(self, x: wp.array, x_built: wp.array) -> bool:
-        """Rebuild from positions x [m], copied to ``x_built``; True when the list was reallocated
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None) -> bool:
+        """Rebuild from positions x [m], copied to ``x_built`` (the lists of the members set in
+        ``rebuild`` where ``member`` gives each particle's); True when the list was reallocated
         (launches that hold it must be recorded again)."""
-        self.grid.build(x)
+        self.grid.build(x, member)
         grown = False
         while True:
             self._longest.zero_()
             wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
                       inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x, self.box,
-                              self.grid.radius, self.cluster, self.nbr, self.count, x_built, self._longest])
-            longest = read_first(self._longest, self._host)
+                              self.grid.radius, self.cluster, self._none if member is None else member, self.rebuild,
+                              self.nbr, self.count, x_built, self._longest])
+            longest = int(read_back(self._longest, self._host)[0])
             if longest <= self.nbr.shape[0]:
                 return grown
-            self.nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
-            grown = True
+            nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
+            wp.copy(nbr[:self.nbr.shape[0]], self.nbr)  # the lists of members not rebuilt stay
+            self.nbr, grown = nbr, True
 
-    def moved(self, x: wp.array, x_built: wp.array, length: float, count: int) -> bool:
-        """True when one of the first ``count`` particles is more than ``length`` [m] (minimum
-        image) from its position at the build, x_built (one int read back to the host)."""
-        wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length, self._moved], device=self.device)
-        if not read_first(self._moved, self._host):
-            return False
-        self._moved.zero_()
-        return True
+    def moved(self, x: wp.array, x_built: wp.array, length: float, count: int,
+              member: wp.array | None = None) -> np.ndarray:
+        """Per member (one, without ``member``): 1 when one of its particles among the first
+        ``count`` is more than ``length`` [m] (minimum image) from its position at the build,
+        x_built (one int per member read back to the host)."""
+        wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length,
+                                                   self._none if member is None else member, self._moved],
+                  device=self.device)
+        flags = read_back(self._moved, self._host)
+        if flags.any():
+            self._moved.zero_()
+        return flags
 
 
 def make_box(lo, hi, periodic) -> Box:

@@ -1,7 +1,7 @@
 """Running a scenario: time-step schedule, output frames, checkpoints, restart, progress; on one
 device or over the MPI ranks of a communicator (one slab each), with the same loop."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import json
 import math
 import os
@@ -131,6 +131,44 @@ def write_setup(path: str, name: str, params: dict, header: dict):
     os.replace(atomic_path(path), path)
 
 
+def batch(setups, seeds):
+    """The set-ups of an ensemble's members (seeds ``seeds``) as one: their particles one member
+    after another (field ``member``, ids counted per member), the model of their seeds. Members
+    share one lattice, model, domain and schedule, so that they share member 0's calibration;
+    what a seed draws (the noise, initial velocities) may differ."""
+    first = setups[0]
+    for k, other in enumerate(setups[1:], 1):
+        same = {"fields": sorted(other.particles) == sorted(first.particles),
+                "initial positions": np.array_equal(other.particles["x"], first.particles["x"]),
+                "phases": np.array_equal(other.particles.get("phase", 0), first.particles.get("phase", 0)),
+                "model": (replace(other.model.fluid, seed=0), repr(other.model.terms))
+                == (replace(first.model.fluid, seed=0), repr(first.model.terms)),
+                "domain, output times or time step": (other.domain, tuple(other.t_out), other.dt)
+                == (first.domain, tuple(first.t_out), first.dt),
+                "initial density": (other.density is None and first.density is None)
+                or np.array_equal(np.asarray(other.density, dtype=float), np.asarray(first.density, dtype=float))}
+        wrong = [what for what, ok in same.items() if not ok]
+        if wrong:
+            raise ParameterError(f"--ensemble: member {k} (seed {seeds[k]}) differs from member 0 in its "
+                                 f"{', '.join(wrong)}; the members of a batched ensemble share one set-up, their "
+                                 "seeds drawing only their noise and initial velocities")
+    sizes = [len(s.particles["x"]) for s in setups]
+    particles = {name: np.concatenate([np.asarray(s.particles[name]) for s in setups]) for name in first.particles}
+    particles["pid"] = np.concatenate([np.asarray(s.particles.get("pid", np.arange(n)), dtype=np.int32)
+                                       for s, n in zip(setups, sizes)])
+    particles["member"] = np.repeat(np.arange(len(setups), dtype=np.int32), sizes)
+    return replace(first, particles=particles, model=first.model.batch(seeds))
+
+
+def split_members(host: dict, members: int) -> list:
+    """Host arrays (in id order, with ``member`` where there are several members) split per member."""
+    if members == 1:
+        return [host]
+    cuts = np.searchsorted(host["member"], np.arange(1, members))
+    return [{k: v for k, v in zip(host, parts) if k != "member"}
+            for parts in zip(*(np.split(v, cuts) for v in host.values()))]
+
+
 def solver_for(scenario, overrides=None, device="cpu", **options) -> tuple:
     """(solver, parameters, set-up) of ``scenario`` (a Scenario or its name) with parameter
     ``overrides`` on one device, calibrated on its initial lattice; the forces are not yet
@@ -192,16 +230,39 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     continues from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a
     crash). Every rank returns; only rank 0's result holds ``final`` and ``results``.
     """
+    return advance_runs(scenario, overrides, None, out_dir=out_dir, device=device, restart=restart,
+                        stop_step=stop_step, checkpoint_every=checkpoint_every, quiet=quiet, log=log, comm=comm,
+                        split_axis=split_axis)[0]
+
+
+def run_batch(scenario, overrides, seeds, *, out_dir="runs", device=None, first: int = 0, quiet=False,
+              log=print) -> list:
+    """The members of an ensemble, runs of ``scenario`` with ``overrides`` and each seed of
+    ``seeds``, advanced together in the same launches on one device (a batched model). Member k
+    writes what its run alone would, in ``out_dir/realisation_<first + k>``, with the same numbers
+    bit for bit on the same device; returns their RunResults."""
+    return advance_runs(scenario, overrides, list(seeds), out_dir=out_dir, device=device, first=first, quiet=quiet,
+                        log=log)
+
+
+def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restart=None, stop_step=None,
+                 checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None) -> list:
+    """``run`` (``seeds`` None: one run, its output in ``out_dir``) or ``run_batch`` (the members
+    of ``seeds``, one device): one loop for both."""
     rank = 0 if comm is None else comm.Get_rank()
     log = log if rank == 0 else (lambda *_: None)
     params = resolve(scenario.params, overrides)
+    if seeds is not None and (scenario.runner is not None or "seed" not in scenario.params):
+        raise ParameterError(f"--ensemble: scenario {scenario.name!r} has no 'seed' parameter"
+                             + (" (it is not a particle flow)" if scenario.runner is not None else "")
+                             + "; its runs would all be the same")
     if scenario.runner is not None:
         if comm is not None and comm.Get_size() > 1:
             raise ParameterError(f"scenario {scenario.name!r} is not a particle flow (it has its own runner); "
                                  "it runs on one rank only")
         t0 = wallclock.perf_counter()
         path, results = scenario.runner(params, out_dir=out_dir, device=device, log=log)
-        return RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {})
+        return [RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {})]
     checkpoint = None
     if restart is not None:
         checkpoint, start_step, _, saved = read_checkpoint(restart)
@@ -209,8 +270,18 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
         if saved != now:
             changed = sorted(k for k in now if saved.get(k) != now[k])
             raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
-    setup = scenario.setup(params)
-    check_initial_state(setup.particles)
+    if seeds is None:
+        member_params, dirs = [params], [out_dir]
+        setup = scenario.setup(params)
+        check_initial_state(setup.particles)
+    else:
+        member_params = [resolve(scenario.params, {**(overrides or {}), "seed": seed}) for seed in seeds]
+        dirs = [os.path.join(out_dir, f"realisation_{first + k}") for k in range(len(seeds))]
+        setups = [scenario.setup(p) for p in member_params]
+        for s in setups:
+            check_initial_state(s.particles)
+        setup = batch(setups, seeds) if len(seeds) > 1 else setups[0]
+    members = len(member_params)
     dt_max, limit = choose_dt(setup)
     plan = schedule(setup.t_out, dt_max)
     total = sum(n for _, _, n in plan)
@@ -223,57 +294,79 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     part, count = solver.part, len(setup.particles["x"])
     outputs = [f for f in model.fields if f.output]
     meta = {"version": __version__, "device": solver.device, "device_name": wp.get_device(solver.device).name,
-            "scenario": scenario.name, "seed": int(params.get("seed", 0)), "kT": float(params.get("kT", 0.0)),
+            "scenario": scenario.name, "kT": float(params.get("kT", 0.0)),
             "phase_solid": json.dumps(model.fluid.solid().tolist()), "terms": json.dumps([t.name for t in model.terms])}
     if setup.porosity:
         meta.update(porosity=setup.porosity[0], geometric_porosity=setup.porosity[1])
     if comm is not None:
         meta.update(ranks=comm.Get_size(), split_axis="xyz"[part.slabs.axis])
+    metas = [{**meta, "seed": int(p.get("seed", 0))} for p in member_params]
     where = f"{comm.Get_size()} ranks (slabs along {'xyz'[part.slabs.axis]})" if comm is not None else "device"
-    log(f"{scenario.name}: {count} particles, dt = {plan[0][1]:.4g} s (set by the {limit} limit {dt_max:.4g} s), "
+    log(f"{scenario.name}: {count} particles" + (f" ({members} members of {count // members})" if members > 1 else "")
+        + f", dt = {plan[0][1]:.4g} s (set by the {limit} limit {dt_max:.4g} s), "
         f"{total} steps, {where} {solver.device}; terms: {', '.join(t.name for t in model.terms)}"
         + (f"; porosity {setup.porosity[0]:.5f} (particles), {setup.porosity[1]:.5f} (geometric)" if setup.porosity else ""))
-    path = os.path.join(out_dir, f"{scenario.name}.h5")
-    ckpt = os.path.join(out_dir, f"{scenario.name}.checkpoint.h5")
+    paths = [os.path.join(d, f"{scenario.name}.h5") for d in dirs]
+    ckpts = [os.path.join(d, f"{scenario.name}.checkpoint.h5") for d in dirs]
     if rank == 0:
-        write_setup(os.path.join(out_dir, f"{scenario.name}.toml"), scenario.name, params,
-                    {"version": __version__, "commit": commit(), "device": meta["device_name"]})
+        for d, p in zip(dirs, member_params):
+            write_setup(os.path.join(d, f"{scenario.name}.toml"), scenario.name, p,
+                        {"version": __version__, "commit": commit(), "device": meta["device_name"]})
+    with_member = ["member"] if model.batched else []
+
+    def gather(names, wrap=False):
+        host = part.gather(solver, names + with_member, wrap=wrap)
+        return None if host is None else split_members(host, members)
 
     def save_checkpoint(step, t):
-        host = part.gather(solver, primary)
+        hosts = gather(primary)
         if rank == 0:
-            write_checkpoint(ckpt, host, step=step, time=t, parameters=params, meta=meta)
-        return host
+            for ckpt, host, p, m in zip(ckpts, hosts, member_params, metas):
+                write_checkpoint(ckpt, host, step=step, time=t, parameters=p, meta=m)
+        return hosts
 
     walls = model.term("walls")
 
     def frame(step, t):
-        host = part.gather(solver, [f.name for f in outputs], wrap=True)
+        hosts = gather([f.name for f in outputs], wrap=True)
         bodies = solver.body_forces() if walls is not None and walls.bodies else None
         if rank == 0:
-            writer.write_frame(step, t, host)
-            if bodies is not None:
-                writer.write_bodies(step, t, [b.name for b in walls.bodies], bodies)
+            for k, writer in enumerate(writers):
+                writer.write_frame(step, t, hosts[k])
+                if bodies is not None:
+                    writer.write_bodies(step, t, [b.name for b in walls.bodies], bodies[k])
 
-    writer = None
+    def set_status(status, **values):
+        for writer, ckpt in zip(writers, ckpts):
+            writer.set_status(status, **{**values, **({"checkpoint": os.path.abspath(ckpt)} if "checkpoint_step" in values
+                                                      else {})})
+
+    def results_of(hosts, complete):
+        if rank != 0:
+            return [RunResult(path, ckpt, {}, step, wall, {}) for path, ckpt in zip(paths, ckpts)]
+        return [RunResult(path if complete else path + ".part", ckpt, res, step, wall, host)
+                for path, ckpt, res, host in zip(paths, ckpts, results, hosts)]
+
+    writers = []
     if restart is None:
         solver.initialise(plan[0][1])
         start_step = 0
     else:
         solver.derive_state()
-    mass = part.gather(solver, ["mass", "pid"])
+    masses = gather(["mass", "pid"])
     if rank == 0:
-        writer = H5MDWriter(path, parameters=params, meta=meta, domain=setup.domain, dim=dim, mass=mass["mass"],
-                            fields=outputs, resume=restart is not None)
+        writers = [H5MDWriter(path, parameters=p, meta=m, domain=setup.domain, dim=dim, mass=host["mass"],
+                              fields=outputs, resume=restart is not None)
+                   for path, p, m, host in zip(paths, member_params, metas, masses)]
     if restart is None:
         frame(0, 0.0)
         save_checkpoint(0, 0.0)
     elif rank == 0:
-        writer.truncate_after(start_step)
+        writers[0].truncate_after(start_step)
 
     progress = Progress(total, count, quiet or rank != 0)
     t0 = wallclock.perf_counter()
-    step, t = start_step, 0.0
+    step, t, results = start_step, 0.0, [{} for _ in range(members)]
     try:
         for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
             if chunk is None:
@@ -285,35 +378,38 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
             if step % checkpoint_every == 0:
                 save_checkpoint(step, t)
                 if rank == 0:
-                    writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
+                    set_status("running", checkpoint_step=step)
             progress(step, t)
             if interval_end:
                 frame(step, t)
     except StopIteration:
         solver.check()
         final = save_checkpoint(step, t)
+        wall = wallclock.perf_counter() - t0
         if rank == 0:
-            writer.set_status("stopped", checkpoint=os.path.abspath(ckpt), checkpoint_step=step)
-            writer.close(complete=False)
-        return RunResult(path + ".part", ckpt, {}, step, wallclock.perf_counter() - t0, final or {})
+            set_status("stopped", checkpoint_step=step)
+            for writer in writers:
+                writer.close(complete=False)
+        return results_of(final, complete=False)
     except InstabilityError as exc:
         if rank == 0:
-            writer.set_status("unstable", error=str(exc))
-            writer.close(complete=False)
-        raise InstabilityError(f"{exc}; last good checkpoint: {ckpt if os.path.exists(ckpt) else 'none'}") from None
+            for writer in writers:
+                writer.set_status("unstable", error=str(exc))
+                writer.close(complete=False)
+        last = ", ".join(c for c in ckpts if os.path.exists(c)) or "none"
+        raise InstabilityError(f"{exc}; last good checkpoint: {last}") from None
     progress.done()
     wall = wallclock.perf_counter() - t0
     final = save_checkpoint(step, t)
     migrated = part.migrations()
-    results = {}
     if rank == 0:
-        writer.set_status("running", checkpoint=os.path.abspath(ckpt), checkpoint_step=step, wall_time=wall,
-                          **({"migrated": migrated} if comm is not None else {}))
-        if scenario.analyse is not None:
-            writer.flush()
-            results = scenario.analyse(params, writer.f)
-            writer.write_results(results)
-        writer.close(complete=True)
+        set_status("running", checkpoint_step=step, wall_time=wall, **({"migrated": migrated} if comm is not None else {}))
+        for k, writer in enumerate(writers):
+            if scenario.analyse is not None:
+                writer.flush()
+                results[k] = scenario.analyse(member_params[k], writer.f)
+                writer.write_results(results[k])
+            writer.close(complete=True)
     log(f"{scenario.name}: {step} steps in {wall:.2f} s ({step * count / max(wall, 1e-9):.3g} particle-steps/s)"
         + (f", {migrated} particle migrations" if comm is not None else ""))
-    return RunResult(path, ckpt, results, step, wall, final or {})
+    return results_of(final, complete=True)

@@ -39,8 +39,8 @@ class Domain:
 
 
 def sorted_by_id(host: dict) -> dict:
-    """Host arrays reordered by particle id."""
-    order = np.argsort(host["pid"], kind="stable")
+    """Host arrays reordered by particle id (by member, then id, where they hold ``member``)."""
+    order = np.lexsort((host["pid"], host["member"])) if "member" in host else np.argsort(host["pid"], kind="stable")
     return {k: v[order] for k, v in host.items()}
 
 
@@ -94,7 +94,9 @@ class Solver:
     replay each step as captured CUDA graphs (CUDA devices only); ``skin``: Verlet skin / support
     radius; ``cluster``: particles sharing one Verlet list (> 1 needs ``reorder``);
     ``decomposition``: which particles this solver owns and how halos are kept (WholeDomain, or
-    parallel.halo.SlabHalo on MPI ranks).
+    parallel.halo.SlabHalo on MPI ranks). A batched model (``Model.batched``: the members of an
+    ensemble in one state, each in its own range of particles) runs on one device, without
+    clusters; each member keeps the list builds of its run alone.
 
     The lists have radius r_c (1 + skin). At check points, every ``list_schedule(dt)[0]`` steps,
     they are rebuilt if a particle has moved more than the trigger since the last build; the
@@ -108,6 +110,9 @@ class Solver:
         if not (cluster == 1 or (reorder and 1 < cluster <= 64)):
             raise ParameterError(f"parameter 'cluster' = {cluster!r} is not allowed: must be 1, or 2 ... 64 "
                                  f"with particles sorted into cells (reorder)")
+        if model.batched and (cluster != 1 or decomposition is not None):
+            raise ParameterError(f"a batched ensemble ({model.members} members) runs on one device with cluster = 1; "
+                                 f"got cluster = {cluster!r}" + (" over MPI ranks" if decomposition is not None else ""))
         self.model, self.domain, self.device = model, domain, str(device)
         self.part = decomposition or WholeDomain()
         self.reorder = reorder and not self.part.sorts
@@ -122,7 +127,7 @@ class Solver:
         self.control = self.types.Control()
         self.control.dt = wp.zeros(1, dtype=float, device=self.device)  # dt of the step [s]
         self.control.step = wp.zeros(1, dtype=wp.int32, device=self.device)  # index of the step
-        self.control.fault = wp.zeros(4, dtype=wp.int32, device=self.device)
+        self.control.fault = wp.zeros(5, dtype=wp.int32, device=self.device)
         self._clock = (None, None)  # host copy of (dt, step)
         self._no_out = wp.empty(0, dtype=float, device=self.device)
         self.builds = 0  # Verlet-list builds so far
@@ -135,7 +140,8 @@ class Solver:
         self.grid = NeighbourGrid(lo=self.local.lo, hi=self.local.hi, periodic=self.local.periodic,
                                   radius=self.model.fluid.support * (1 + self.skin), count=state.count,
                                   dim=self.model.fluid.dim, device=self.device)
-        self.verlet = VerletList(self.grid, self.box, state.count, cluster=self.cluster)
+        self.verlet = VerletList(self.grid, self.box, state.count, cluster=self.cluster, members=self.model.members)
+        self.member = state.member if self.model.batched else None
         self._segments = None  # the recorded step, made at the first step (after calibration)
 
     # --- launches -----------------------------------------------------------------------------
@@ -269,33 +275,45 @@ class Solver:
 
     # --- neighbour lists --------------------------------------------------------------------------
 
-    def build_neighbours(self, *, sort: bool, from_built: bool = False):
+    def build_neighbours(self, *, sort: bool, from_built: bool = False, members=None):
         """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
-        at the positions of the last build (``from_built``: a restart rebuilds the same list)."""
+        at the positions of the last build (``from_built``: a restart rebuilds the same list).
+        ``members``: of a batched ensemble, 1 for each member to rebuild (default: all)."""
         s = self.state
+        if self.member is not None:
+            self.verlet.rebuild.assign(np.ones(self.model.members, np.int32) if members is None
+                                       else np.asarray(members, dtype=np.int32))
         if sort:
-            self.grid.build(s.x)
-            self.grid.sort_by_cell(list(s.arrays.values()))
-        if self.verlet.build(s.x_built if from_built else s.x, s.x_built):
+            self.grid.build(s.x, self.member)
+            self.grid.sort_by_cell(list(s.arrays.values()), self.member, self.verlet.rebuild)
+        if self.verlet.build(s.x_built if from_built else s.x, s.x_built, self.member):
             self._segments = None
         self.builds += 1
 
-    def rebuild(self):
+    def rebuild(self, members=None):
         """The list build of a step: particles migrate between ranks (several ranks), are sorted,
-        the list is rebuilt, and the terms' build stages run (the continuity equation re-sums n)."""
+        the list is rebuilt, and the terms' build stages run (the continuity equation re-sums n);
+        ``members``: those of a batched ensemble to rebuild (build_neighbours)."""
         if self.part.redistribute(self):
             self._segments = None
-        self.build_neighbours(sort=self.reorder)
+        self.build_neighbours(sort=self.reorder, members=members)
+        built = self.constants.member_built
+        if self.member is not None:
+            wp.copy(built, self.verlet.rebuild)
         for st, kernel in self.stages("build"):
             self._stage(st, kernel)
             self.part.exchange(self, st.halo)
+        if self.member is not None:
+            built.fill_(1)
 
     # --- calibration and start ------------------------------------------------------------------
 
     def fluid_mask(self) -> np.ndarray:
-        """True for each owned fluid particle."""
+        """True for each owned fluid particle (of member 0 in a batched ensemble, whose members
+        share its calibration: they start from one lattice)."""
         owned = self.part.owned(self)
-        return self.model.fluid.solid()[self.state.phase.numpy()[:owned]] == 0
+        mask = self.model.fluid.solid()[self.state.phase.numpy()[:owned]] == 0
+        return mask & (self.member.numpy() == 0) if self.member is not None else mask
 
     def lattice_calibration(self) -> dict:
         """Measured on the current (initial) lattice: n0 [1/m^d], the median fluid number density, and
@@ -358,10 +376,12 @@ class Solver:
             raise ValueError("Solver.advance: bodies move in time, so the time of the first step is needed")
         self.set_clock(dt, first_step)
         for k, step in enumerate(range(first_step, first_step + count)):
-            if step % every == 0 and self.part.any(self.verlet.moved(s.x, s.x_built, trigger, self.part.owned(self))):
-                self.check()  # a broken step must not migrate
-                self.rebuild()
-                s = self.state
+            if step % every == 0:
+                moved = self.verlet.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
+                if self.part.any(bool(moved.any())):
+                    self.check()  # a broken step must not migrate
+                    self.rebuild(moved if self.member is not None else None)
+                    s = self.state
             if self._segments is None:
                 self._record()
             if moving:
@@ -378,7 +398,10 @@ class Solver:
         faults = self.part.faults(self.control.fault.numpy())
         bad = np.nonzero(faults[:, 0])[0]
         if len(bad):
-            _, step, pid, code = faults[bad[0]]
+            _, step, pid, code, index = faults[bad[0]]
+            if self.member is not None:
+                k = int(self.member.numpy()[index])
+                pid = f"{pid} of member {k} (seed {self.model.seeds[k]})"
             walls = self.model.term("walls")
             if code == FAULT_LEFT_DOMAIN and walls is not None:
                 host = self.part.gather(self, ["pid", "body"])
@@ -401,32 +424,36 @@ class Solver:
         kinetic = np.where(fluid[:, None], s.mass.numpy()[:, None] * v**2, 0.0)
         return (kinetic + virial.numpy().astype(np.float64))[:, :self.model.fluid.dim]
 
-    def body_forces(self) -> dict | None:
+    def body_forces(self) -> list | None:
         """The force [N] and torque [N m] the fluid exerts on each body (model with walls), from the
-        pair forces of the last step's force pass (its noise included) at the current state:
-        {"force": (bodies, 3), "torque": (bodies, 3)}, the torque about the centroid of the body's
-        particles (minimum images about its first particle). None on ranks other than 0."""
+        pair forces of the last step's force pass (its noise included) at the current state: per
+        member (one for a run alone), {"force": (bodies, 3), "torque": (bodies, 3)}, the torque
+        about the centroid of the body's particles (minimum images about its first particle).
+        None on ranks other than 0."""
         walls = self.model.term("walls")
         dt, step = self._clock
         self.set_clock(dt or 0.0, (step or 0) - 1)
         self._launch(self.kernels.solid_force, neighbours=True)
         self.set_clock(dt or 0.0, step or 0)
-        host = self.part.gather(self, ["pid", "x", "body", "solid_force"])
+        host = self.part.gather(self, ["pid", "x", "body", "solid_force"] + (["member"] if self.member is not None else []))
         if host is None:
             return None
-        count = len(walls.bodies)
-        force, torque = np.zeros((count, 3)), np.zeros((count, 3))
+        member = host.get("member", np.zeros(len(host["pid"]), dtype=np.int32))
         period = np.where(self.domain.periodic, np.asarray(self.domain.hi) - np.asarray(self.domain.lo), 0.0)
-        for b in range(count):
-            mine = host["body"] == b
-            if not mine.any():
-                continue
-            x, f = host["x"][mine].astype(np.float64), host["solid_force"][mine].astype(np.float64)
-            r = x - x[0]
-            r -= np.where(period > 0, np.round(r / np.where(period > 0, period, 1.0)) * period, 0.0)
-            force[b] = f.sum(axis=0)
-            torque[b] = np.cross(r - r.mean(axis=0), f).sum(axis=0)
-        return {"force": force, "torque": torque}
+        out = []
+        for k in range(self.model.members):
+            force, torque = np.zeros((len(walls.bodies), 3)), np.zeros((len(walls.bodies), 3))
+            for b in range(len(walls.bodies)):
+                mine = (host["body"] == b) & (member == k)
+                if not mine.any():
+                    continue
+                x, f = host["x"][mine].astype(np.float64), host["solid_force"][mine].astype(np.float64)
+                r = x - x[0]
+                r -= np.where(period > 0, np.round(r / np.where(period > 0, period, 1.0)) * period, 0.0)
+                force[b] = f.sum(axis=0)
+                torque[b] = np.cross(r - r.mean(axis=0), f).sum(axis=0)
+            out.append({"force": force, "torque": torque})
+        return out
 
     def pressure_tensor(self) -> np.ndarray:
         """Diagonal of the virial pressure tensor of the fluid [Pa]: the sum of ``particle_stress``

@@ -1,6 +1,6 @@
-"""Ensembles: N independent realisations of a scenario, seeds seed, seed + 1, ..., shared
-round-robin over the MPI ranks; rank 0 writes each result per realisation, its mean and standard
-error."""
+"""Ensembles: N independent realisations of a scenario, seeds seed, seed + 1, ..., advanced as
+one batch on a device (warpsph.run.run_batch), or over MPI ranks, each rank a batch of
+consecutive members; rank 0 writes each result per realisation, its mean and standard error."""
 
 import json
 import os
@@ -12,48 +12,46 @@ from warpsph import __version__
 from warpsph.io import atomic_path
 from warpsph.parallel.launch import rank_device
 from warpsph.params import ParameterError, resolve
-from warpsph.run import run
+from warpsph.run import run_batch
 
 
-def ensemble(scenario, overrides=None, *, comm, realisations: int, out_dir="runs", device=None, quiet=False,
+def ensemble(scenario, overrides=None, *, realisations: int, comm=None, out_dir="runs", device=None, quiet=False,
              log=print) -> dict | None:
-    """``realisations`` independent runs of ``scenario`` with seeds seed + k (k = 0, 1, ...), shared
-    round-robin over the ranks, each in ``out_dir/realisation_k``. Rank 0 writes
-    ``out_dir/NAME.ensemble.h5``: every numeric result per realisation, its mean and standard error
-    (sample standard deviation / sqrt(N)); it returns {name: (mean, stderr)}, the others None."""
-    from mpi4py import MPI
-
-    rank, size = comm.Get_rank(), comm.Get_size()
+    """``realisations`` independent runs of ``scenario`` with seeds seed + k (k = 0, 1, ...), each
+    writing ``out_dir/realisation_k``: one batch on ``device``, or with an MPI ``comm`` a batch of
+    consecutive members on each rank's device. Rank 0 writes ``out_dir/NAME.ensemble.h5``: every
+    numeric result per realisation, its mean and standard error (sample standard deviation /
+    sqrt(N)); it returns {name: (mean, stderr)}, the others None."""
+    rank, size = (0, 1) if comm is None else (comm.Get_rank(), comm.Get_size())
     if "seed" not in scenario.params:
         raise ParameterError(f"--ensemble: scenario {scenario.name!r} has no 'seed' parameter; its runs "
                              "would all be the same")
     if not (isinstance(realisations, int) and realisations >= size):
         raise ParameterError(f"--ensemble {realisations!r}: allowed: an integer >= the number of ranks ({size})")
     params = resolve(scenario.params, overrides)  # bad input stops every rank before any work
-    device = rank_device(comm, device)
-    mine = list(range(rank, realisations, size))
-    results = []
-    for k in mine:
-        res = run(scenario, {**(overrides or {}), "seed": params["seed"] + k},
-                  out_dir=os.path.join(out_dir, f"realisation_{k}"), device=device, quiet=True,
-                  log=log if rank == 0 and not quiet else (lambda *_: None))
-        results.append({key: np.asarray(v, dtype=np.float64) for key, v in res.results.items()
-                        if np.asarray(v).dtype.kind in "biuf"})
-    keys = sorted(results[0])
-    counts = np.array([len(range(r, realisations, size)) for r in range(size)], dtype=np.int64)
-    order = np.concatenate([np.arange(r, realisations, size) for r in range(size)])
+    if comm is not None:
+        device = rank_device(comm, device)
+    bounds = [realisations * r // size for r in range(size + 1)]  # rank r: members bounds[r] ... bounds[r+1] - 1
+    mine = range(bounds[rank], bounds[rank + 1])
+    runs = run_batch(scenario, overrides, [params["seed"] + k for k in mine], out_dir=out_dir, device=device,
+                     first=mine.start, quiet=True, log=log if rank == 0 and not quiet else (lambda *_: None))
+    results = [{key: np.asarray(v, dtype=np.float64) for key, v in res.results.items() if np.asarray(v).dtype.kind in "biuf"}
+               for res in runs]
     table = {}
-    for key in keys:
+    for key in sorted(results[0]):
         local = np.stack([r[key].ravel() for r in results])
+        if comm is None:
+            table[key] = local.reshape((realisations,) + results[0][key].shape)
+            continue
+        from mpi4py import MPI
+
         width = local.shape[1]
+        counts = np.diff(bounds) * width
         out = np.empty((realisations, width)) if rank == 0 else None
-        displ = np.concatenate([[0], np.cumsum(counts)[:-1]]) * width
         comm.Gatherv([np.ascontiguousarray(local), MPI.DOUBLE],
-                     [out, counts * width, displ, MPI.DOUBLE] if rank == 0 else None, root=0)
+                     [out, counts, np.asarray(bounds[:-1]) * width, MPI.DOUBLE] if rank == 0 else None, root=0)
         if rank == 0:
-            values = np.empty_like(out)
-            values[order] = out
-            table[key] = values.reshape((realisations,) + results[0][key].shape)
+            table[key] = out.reshape((realisations,) + results[0][key].shape)
     if rank != 0:
         return None
     summary = {key: (v.mean(axis=0), v.std(axis=0, ddof=1) / np.sqrt(realisations) if realisations > 1

@@ -175,10 +175,10 @@ class SlabHalo:
         return bool(self.comm.allreduce(bool(flag), op=MPI.LOR))
 
     def faults(self, fault: np.ndarray) -> np.ndarray:
-        """Every rank's fault record, (ranks, 4)."""
+        """Every rank's fault record, (ranks, 5)."""
         from mpi4py import MPI
 
-        out = np.zeros((self.slabs.ranks, 4), dtype=np.int32)
+        out = np.zeros((self.slabs.ranks, 5), dtype=np.int32)
         self.comm.Allgather([np.ascontiguousarray(fault, dtype=np.int32), MPI.INT32_T], [out, MPI.INT32_T])
         return out
 
