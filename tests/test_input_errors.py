@@ -15,7 +15,7 @@ from warpsph.scenarios import get_scenario
 from warpsph.scenarios.channel import POISEUILLE, poiseuille_setup
 from warpsph.run import solver_for
 from warpsph.solver import InstabilityError
-from warpsph.studies.relax import relax_together
+from warpsph.studies.relax import relax
 
 
 def run_poiseuille(tmp_path, **overrides):
@@ -48,7 +48,7 @@ def test_domain_too_small_for_support(tmp_path):
 
 def test_study_runs_shorter_than_their_samples_are_rejected():
     with pytest.raises(ValueError, match=r"steps = 20: a run of 50 samples needs at least 50 steps"):
-        relax_together([("drop", {}, 1.0)], "cpu", 20, 50, lambda solver, p: 0.0)
+        relax("drop", {}, "cpu", 20, 50, lambda solver, p: 0.0)
 
 
 def test_unknown_scenario_on_the_command_line(capsys):

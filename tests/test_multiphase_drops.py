@@ -9,7 +9,7 @@ from warpsph.params import ParameterError, resolve
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 from warpsph.studies.multiphase import depinning_kT, drop_laplace, drop_overrides, laplace_summary, wall_angle
-from warpsph.studies.relax import relax, relax_together
+from warpsph.studies.relax import relax
 
 
 def settled_angle(theta0: float, start: str, slip_length: float = 0.0) -> float:
@@ -71,20 +71,6 @@ def test_relaxation_stops_at_its_wall_clock_limit():
     assert 0 < len(run["values"]) < 10**4
     assert run["failure"].startswith("stopped at the wall-clock limit of 1 s after")
     assert run["steps"][-1] == 10 * len(run["values"])
-
-
-def test_runs_taken_together_give_the_numbers_of_runs_alone(device):
-    # relax_together takes the runs in turns (on a GPU each on its own stream): the same trajectories
-    def velocities(solver, p):
-        return solver.state.v.numpy()[np.argsort(solver.state.pid.numpy())]
-
-    cases = [("drop", drop_overrides(6), 1.0), ("drop", drop_overrides(6, sigma=2e-5), 0.5)]
-    together = relax_together(cases, device, 200, 4, velocities)
-    for (name, overrides, dt_factor), run in zip(cases, together):
-        alone = relax(name, overrides, device, 200, 4, velocities, dt_factor=dt_factor)
-        assert run["steps"] == alone["steps"] == [50, 100, 150, 200]
-        assert np.abs(run["values"][-1]).max() > 0  # the drops move
-        assert np.array_equal(run["values"], alone["values"])
 
 
 def test_two_fluid_layers_under_gravity_stay_hydrostatic(tmp_path):

@@ -13,7 +13,7 @@ from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
 from warpsph.studies import register
 from warpsph.run import solver_for
-from warpsph.studies.relax import NU, relax, relax_together
+from warpsph.studies.relax import NU, relax
 
 SETTLED = 1.0  # degrees: the contact angle is settled when the means of the last two fifths differ less
 
@@ -102,8 +102,7 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
     contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a random
     stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and both
     starts settle to one angle. The measured angle is the mean of the two settled angles (each the
-    mean over the last fifth of the run), half their difference its uncertainty. The runs of one
-    dimension and radius go side by side (``relax_together``; ``wall_s`` is theirs together)."""
+    mean over the last fifth of the run), half their difference its uncertainty."""
     groups = [(2, radius_dx, (30, 60, 90, 120, 150), steps)] + [(3, r, (60, 90, 120), int(steps / 2 * (r / 10) ** 2))
                                                                for r in radii_3d]
     for dim, radius, thetas, dim_steps in groups:
@@ -114,8 +113,7 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
         for theta, start in cases:
             over = {"shape": "gaussian", "theta0": theta, "dim": dim, "start": start, "seed": 1, **box}
             over["kT"] = depinning_kT(over, thermal_speed)
-            runs.append(("wall_drop", over, 1.0))
-        runs = relax_together(runs, device, dim_steps, 50, wall_angle, max_wall_s) if runs else []
+            runs.append(relax("wall_drop", over, device, dim_steps, 50, wall_angle, max_wall_s=max_wall_s))
         sides = {}
         for (theta, start), run in zip(cases, runs):
             v = np.asarray(run["values"])
