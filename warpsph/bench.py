@@ -18,9 +18,8 @@ import time
 import numpy as np
 import warp as wp
 
-from warpsph.model import Model
-from warpsph.params import resolve
-from warpsph.run import run
+from warpsph.params import ParameterError, resolve
+from warpsph.run import batch, run
 from warpsph.scenario import Setup
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
@@ -93,7 +92,7 @@ def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, 
 
 def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple = ()) -> dict:
     """Time steps of a set-up (its model with ``terms`` added), calibrated as a run is."""
-    model = Model(fluid=setup.model.fluid, terms=setup.model.terms + tuple(terms))
+    model = setup.model.replace(terms=setup.model.terms + tuple(terms))
     mem0 = _memory(device)
     state = State.from_numpy(model.fields, setup.particles, device)
     solver = Solver(model=model, state=state, domain=setup.domain, device=device, **options)
@@ -208,6 +207,54 @@ def bench_solids(*, device, n_diameter: int = 80, steps: int = 200, repeats: int
     log(f"cylinder array, {n_diameter} per diameter ({table['particles']['cylinders']} particles): "
         f"{median['cylinders']:.2f} ns per particle-step; fluid box of {table['particles']['box']}: "
         f"{median['box']:.2f} ns; ratio {table['ratio']:.3f} ({device_name(device)}, median of {repeats})")
+    if out:
+        write_json(out, table)
+    return table
+
+
+# batched ensembles against one large system of the same terms: (scenario, member overrides, the large
+# system's overrides as a function of the member count: about as many particles)
+ENSEMBLES = {
+    "thermal_box": ("thermal_box", {"n_side": 64}, lambda k: {"n_side": round(64 * k ** 0.5)}),
+    "wall_drop": ("wall_drop", {"kT": 1e-15}, lambda k: {"kT": 1e-15, "n_x": 72 * k // 4, "n_y": 32 * 4,
+                                                           "drop_radius": 4 * 1.2e-4}),
+}
+
+
+def bench_ensemble(case: str, *, members: int, device, steps: int = 100, repeats: int = 3, out: str | None = None,
+                   log=print) -> dict:
+    """Throughput of a batched ensemble (``members`` runs of ``case``, ENSEMBLES, seeds 1 ...,
+    in the same launches) against one large system of about as many particles with the same
+    terms, both sorted and with CUDA graphs, alternating ``repeats`` times (medians reported); to
+    ``out`` (JSON) with its provenance. The target is a ratio within 1.5."""
+    from warpsph.provenance import commit, device_name
+    from warpsph.studies import write_json
+
+    if not (isinstance(members, int) and members >= 2):
+        raise ParameterError(f"--members {members!r}: allowed: an integer >= 2")
+    device = wp.get_device(device)
+    name, overrides, large = ENSEMBLES[case]
+    sc = get_scenario(name)
+    seeds = list(range(1, members + 1))
+    cases = {"ensemble": batch([sc.setup(resolve(sc.params, {**overrides, "seed": s})) for s in seeds], seeds),
+             "one": sc.setup(resolve(sc.params, large(members)))}
+    rate = {k: [] for k in cases}
+    particles = {}
+    for _ in range(repeats):
+        for k, setup in cases.items():
+            r = time_setup(setup, device=device, steps=steps, options=GRAPH)
+            rate[k].append(r["particles"] / r["s_per_step"])
+            particles[k] = r["particles"]
+    median = {k: float(np.median(v)) for k, v in rate.items()}
+    table = {"benchmark": "ensemble", "commit": commit(), "date": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime()),
+             "device": str(device), "device_name": device_name(device),
+             "parameters": {"case": case, "members": members, "member": overrides, "one": large(members),
+                            "steps": steps, "repeats": repeats},
+             "particles": particles, "particle_steps_per_s": rate, "median": median,
+             "ratio": median["one"] / median["ensemble"]}
+    log(f"{members} x {case} ({particles['ensemble']} particles): {median['ensemble']:.3g} particle-steps/s; one "
+        f"system of {particles['one']}: {median['one']:.3g}; ratio {table['ratio']:.2f} ({device_name(device)}, "
+        f"median of {repeats})")
     if out:
         write_json(out, table)
     return table

@@ -79,6 +79,11 @@ def cmd_bench(args) -> int:
 
         bench_solids(device=args.device, n_diameter=args.solids, steps=args.steps, out=args.out)
         return 0
+    if args.ensemble:
+        from warpsph.bench import bench_ensemble
+
+        bench_ensemble(args.ensemble, members=args.members, device=args.device, steps=args.steps, out=args.out)
+        return 0
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     bench(sizes, dim=args.dim, device=args.device, steps=args.steps, variants=args.variants.split(","),
           poiseuille=args.poiseuille)
@@ -173,7 +178,10 @@ def main(argv=None) -> int:
     p.add_argument("--render", action="store_true", help="time rendering 100 frames of 1e5 particles at 1280x720 instead")
     p.add_argument("--solids", type=int, default=0, metavar="N",
                    help="time the cylinder array at N particles per diameter against a fluid box of as many instead")
-    p.add_argument("--out", default=None, help="with --solids: write the timings there (JSON)")
+    p.add_argument("--ensemble", choices=("thermal_box", "wall_drop"), default=None,
+                   help="time a batched ensemble of --members runs against one system of as many particles instead")
+    p.add_argument("--members", type=int, default=256, help="with --ensemble: its members (default 256)")
+    p.add_argument("--out", default=None, help="with --solids or --ensemble: write the timings there (JSON)")
     p.set_defaults(func=cmd_bench)
     p = sub.add_parser("validate", parents=[common], help="run a validation study and draw its chart")
     p.add_argument("study", help="channel-convergence, fdt-timestep, ... (warpsph.studies.STUDIES)")
