@@ -38,7 +38,6 @@ CORE_SUMS = {"i": wp.int32,
              "inv_mi": float,  # 1 / m_i [1/kg]
              "phase_i": wp.int32,
              "pid_i": wp.int32,  # id of i (the pair noise's counter)
-             "key": vec2u,  # Philox key of i's run seed (its member's, in a batched ensemble)
              "step": wp.int32,  # index of the step (the pair noise's counter)
              "acc": wp.vec3,  # acceleration [m/s^2]: of the pairs (pressure) in the loop; all of it at the finish
              "force": wp.vec3,  # sum of pair forces [N], divided by m_i at the end
@@ -93,17 +92,6 @@ def fluid_view(p: Any, o: Any, s: Any, m: Any):
     return p
 
 
-@wp.func
-def noise_of_pair(p: Any, o: Any, s: Any, m: Any):
-    """The pair's noise xi_ij, shared by both particles (kernels.philox: keyed by the run seed,
-    counted by the ids and the step), and its sign for i; a solid neighbour's pair draws it too
-    (the fluid-solid friction's random partner)."""
-    pid_j = s.pid[p.j]
-    p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, o.key)
-    p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
-    return p
-
-
 _CACHE = {}
 
 
@@ -119,13 +107,16 @@ def kernels_of(model) -> Kernels:
 
 def make_types(model, hooks) -> Types:
     sums, pair = dict(CORE_SUMS), dict(CORE_PAIR)
+    if model.batched:
+        sums["key"] = vec2u  # Philox key of i's member's seed
     for h in hooks:
         sums.update(h.sums)
         pair.update(h.pair_fields)
     constants = {"kernel": get_kernel(model.fluid.kernel).Constants, "box": Box,
                  "half_skin": float,  # half the Verlet skin [m]: the drift's limit
                  "axes": wp.vec3,  # 1 on the dim active axes, 0 on the others (2D: z)
-                 "keys": wp.array(dtype=vec2u),  # per member: Philox key of its run seed
+                 "key": vec2u,  # Philox key of the run seed
+                 "keys": wp.array(dtype=vec2u),  # per member of a batched ensemble: Philox key of its seed
                  "member_built": wp.array(dtype=wp.int32),  # per member: 1 when a build-stage pass acts on it
                  "phase_solid": wp.array(dtype=wp.int32),  # per phase: 1 for a solid
                  "phase_rho0": wp.array(dtype=float)}  # per phase: reference density [kg/m^d]
@@ -147,11 +138,18 @@ def make_kernels(model, module: str) -> Kernels:
     noise = any(t.pair_noise for t in model.terms)
     batched = model.batched
 
-    @wp.func(module=module, name="member_of")
-    def member_of(i: int, s: Any):
+    @wp.func(module=module, name="noise_of_pair")
+    def noise_of_pair(p: Any, o: Any, s: Any, m: Any):
+        """The pair's noise xi_ij, shared by both particles (kernels.philox: keyed by the run seed, or
+        by i's member's in a batched ensemble, and counted by the ids and the step), and its sign for
+        i; a solid neighbour's pair draws it too (the fluid-solid friction's random partner)."""
+        pid_j = s.pid[p.j]
         if wp.static(batched):
-            return s.member[i]
-        return 0
+            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, o.key)
+        else:
+            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.key)
+        p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
+        return p
 
     @wp.func(module=module, name="density_select")
     def density_select(i: int, s: Any, m: Any):
@@ -182,7 +180,8 @@ def make_kernels(model, module: str) -> Kernels:
         if wp.static(noise):
             o.pid_i = s.pid[i]
             o.step = c.step[0]
-            o.key = m.keys[member_of(i, s)]
+            if wp.static(batched):
+                o.key = m.keys[s.member[i]]
         return wp.static(begins)(o, i, s, m, c)
 
     @wp.func(module=module, name="pair_of")

@@ -174,6 +174,7 @@ class Model:
         m.box = box
         m.half_skin = half_skin
         m.axes = wp.vec3(1.0, 1.0, 1.0 if f.dim == 3 else 0.0)
+        m.key = seed_key(self.seeds[0])
         m.keys = wp.array(np.array([tuple(seed_key(seed)) for seed in self.seeds], dtype=np.uint32), dtype=vec2u,
                           device=device)
         m.member_built = wp.ones(self.members, dtype=wp.int32, device=device)

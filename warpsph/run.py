@@ -1,5 +1,6 @@
 """Running a scenario: time-step schedule, output frames, checkpoints, restart, progress; on one
-device or over the MPI ranks of a communicator (one slab each), with the same loop."""
+device, over the MPI ranks of a communicator (one slab each), or as the members of a batched
+ensemble on one device (``run_batch``), with the same loop."""
 
 from dataclasses import dataclass, replace
 import json
