@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from warpsph.cli import main
+from warpsph.parallel.ensemble import ensemble
 from warpsph.params import ParameterError
 from warpsph.run import run, run_batch
 from warpsph.scenario import Scenario
@@ -86,3 +87,10 @@ def test_an_unstable_member_is_named(tmp_path):
     with pytest.raises(InstabilityError, match=r"unstable at step 0: particle \d+ of member 1 \(seed 2\): a particle "
                                                r"moved more than half the Verlet skin"):
         run_batch(shot, {"n_side": 12}, [1, 2, 3], out_dir=str(tmp_path), device="cpu", **QUIET)
+
+
+def test_ensembles_are_batches_of_particle_flows():
+    with pytest.raises(ParameterError, match=r"scenario 'poiseuille' has no 'seed' parameter"):
+        ensemble(get_scenario("poiseuille"), {}, realisations=2, device="cpu", **QUIET)
+    with pytest.raises(ParameterError, match=r"scenario 'nonlocal_diffusion' is not a particle flow"):
+        ensemble(get_scenario("nonlocal_diffusion"), {}, realisations=2, device="cpu", **QUIET)

@@ -253,10 +253,9 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     rank = 0 if comm is None else comm.Get_rank()
     log = log if rank == 0 else (lambda *_: None)
     params = resolve(scenario.params, overrides)
-    if seeds is not None and (scenario.runner is not None or "seed" not in scenario.params):
-        raise ParameterError(f"--ensemble: scenario {scenario.name!r} has no 'seed' parameter"
-                             + (" (it is not a particle flow)" if scenario.runner is not None else "")
-                             + "; its runs would all be the same")
+    if seeds is not None and scenario.runner is not None:
+        raise ParameterError(f"--ensemble: scenario {scenario.name!r} is not a particle flow (it has its own runner); "
+                             "ensembles are batches of particle flows: run its seeds one by one")
     if scenario.runner is not None:
         if comm is not None and comm.Get_size() > 1:
             raise ParameterError(f"scenario {scenario.name!r} is not a particle flow (it has its own runner); "
