@@ -15,9 +15,11 @@ class Box:
 
 @wp.func
 def minimum_image(d: wp.vec3, box: Box) -> wp.vec3:
-    """Shortest periodic image of the separation d = x_i - x_j [m]."""
-    n = wp.vec3(wp.round(d[0] * box.inv_period[0]), wp.round(d[1] * box.inv_period[1]),
-                wp.round(d[2] * box.inv_period[2]))
+    """Shortest periodic image of the separation d = x_i - x_j [m]. Rounded half to even (one
+    instruction; half away from zero takes four): the two differ only for |d_a| = L_a / 2, where
+    both images lie beyond every search radius (L_a >= 2 radii), so no pair changes."""
+    n = wp.vec3(wp.rint(d[0] * box.inv_period[0]), wp.rint(d[1] * box.inv_period[1]),
+                wp.rint(d[2] * box.inv_period[2]))
     return d - wp.cw_mul(n, box.period)
 
 

@@ -67,7 +67,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
             xi = s.x[i]
             cl = i // nl.cluster
             for k in range(nl.count[cl]):
-                j = nl.nbr[k, cl]
+                j = nl.nbr[k, cl] & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
                 if j == i:  # a cluster's list holds its own members
                     continue
                 r_ij = minimum_image(xi - s.x[j], m.box)
