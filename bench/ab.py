@@ -19,6 +19,8 @@ import statistics
 import subprocess
 import sys
 
+from warpsph.provenance import commit
+
 COLUMNS = ("particles", "neighbours", "ms_per_step", "ns_per_particle_step", "interactions_per_s",
            "builds_per_100_steps", "ms_per_build", "launches", "bytes_per_particle", "speedup")
 
@@ -68,7 +70,7 @@ def main(argv=None) -> int:
             runs[label].append(rows)
             print(f"repeat {k + 1} {label}: " + ", ".join(f"{v} {r['ns_per_particle_step']:.3f} ns ({r['speedup']:.2f}x)"
                                                           for v, r in rows.items() if v != "warp example"), flush=True)
-    table = {"device": device, "this": os.environ.get("WARPSPH_COMMIT", "unknown"), "baseline": args.baseline_commit,
+    table = {"device": device, "this": commit(), "baseline": args.baseline_commit,
              "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
              "sizes": args.sizes, "steps": args.steps, "repeats": args.repeats, "runs": runs, "median": {}}
     print(device)
