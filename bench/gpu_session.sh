@@ -14,6 +14,7 @@
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
 #   tg3d    the 3D Taylor-Green study (Re = 1600, 64^3 and 128^3) on CUDA
 #   ensemble  warpsph bench --ensemble: 256 thermal boxes of 4,096 and 64 2D wall drops against one system each
+#   charts  the accuracy-against-speed studies on CUDA: Poiseuille, the 2D drop, the 2D Taylor-Green vortex
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -48,6 +49,10 @@ for step in $WHAT; do
           --out $OUT/ensemble_thermal_box.json 2>&1 | tail -1 | tee $OUT/ensemble.txt
       $py -m warpsph.cli bench --ensemble wall_drop --members 64 --device cuda --steps 100 \
           --out $OUT/ensemble_wall_drop.json 2>&1 | tail -1 | tee -a $OUT/ensemble.txt ;;
+    charts)
+      for study in poiseuille-accuracy-speed taylor-green-2d drop-accuracy-speed; do
+        $py -m warpsph.cli validate $study --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee -a $OUT/charts.txt
+      done ;;
     tg3d)
       $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
     regularise)

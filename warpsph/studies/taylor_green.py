@@ -79,6 +79,8 @@ def summary_taylor_green_2d(table: dict) -> list:
 
 
 def chart_taylor_green_2d(tables: list, axes):
+    """Amplitude, L2 error and resolution from the last file; accuracy against wall-clock time
+    from every device's file."""
     t = tables[-1]
     p = t["parameters"]
     for name, r in t["variants"].items():
@@ -96,6 +98,19 @@ def chart_taylor_green_2d(tables: list, axes):
     axes[2].loglog(ns, errors, "o-", label=f"{p['refined']} (order {convergence_order(ns, errors):.2f})")
     axes[2].loglog(ns, [errors[0] * (ns[0] / n) ** 2 for n in ns], "k:", label="order 2")
     axes[2].set(xlabel="particles across", ylabel="L2 error at T", title="against resolution")
+    colour = {name: f"C{k}" for k, name in enumerate(t["variants"])}  # as in the first two panels
+    for t, marker in zip(tables, "os^v"):  # every device's file on the same axes
+        rows = [t["resolutions"][str(n)] for n in sorted(int(n) for n in t["resolutions"])]
+        refined = t["parameters"]["refined"]
+        axes[3].loglog([r["wall_s"] for r in rows], [r["l2_error"][-1] for r in rows], marker + "-",
+                       color=colour.get(refined, "k"),
+                       label=f"{t['device_name']}: {refined}, {' / '.join(sorted(t['resolutions'], key=int))} across")
+        for name, r in t["variants"].items():
+            if "fault" not in r:
+                axes[3].loglog([r["wall_s"]], [r["l2_error"][-1]], marker, color=colour.get(name, "k"), mfc="none",
+                               label=f"{t['device_name']}: {name}, {t['parameters']['n_side']} across")
+    axes[3].axhline(0.03, color="k", ls=":")
+    axes[3].set(xlabel="wall-clock time to T [s]", ylabel="L2 error at T", title="accuracy against speed")
     for ax in axes:
         ax.legend(fontsize=7)
 
@@ -286,7 +301,7 @@ def chart_taylor_green_re1000(tables: list, axes):
 
 
 register("taylor-green-re1000", taylor_green_re1000, chart_taylor_green_re1000, 2, summary_taylor_green_re1000)
-register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 3, summary_taylor_green_2d)
+register("taylor-green-2d", taylor_green_2d, chart_taylor_green_2d, 4, summary_taylor_green_2d)
 register("taylor-green-stability", taylor_green_stability, chart_taylor_green_stability, 1,
          summary_taylor_green_stability)
 register("taylor-green-smoothing", taylor_green_smoothing, chart_taylor_green_smoothing, 2,
