@@ -128,6 +128,15 @@ def speed(root: str) -> str:
                      f"{t['median']['cylinders']:.2f} ns (box {t['median']['box']:.2f} ns)", f"{t['ratio']:.3f}",
                      f"`warpsph bench --solids {t['parameters']['n_diameter']}` ({t['device_name']}, {t['commit']}, "
                      f"{t['date'][:10]}, median of {t['parameters']['repeats']})"))
+    for path in sorted(glob.glob(os.path.join(root, "bench", "results", "ensemble_*.json"))):
+        t = load(path)
+        q, n = t["parameters"], t["particles"]
+        rows.append((f"batched ensemble: {q['members']} x `{q['case']}` ({n['ensemble']} particles), against one "
+                     f"system of {n['one']} with the same terms",
+                     f"{1e9 / t['median']['ensemble']:.2f} ns (one system {1e9 / t['median']['one']:.2f} ns)",
+                     f"{t['ratio']:.3f}",
+                     f"`warpsph bench --ensemble {q['case']} --members {q['members']}` ({t['device_name']}, "
+                     f"{t['commit']}, {t['date'][:10]}, median of {q['repeats']})"))
     return markdown(("variant", "ns per particle-step", "against the baseline", "result of"), rows)
 
 
