@@ -19,7 +19,8 @@ import numpy as np
 import warp as wp
 
 from warpsph.params import ParameterError, resolve
-from warpsph.run import batch, run
+from warpsph.members import batch
+from warpsph.run import run
 from warpsph.scenario import Setup
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
