@@ -101,7 +101,8 @@ def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius:
     count = int(0)
     for m in range(first, last):
         xm = x[m]
-        for j in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points where the grid has no groups
+        for candidate in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points where the grid has no groups
+            j = candidate & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
             if j != m and wp.length_sq(minimum_image(xm - x[j], box)) < radius2:
                 listed = bool(False)  # already added by an earlier member
                 for e in range(first, m):
