@@ -175,6 +175,19 @@ def bench_render(n: int = 100_000, frames: int = 100, size=(1280, 720), log=prin
     return elapsed
 
 
+def alternating(cases: dict, *, device, steps: int, repeats: int) -> tuple:
+    """({case: ns per particle-step of each repeat}, {case: particles}) of ``time_setup`` on each
+    case's (set-up, extra terms), sorted and with CUDA graphs, the cases taken in turn ``repeats``
+    times (so that a drift of the device's clock reaches each alike)."""
+    times, particles = {name: [] for name in cases}, {}
+    for _ in range(repeats):
+        for name, (setup, terms) in cases.items():
+            r = time_setup(setup, device=device, steps=steps, options=GRAPH, terms=terms)
+            times[name].append(r["s_per_step"] / r["particles"] * 1e9)
+            particles[name] = r["particles"]
+    return times, particles
+
+
 def bench_solids(*, device, n_diameter: int = 80, steps: int = 200, repeats: int = 3, out: str | None = None,
                  log=print) -> dict:
     """ns per particle-step of the cylinder array at ``n_diameter`` particles per diameter (the
@@ -190,20 +203,14 @@ def bench_solids(*, device, n_diameter: int = 80, steps: int = 200, repeats: int
     side = round(np.sqrt(len(cylinders.particles["x"])))
     box = get_scenario("box").setup(resolve(get_scenario("box").params, {"n_side": side}))
     fluid_terms = tuple(t for t in cylinders.model.terms if t.name not in ("walls",) + tuple(x.name for x in box.model.terms))
-    cases = {"cylinders": (cylinders, ()), "box": (box, fluid_terms)}
-    times = {name: [] for name in cases}
-    for _ in range(repeats):
-        for name, (setup, terms) in cases.items():
-            r = time_setup(setup, device=device, steps=steps, options=GRAPH, terms=terms)
-            times[name].append(r["s_per_step"] / r["particles"] * 1e9)
-            times[name + "_particles"] = r["particles"]
-    median = {name: float(np.median(times[name])) for name in cases}
+    times, particles = alternating({"cylinders": (cylinders, ()), "box": (box, fluid_terms)}, device=device,
+                                   steps=steps, repeats=repeats)
+    median = {name: float(np.median(t)) for name, t in times.items()}
     table = {"benchmark": "solids", "commit": commit(), "date": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime()),
              "device": str(device), "device_name": device_name(device),
              "parameters": {"n_diameter": n_diameter, "steps": steps, "repeats": repeats,
                             "box_terms": [t.name for t in box.model.terms + fluid_terms]},
-             "particles": {name: times[name + "_particles"] for name in cases},
-             "ns_per_particle_step": {name: times[name] for name in cases}, "median": median,
+             "particles": particles, "ns_per_particle_step": times, "median": median,
              "ratio": median["cylinders"] / median["box"]}
     log(f"cylinder array, {n_diameter} per diameter ({table['particles']['cylinders']} particles): "
         f"{median['cylinders']:.2f} ns per particle-step; fluid box of {table['particles']['box']}: "
@@ -227,7 +234,8 @@ def bench_ensemble(case: str, *, members: int, device, steps: int = 100, repeats
     """Throughput of a batched ensemble (``members`` runs of ``case``, ENSEMBLES, seeds 1 ...,
     in the same launches) against one large system of about as many particles with the same
     terms, both sorted and with CUDA graphs, alternating ``repeats`` times (medians reported); to
-    ``out`` (JSON) with its provenance. The target is a ratio within 1.5."""
+    ``out`` (JSON) with its provenance. The ratio is the batch's time per particle-step over the
+    one system's; the target is at most 1.5."""
     from warpsph.provenance import commit, device_name
     from warpsph.studies import write_json
 
@@ -237,25 +245,19 @@ def bench_ensemble(case: str, *, members: int, device, steps: int = 100, repeats
     name, overrides, large = ENSEMBLES[case]
     sc = get_scenario(name)
     seeds = list(range(1, members + 1))
-    cases = {"ensemble": batch([sc.setup(resolve(sc.params, {**overrides, "seed": s})) for s in seeds], seeds),
-             "one": sc.setup(resolve(sc.params, large(members)))}
-    rate = {k: [] for k in cases}
-    particles = {}
-    for _ in range(repeats):
-        for k, setup in cases.items():
-            r = time_setup(setup, device=device, steps=steps, options=GRAPH)
-            rate[k].append(r["particles"] / r["s_per_step"])
-            particles[k] = r["particles"]
-    median = {k: float(np.median(v)) for k, v in rate.items()}
+    times, particles = alternating(
+        {"ensemble": (batch([sc.setup(resolve(sc.params, {**overrides, "seed": s})) for s in seeds], seeds), ()),
+         "one": (sc.setup(resolve(sc.params, large(members))), ())}, device=device, steps=steps, repeats=repeats)
+    median = {name: float(np.median(t)) for name, t in times.items()}
     table = {"benchmark": "ensemble", "commit": commit(), "date": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime()),
              "device": str(device), "device_name": device_name(device),
              "parameters": {"case": case, "members": members, "member": overrides, "one": large(members),
                             "steps": steps, "repeats": repeats},
-             "particles": particles, "particle_steps_per_s": rate, "median": median,
-             "ratio": median["one"] / median["ensemble"]}
-    log(f"{members} x {case} ({particles['ensemble']} particles): {median['ensemble']:.3g} particle-steps/s; one "
-        f"system of {particles['one']}: {median['one']:.3g}; ratio {table['ratio']:.2f} ({device_name(device)}, "
-        f"median of {repeats})")
+             "particles": particles, "ns_per_particle_step": times, "median": median,
+             "ratio": median["ensemble"] / median["one"]}
+    log(f"{members} x {case} ({particles['ensemble']} particles): {median['ensemble']:.2f} ns per particle-step; "
+        f"one system of {particles['one']}: {median['one']:.2f} ns; ratio {table['ratio']:.2f} "
+        f"({device_name(device)}, median of {repeats})")
     if out:
         write_json(out, table)
     return table

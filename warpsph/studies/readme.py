@@ -133,7 +133,7 @@ def speed(root: str) -> str:
         q, n = t["parameters"], t["particles"]
         rows.append((f"batched ensemble: {q['members']} x `{q['case']}` ({n['ensemble']} particles), against one "
                      f"system of {n['one']} with the same terms",
-                     f"{1e9 / t['median']['ensemble']:.2f} ns (one system {1e9 / t['median']['one']:.2f} ns)",
+                     f"{t['median']['ensemble']:.2f} ns (one system {t['median']['one']:.2f} ns)",
                      f"{t['ratio']:.3f}",
                      f"`warpsph bench --ensemble {q['case']} --members {q['members']}` ({t['device_name']}, "
                      f"{t['commit']}, {t['date'][:10]}, median of {q['repeats']})"))
