@@ -173,6 +173,8 @@ def test_the_vortex_lattice_is_unstable_at_re_1000_to_the_box_shear_modes():
 
     x = np.random.default_rng(0).uniform(0.0, 1.0, (20000, 2))
     v = np.c_[0.3 * np.sin(2 * np.pi * x[:, 1] + 0.7), 0.4 * np.cos(2 * np.pi * x[:, 0])]
+    # the projection is a Monte Carlo quadrature over 20,000 random points: its error is about
+    # 0.35 / sqrt(20000) = 0.0025, so 0.01 is four of them
     assert abs(shear_amplitude(x, v) - np.sqrt((0.3 ** 2 + 0.4 ** 2) / 2)) < 0.01
     # the unseeded vortex is an exact solution: it decays as exp(-t / T) to rounding
     exact = taylor_green_seeded(1000.0, 0.0, [1.0], n=32)
