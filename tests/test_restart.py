@@ -3,15 +3,19 @@ uninterrupted run ends (CPU)."""
 
 import h5py
 import numpy as np
+import pytest
 
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
-PARAMS = {"n_across": "20", "t_out": "0.01,0.02"}  # 64 steps in two output intervals
+CASES = {"poiseuille": {"n_across": "20", "t_out": "0.01,0.02"},  # 64 steps in two output intervals
+         # the vortex carries particles across cells: the list builds after the checkpoint re-sort them
+         "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05"}}  # 336 steps
 
 
-def test_restart_continues_bitwise(tmp_path):
-    sc = get_scenario("poiseuille")
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_restart_continues_bitwise(tmp_path, name):
+    sc, PARAMS = get_scenario(name), CASES[name]
     quiet = {"device": "cpu", "quiet": True, "log": lambda *_: None}
     full = run(sc, PARAMS, out_dir=str(tmp_path / "full"), **quiet)
     half = run(sc, PARAMS, out_dir=str(tmp_path / "half"), stop_step=full.steps // 2, **quiet)

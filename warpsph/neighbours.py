@@ -35,29 +35,39 @@ from warpsph.kernels.geometry import Box, minimum_image
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
 CELLS_PER_RADIUS = 2  # grid cells per search radius along each axis
+PID_SPAN = 2**31  # ids are int32 >= 0
+
+
+@wp.func
+def cell_index(x: wp.vec3, lo: wp.vec3, inv_width: wp.vec3, dims: wp.vec3i) -> int:
+    """Linear index of the grid cell of position x [m], cells wrapped modulo ``dims`` (HashGrid's
+    convention: z slowest, x fastest)."""
+    q = wp.cw_mul(x - lo, inv_width)
+    cx = (int(wp.floor(q[0])) % dims[0] + dims[0]) % dims[0]
+    cy = (int(wp.floor(q[1])) % dims[1] + dims[1]) % dims[1]
+    cz = (int(wp.floor(q[2])) % dims[2] + dims[2]) % dims[2]
+    return (cz * dims[1] + cy) * dims[0] + cx
 
 
 @wp.kernel
-def cell_order(grid: wp.uint64, order: wp.array(dtype=wp.int32)):
-    """order[k] = the particle at place k of the grid's cell-sorted list."""
-    k = wp.tid()
-    order[k] = wp.hash_grid_point_id(grid, k)
+def sort_keys(x: wp.array(dtype=wp.vec3), pid: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
+              lo: wp.vec3, inv_width: wp.vec3, dims: wp.vec3i, keys: wp.array(dtype=wp.int64),
+              places: wp.array(dtype=wp.int32)):
+    """The key of particle i: (member, cell of x_i, pid_i), ordered lexicographically; ``member``
+    empty: member 0."""
+    i = wp.tid()
+    group = wp.int64(0)
+    if member.shape[0] > 0:
+        group = wp.int64(member[i])
+    cells = wp.int64(dims[0] * dims[1] * dims[2])
+    keys[i] = (group * cells + wp.int64(cell_index(x[i], lo, inv_width, dims))) * wp.int64(PID_SPAN) + wp.int64(pid[i])
+    places[i] = i
 
 
 @wp.kernel
 def gather(src: wp.array(dtype=Any), order: wp.array(dtype=wp.int32), dst: wp.array(dtype=Any)):
     k = wp.tid()
     dst[k] = src[order[k]]
-
-
-@wp.kernel
-def member_keys(order: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32), keys: wp.array(dtype=wp.int32),
-                values: wp.array(dtype=wp.int32)):
-    """(member, particle) of place k of the cell order: sorted stably by member, each member's
-    particles in cell order."""
-    k = wp.tid()
-    keys[k] = member[order[k]]
-    values[k] = order[k]
 
 
 @wp.kernel
@@ -172,7 +182,8 @@ class NeighbourGrid:
         self.grid = wp.HashGrid(*self.dims, device=device)
         self.points = wp.empty(count, dtype=wp.vec3, device=device)
         self.grid.reserve(count)
-        self._order = wp.empty(count, dtype=wp.int32, device=device)
+        self._order = wp.empty(count, dtype=wp.int32, device=device)  # a batched ensemble's new order
+        self._none = wp.empty(0, dtype=wp.int32, device=device)
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
     def build(self, x: wp.array, member: wp.array | None = None):
@@ -181,24 +192,30 @@ class NeighbourGrid:
                   device=self.device)
         self.grid.build(self.points, 1.0, groups=member)
 
-    def sort_by_cell(self, arrays, member: wp.array | None = None, rebuild: wp.array | None = None):
-        """Reorder every array in ``arrays`` (in place) into the grid's cell order, so that
-        neighbours lie close in memory; the grid must be built on the current positions (with
-        ``member`` as its groups, where given: then each member keeps its range of places, in
-        cell order where ``rebuild[member]`` is set, as it was elsewhere)."""
+    def sort_by_cell(self, arrays, x: wp.array, pid: wp.array, member: wp.array | None = None,
+                     rebuild: wp.array | None = None):
+        """Reorder every array in ``arrays`` (in place) by (member, cell of x, id): neighbours lie
+        close in memory, and the order is a function of the positions x [m] and the ids alone, so
+        that a restart sorting by the positions of the last build restores the order of the run
+        (and with it the order of every sum over neighbours). With ``member``, each member keeps
+        its range of places, reordered where ``rebuild[member]`` is set, as it was elsewhere."""
         n = self.points.shape[0]
-        wp.launch(cell_order, dim=n, inputs=[self.grid.id, self._order], device=self.device)
+        groups = 1 if member is None else rebuild.shape[0]
+        keys = wp.empty(2 * n, dtype=wp.int64, device=self.device)
+        places = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+        wp.launch(sort_keys, dim=n, device=self.device,
+                  inputs=[x, pid, self._none if member is None else member, self.lo, self.inv_width,
+                          wp.vec3i(*self.dims), keys, places])
+        wp.utils.radix_sort_pairs(keys, places, n, end_bit=31 + (groups * math.prod(self.dims) - 1).bit_length())
+        order = places
         if member is not None:
-            keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
-            ids = wp.empty(2 * n, dtype=wp.int32, device=self.device)
-            wp.launch(member_keys, dim=n, inputs=[self._order, member, keys, ids], device=self.device)
-            wp.utils.radix_sort_pairs(keys, ids, n)  # stable
-            wp.launch(keep_members, dim=n, inputs=[ids, member, rebuild, self._order], device=self.device)
+            order = self._order
+            wp.launch(keep_members, dim=n, inputs=[places, member, rebuild, order], device=self.device)
         for a in arrays:
             scratch = self._scratch.get(a.dtype)
             if scratch is None:
                 scratch = self._scratch[a.dtype] = wp.empty(n, dtype=a.dtype, device=self.device)
-            wp.launch(gather, dim=n, inputs=[a, self._order, scratch], device=self.device)
+            wp.launch(gather, dim=n, inputs=[a, order, scratch], device=self.device)
             wp.copy(a, scratch)
 
 

@@ -162,7 +162,7 @@ def start(setup, device, *, comm=None, split_axis=None, checkpoint=None) -> Solv
         if checkpoint is not None:
             for name in solver.state.primary():
                 getattr(solver.state, name).assign(checkpoint[name])
-            solver.build_neighbours(sort=False, from_built=True)  # the list the checkpointed run had
+            solver.build_neighbours(sort=solver.reorder, from_built=True)  # the order and list the run had
         return solver
     from warpsph.parallel.decomposition import plan_slabs
     from warpsph.parallel.halo import SlabHalo

@@ -284,8 +284,8 @@ class Solver:
             self.verlet.rebuild.assign(np.ones(self.model.members, np.int32) if members is None
                                        else np.asarray(members, dtype=np.int32))
         if sort:
-            self.grid.build(s.x, self.member)
-            self.grid.sort_by_cell(list(s.arrays.values()), self.member, self.verlet.rebuild)
+            self.grid.sort_by_cell(list(s.arrays.values()), s.x_built if from_built else s.x, s.pid, self.member,
+                                   self.verlet.rebuild)
         if self.verlet.build(s.x_built if from_built else s.x, s.x_built, self.member):
             self._segments = None
         self.builds += 1
