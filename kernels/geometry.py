@@ -42,3 +42,40 @@ def outside_box(x: wp.vec3, box: Box) -> bool:
         elif not wp.isfinite(x[a]):
             return True
     return False
+
+
+@wp.struct
+class Cells:
+    """The cells of the neighbour search: cell (cx, cy, cz) = floor((x - lo) / w) per axis, wrapped
+    modulo ``dims`` (HashGrid's convention); ``reach`` and ``span``: a search from cell c looks
+    within the cells c - reach ... c - reach + span - 1 along each axis (2 and 5 where a cell is
+    half the search radius; fewer where an axis has fewer cells, and 0 and 1 on an axis 2D leaves
+    out)."""
+
+    lo: wp.vec3
+    width: wp.vec3  # w per axis [m]
+    inv_width: wp.vec3  # 1 / w per axis [1/m]
+    dims: wp.vec3i
+    reach: wp.vec3i
+    span: wp.vec3i
+    radius: float  # the search radius [m]
+
+
+@wp.func
+def wrap_cell(c: int, d: int) -> int:
+    """c modulo d, in [0, d)."""
+    return (c % d + d) % d
+
+
+@wp.func
+def cell_of(x: wp.vec3, cells: Cells) -> wp.vec3i:
+    """The cell of position x [m]."""
+    q = wp.cw_mul(x - cells.lo, cells.inv_width)
+    return wp.vec3i(wrap_cell(int(wp.floor(q[0])), cells.dims[0]), wrap_cell(int(wp.floor(q[1])), cells.dims[1]),
+                    wrap_cell(int(wp.floor(q[2])), cells.dims[2]))
+
+
+@wp.func
+def cell_index(c: wp.vec3i, cells: Cells) -> int:
+    """Linear index of cell c: z slowest, x fastest."""
+    return (c[2] * cells.dims[1] + c[1]) * cells.dims[0] + c[0]

@@ -4,7 +4,7 @@ update of each particle by itself. Both are factories: a pass is made of small `
 kernel with ``wp.static``, so that a pass is one fused loop and a hook that is not there costs
 nothing.
 
-Every kernel takes the same four structs: the Verlet list (``NeighbourList``), the particle arrays
+Every kernel takes the same four structs: where the neighbours are (``NeighbourList`` or ``NeighbourCells``), the particle arrays
 (``s``), the model's constants (``m``) and the step's control (``c``); their struct types are made
 per model (``structure``), so the hooks are generic (``typing.Any``) and read the fields they need
 by name (``s.v[j]``, ``m.viscosity.mu``).
@@ -15,7 +15,7 @@ from typing import Any
 
 import warp as wp
 
-from warpsph.kernels.geometry import minimum_image
+from warpsph.kernels.geometry import Cells, cell_index, minimum_image, wrap_cell
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -29,6 +29,16 @@ class NeighbourList:
     nbr: wp.array2d(dtype=wp.int32)
     count: wp.array(dtype=wp.int32)
     cluster: int
+
+
+@wp.struct
+class NeighbourCells:
+    """The list-free search: the particles sorted by (member, cell) at the last build, and
+    ``start[g C + c]`` the first place of member g's cell c (C cells; ``member`` empty: one member)."""
+
+    start: wp.array(dtype=wp.int32)
+    member: wp.array(dtype=wp.int32)
+    cells: Cells
 
 
 @dataclass(frozen=True)
@@ -46,35 +56,93 @@ def structure(name: str, fields: dict):
     return wp.struct(cls)
 
 
+SEARCHES = {"lists": NeighbourList, "cells": NeighbourCells}  # search -> the struct a pass takes
+
+
+@wp.func
+def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, dy: int, dz: int, g: Cells) -> wp.vec4i:
+    """The places of the candidates in one row (along x) of the cells around position q (in cell
+    units): the row at offsets dy, dz from q's cell, over the cells that come within the search
+    radius of q, as two ranges of places (j0, n0 places from j0; j1, n1 from j1: the row wraps at
+    most once); no places where the row lies beyond the radius. ``first``: the member's first
+    cell."""
+    home = wp.vec3i(int(wp.floor(q[0])), int(wp.floor(q[1])), int(wp.floor(q[2])))
+    cy = home[1] - g.reach[1] + dy
+    cz = home[2] - g.reach[2] + dz
+    gap_y = wp.max(0.0, wp.max(float(cy) - q[1], q[1] - float(cy + 1))) * g.width[1]
+    gap_z = wp.max(0.0, wp.max(float(cz) - q[2], q[2] - float(cz + 1))) * g.width[2]
+    free2 = g.radius * g.radius - gap_y * gap_y - gap_z * gap_z
+    if free2 <= 0.0:
+        return wp.vec4i(0, 0, 0, 0)
+    half = wp.sqrt(free2) * g.inv_width[0]  # the radius left along x, in cells
+    x_lo = wp.max(int(wp.floor(q[0] - half)), home[0] - g.reach[0])
+    x_hi = wp.min(int(wp.floor(q[0] + half)), home[0] - g.reach[0] + g.span[0] - 1)
+    row = first + cell_index(wp.vec3i(0, wrap_cell(cy, g.dims[1]), wrap_cell(cz, g.dims[2])), g)
+    a0 = wrap_cell(x_lo, g.dims[0])
+    b0 = wp.min(a0 + x_hi - x_lo + 1, g.dims[0])
+    b1 = a0 + x_hi - x_lo + 1 - b0
+    j0 = start[row + a0]
+    j1 = start[row]
+    return wp.vec4i(j0, start[row + b0] - j0, j1, start[row + b1] - j1)
+
+
 def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish, out_dtype=float,
-                   max_registers=None):
-    """A kernel over particles i (those ``select(i, s, m)`` accepts) that walks i's Verlet list:
+                   max_registers=None, search: str = "lists"):
+    """A kernel over particles i (those ``select(i, s, m)`` accepts) that visits i's neighbours:
 
         o = begin(i, s, m, c)
         for each neighbour j != i with r_ij = |x_i - x_j| (minimum image) < m.kernel.support:
             o = pair(o, i, j, r_ij, r, s, m, c)
         finish(o, i, s, m, c, out)
 
-    ``types`` (PassTypes) holds the struct types of the model; ``out`` is the pass's own result
-    array (diagnostics), element type ``out_dtype``."""
+    ``search``: the candidates j are i's Verlet list ("lists"), or the particles of the cells that
+    come within the search radius of i's position at the last build ("cells": no list in memory;
+    a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
+    query and so summed in the same order: the same numbers bit for bit. ``types`` (PassTypes) holds the struct types of the model; ``out`` is the pass's own
+    result array (diagnostics), element type ``out_dtype``."""
     Particles, Constants, Control = types.Particles, types.Constants, types.Control
+    if search not in SEARCHES:
+        raise ValueError(f"neighbour search {search!r}: must be one of {tuple(SEARCHES)}")
+    Neighbours = SEARCHES[search]
 
     @wp.kernel(module=module, name=name, enable_backward=False, cuda_max_registers=max_registers)
-    def kernel(nl: NeighbourList, s: Particles, m: Constants, c: Control, out: wp.array(dtype=out_dtype)):
+    def kernel(nl: Neighbours, s: Particles, m: Constants, c: Control, out: wp.array(dtype=out_dtype)):
         i = wp.tid()
         if wp.static(select)(i, s, m):
             o = wp.static(begin)(i, s, m, c)
             xi = s.x[i]
-            cl = i // nl.cluster
-            for k in range(nl.count[cl]):
-                j = nl.nbr[k, cl] & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
-                if j == i:  # a cluster's list holds its own members
-                    continue
-                r_ij = minimum_image(xi - s.x[j], m.box)
-                r = wp.length(r_ij)
-                if r >= m.kernel.support:
-                    continue
-                o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
+            if wp.static(search == "lists"):
+                cl = i // nl.cluster
+                for k in range(nl.count[cl]):
+                    j = nl.nbr[k, cl] & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
+                    if j == i:  # a cluster's list holds its own members
+                        continue
+                    r_ij = minimum_image(xi - s.x[j], m.box)
+                    r = wp.length(r_ij)
+                    if r >= m.kernel.support:
+                        continue
+                    o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
+            else:
+                g = nl.cells
+                q = wp.cw_mul(s.x_built[i] - g.lo, g.inv_width)  # i's place at the build, in cells
+                first = int(0)  # the member's first cell
+                if nl.member.shape[0] > 0:
+                    first = nl.member[i] * g.dims[0] * g.dims[1] * g.dims[2]
+                for dz in range(g.span[2]):
+                    for dy in range(g.span[1]):
+                        places = row_of_cells(nl.start, first, q, dy, dz, g)
+                        j0, n0, j1, n1 = places[0], places[1], places[2], places[3]
+                        # the candidate test of the lists' loop, written out again: a @wp.func for both
+                        # keeps the kernel's constants out of registers (density pass: 70 -> 85 PTX per entry)
+                        for k in range(n0 + n1):
+                            j = wp.where(k < n0, j0 + k, j1 + k - n0)
+                            if j == i:
+                                continue
+                            r_ij = minimum_image(xi - s.x[j], m.box)
+                            r = wp.length(r_ij)
+                            if r >= m.kernel.support:
+                                continue
+                            o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
             wp.static(finish)(o, i, s, m, c, out)
 
     return kernel

@@ -24,8 +24,9 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("search", ["lists", "cells"])  # the batch's search; its members alone walk lists
 @pytest.mark.parametrize("name", CASES)
-def test_batched_members_give_the_numbers_of_their_runs_alone(name, device, tmp_path, monkeypatch):
+def test_batched_members_give_the_numbers_of_their_runs_alone(name, search, device, tmp_path, monkeypatch):
     builds = []
     rebuild = Solver.rebuild
 
@@ -35,7 +36,8 @@ def test_batched_members_give_the_numbers_of_their_runs_alone(name, device, tmp_
 
     monkeypatch.setattr(Solver, "rebuild", recorded)
     seeds = (3, 4, 5)
-    batch = run_batch(get_scenario(name), CASES[name], seeds, out_dir=str(tmp_path / "batch"), device=device, **QUIET)
+    batch = run_batch(get_scenario(name), CASES[name], seeds, out_dir=str(tmp_path / "batch"), device=device,
+                      search=search, **QUIET)
     partial = [b for b in builds if b is not None and 0 < sum(b) < len(seeds)]
     assert len(partial) >= 3  # members rebuilt at steps of their own
     for k, seed in enumerate(seeds):

@@ -8,7 +8,7 @@ import warp as wp
 from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError, resolve
-from warpsph.run import solver_for
+from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
@@ -144,3 +144,36 @@ def test_bad_cluster_is_rejected(cluster, reorder):
     with pytest.raises(ParameterError, match=f"parameter 'cluster' = {cluster}"):
         Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
                domain=setup.domain, device="cpu", reorder=reorder, cluster=cluster)
+
+
+CELL_CASES = {
+    "box": {"dim": 3, "n_side": 10, "v_rms": 1e-3, "density": "continuity", "t_out": (0.5, 1.0)},  # periodic 3D
+    "taylor_green": {"n_side": 20, "perturb": 0.05, "t_end": 0.1, "outputs": 1},  # periodic 2D, re-sorted
+    "poiseuille": {"dim": 3, "n_across": 10, "t_out": (0.01,)},  # walls: a non-periodic axis
+    "wall_drop": {"n_x": 24, "n_y": 12, "drop_radius": 4e-5, "kT": 1e-15, "t_out": (2e-3,)},  # two phases, noise
+}
+
+
+@pytest.mark.parametrize("name", CELL_CASES)
+def test_the_cell_pass_gives_the_numbers_of_the_lists(name, device, tmp_path):
+    # The passes over cells visit the candidates of the list's query in its order (the grid's
+    # cells z, y, x, each cell's particles in their sorted order) and keep the same pairs, so every
+    # sum is the same sum: equal bit for bit, not only to rounding
+    results = {search: run(get_scenario(name), CELL_CASES[name], out_dir=str(tmp_path / search), device=device,
+                           quiet=True, log=lambda *_: None, search=search) for search in ("lists", "cells")}
+    assert results["cells"].steps == results["lists"].steps > 0
+    for field, values in results["lists"].final.items():
+        assert np.array_equal(results["cells"].final[field], values), field
+    assert not np.array_equal(results["lists"].final["x"], get_scenario(name).setup(
+        resolve(get_scenario(name).params, CELL_CASES[name])).particles["x"].astype(np.float32))  # it moved
+
+
+@pytest.mark.parametrize("options,match", [({"search": "trees"}, "parameter 'search' = 'trees'"),
+                                           ({"search": "cells", "reorder": False}, "reorder = False"),
+                                           ({"search": "cells", "cluster": 8}, "cluster = 8")])
+def test_bad_search_is_rejected(options, match):
+    box = get_scenario("box")
+    setup = box.setup(resolve(box.params, {"dim": 2, "n_side": 8}))
+    with pytest.raises(ParameterError, match=match):
+        Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
+               domain=setup.domain, device="cpu", **options)

@@ -13,10 +13,10 @@ CASES = {"poiseuille": {"n_across": "20", "t_out": "0.01,0.02"},  # 64 steps in 
          "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05"}}  # 336 steps
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
-def test_restart_continues_bitwise(tmp_path, name):
+@pytest.mark.parametrize("name,search", [("poiseuille", "lists"), ("taylor_green", "lists"), ("taylor_green", "cells")])
+def test_restart_continues_bitwise(tmp_path, name, search):
     sc, PARAMS = get_scenario(name), CASES[name]
-    quiet = {"device": "cpu", "quiet": True, "log": lambda *_: None}
+    quiet = {"device": "cpu", "quiet": True, "log": lambda *_: None, "search": search}
     full = run(sc, PARAMS, out_dir=str(tmp_path / "full"), **quiet)
     half = run(sc, PARAMS, out_dir=str(tmp_path / "half"), stop_step=full.steps // 2, **quiet)
     assert half.steps == full.steps // 2 and half.path.endswith(".part")

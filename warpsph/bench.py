@@ -41,6 +41,10 @@ VARIANTS = {
     # one Verlet list per cluster of 8 or 16 cell-sorted particles: memory against speed
     "cluster8+continuity+graph": ({**GRAPH, "cluster": 8}, "box", {"density": "continuity"}, ()),
     "cluster16+continuity+graph": ({**GRAPH, "cluster": 16}, "box", {"density": "continuity"}, ()),
+    # list-free: the passes visit the particles of the cells around each particle (no list in memory)
+    "cells+continuity+graph": ({**GRAPH, "search": "cells"}, "box", {"density": "continuity"}, ()),
+    "cells+noise+two-phase+graph": ({**GRAPH, "search": "cells"}, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0},
+                                    (RandomStress(kT=4.11e-21),)),
     # the regularisation terms (warpsph.terms.shifting, transport_velocity, density_diffusion) on the fast path,
     # against the same flow without them: the Taylor-Green vortex at Re = 100
     "tg+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity"}, ()),

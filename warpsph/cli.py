@@ -37,13 +37,14 @@ def cmd_run(args) -> int:
         if args.restart or args.stop_step is not None or args.movie:
             raise ParameterError("--ensemble runs whole realisations: no --restart, --stop-step or --movie")
         summary = ensemble(scenario, overrides, comm=comm, realisations=args.ensemble, out_dir=args.out,
-                           device=args.device, quiet=args.quiet)
+                           device=args.device, quiet=args.quiet, search=args.search)
         for key, (mean, err) in (summary or {}).items():
             print(f"{key}: {np.array2string(np.asarray(mean), precision=5)} +- "
                   f"{np.array2string(np.asarray(err), precision=2)}")
         return 0
     res = run(scenario, overrides, out_dir=args.out, device=args.device, restart=args.restart, quiet=args.quiet,
-              checkpoint_every=args.checkpoint_every, stop_step=args.stop_step, comm=comm, split_axis=split)
+              checkpoint_every=args.checkpoint_every, stop_step=args.stop_step, comm=comm, split_axis=split,
+              search=args.search)
     if comm is None or comm.Get_rank() == 0:
         print(f"wrote {res.path}")
         if args.movie:
@@ -152,6 +153,9 @@ def main(argv=None) -> int:
                    help="N independent realisations (seeds seed, seed+1, ...) advanced together in the same "
                         "launches (with --ranks: a batch of consecutive members per rank); writes "
                         "NAME.ensemble.h5 with the mean and standard error of the results")
+    p.add_argument("--search", choices=("lists", "cells"), default="lists",  # kernels.passes.SEARCHES
+                   help="neighbour search: Verlet lists (default), or cells, list-free (the same numbers bit for "
+                        "bit, about a seventh of the memory; one device)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("render", parents=[common], help="render a run's frames to a movie or PNGs, off-screen")
     p.add_argument("run", help="the run's H5MD file")

@@ -19,7 +19,7 @@ from warpsph.kernels import nonlocal_diffusion as nd
 from warpsph.kernels.geometry import Box
 from warpsph.kernels.integrate import advance_clock
 from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR
-from warpsph.kernels.passes import NeighbourList, PassTypes, neighbour_pass, particle_pass, structure
+from warpsph.kernels.passes import PassTypes, neighbour_pass, particle_pass, structure
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
@@ -120,8 +120,7 @@ def solve(p: DiffusionProblem, *, device, t_end: float | None = None, steady_tol
                          dim=p.dim, device=device)
     verlet = VerletList(grid, m.box, n)
     verlet.build(s.x, wp.empty_like(s.x))
-    nl = NeighbourList()
-    nl.nbr, nl.count, nl.cluster = verlet.nbr, verlet.count, 1
+    nl = verlet.struct()
     dt = dt if dt > 0 else limit
     if t_end is not None:
         steps = max(1, int(np.ceil(t_end / dt * (1 - 1e-12))))

@@ -95,13 +95,14 @@ def fluid_view(p: Any, o: Any, s: Any, m: Any):
 _CACHE = {}
 
 
-def kernels_of(model) -> Kernels:
-    """The kernels of ``model`` (made at the first call for its signature, in a Warp module named by
-    the signature's digest: models of other terms never share a cached binary)."""
-    key = model.signature()
+def kernels_of(model, search: str = "lists") -> Kernels:
+    """The kernels of ``model`` whose passes find neighbours by ``search`` (kernels.passes.SEARCHES),
+    made at the first call for its signature, in a Warp module named by the signature's digest:
+    models of other terms never share a cached binary."""
+    key = (model.signature(), search)
     if key not in _CACHE:
         digest = hashlib.sha256(repr(key).encode()).hexdigest()[:16]
-        _CACHE[key] = make_kernels(model, f"warpsph_model_{digest}")
+        _CACHE[key] = make_kernels(model, f"warpsph_model_{digest}", search)
     return _CACHE[key]
 
 
@@ -126,7 +127,7 @@ def make_types(model, hooks) -> Types:
                  Sums=structure("Sums", sums), Pair=structure("Pair", pair))
 
 
-def make_kernels(model, module: str) -> Kernels:
+def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     hooks = [t.hooks(model) for t in model.terms]
     views = [h.view for h in hooks if h.view is not None]
     if len(views) > 1:
@@ -264,7 +265,7 @@ def make_kernels(model, module: str) -> Kernels:
 
     def neighbours(name, select, begin, pair, finish, out_dtype=float, max_registers=None):
         return neighbour_pass(module=module, name=name, types=types, select=select, begin=begin, pair=pair,
-                              finish=finish, out_dtype=out_dtype, max_registers=max_registers)
+                              finish=finish, out_dtype=out_dtype, max_registers=max_registers, search=search)
 
     def particles(name, update):
         return particle_pass(module=module, name=name, types=types, update=update)

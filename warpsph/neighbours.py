@@ -30,38 +30,57 @@ from typing import Any
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.geometry import Box, minimum_image
+from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, minimum_image
+from warpsph.kernels.passes import NeighbourCells, NeighbourList
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
 CELLS_PER_RADIUS = 2  # grid cells per search radius along each axis
-PID_SPAN = 2**31  # ids are int32 >= 0
+PID_BITS = 31  # ids are int32 >= 0
 
 
 @wp.func
-def cell_index(x: wp.vec3, lo: wp.vec3, inv_width: wp.vec3, dims: wp.vec3i) -> int:
-    """Linear index of the grid cell of position x [m], cells wrapped modulo ``dims`` (HashGrid's
-    convention: z slowest, x fastest)."""
-    q = wp.cw_mul(x - lo, inv_width)
-    cx = (int(wp.floor(q[0])) % dims[0] + dims[0]) % dims[0]
-    cy = (int(wp.floor(q[1])) % dims[1] + dims[1]) % dims[1]
-    cz = (int(wp.floor(q[2])) % dims[2] + dims[2]) % dims[2]
-    return (cz * dims[1] + cy) * dims[0] + cx
+def cell_key(x: wp.vec3, i: int, member: wp.array(dtype=wp.int32), cells: Cells) -> int:
+    """member_i C + (cell of x), C the number of cells (``member`` empty: member 0)."""
+    c = cell_index(cell_of(x, cells), cells)
+    if member.shape[0] > 0:
+        c += member[i] * cells.dims[0] * cells.dims[1] * cells.dims[2]
+    return c
 
 
 @wp.kernel
 def sort_keys(x: wp.array(dtype=wp.vec3), pid: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
-              lo: wp.vec3, inv_width: wp.vec3, dims: wp.vec3i, keys: wp.array(dtype=wp.int64),
-              places: wp.array(dtype=wp.int32)):
+              cells: Cells, keys: wp.array(dtype=wp.int64), places: wp.array(dtype=wp.int32)):
     """The key of particle i: (member, cell of x_i, pid_i), ordered lexicographically; ``member``
     empty: member 0."""
     i = wp.tid()
-    group = wp.int64(0)
-    if member.shape[0] > 0:
-        group = wp.int64(member[i])
-    cells = wp.int64(dims[0] * dims[1] * dims[2])
-    keys[i] = (group * cells + wp.int64(cell_index(x[i], lo, inv_width, dims))) * wp.int64(PID_SPAN) + wp.int64(pid[i])
+    keys[i] = (wp.int64(cell_key(x[i], i, member, cells)) << wp.int64(PID_BITS)) | wp.int64(pid[i])
     places[i] = i
+
+
+@wp.kernel
+def keep_built(x: wp.array(dtype=wp.vec3), member: wp.array(dtype=wp.int32), rebuild: wp.array(dtype=wp.int32),
+               x_built: wp.array(dtype=wp.vec3)):
+    """x_built_i = x_i for the particles of the members rebuilt (all where ``member`` is empty)."""
+    i = wp.tid()
+    if member.shape[0] == 0 or rebuild[member[i]] != 0:
+        x_built[i] = x[i]
+
+
+@wp.kernel
+def cell_starts(x_built: wp.array(dtype=wp.vec3), member: wp.array(dtype=wp.int32), cells: Cells,
+                start: wp.array(dtype=wp.int32)):
+    """start[c] = the first place whose key (``cell_key`` of x_built) is c or more, for places k
+    sorted by key (start[C] = the particle count, C the cells of all members)."""
+    k = wp.tid()
+    here = start.shape[0] - 1
+    if k < x_built.shape[0]:
+        here = cell_key(x_built[k], k, member, cells)
+    before = int(-1)
+    if k > 0:
+        before = cell_key(x_built[k - 1], k - 1, member, cells)
+    for c in range(before + 1, here + 1):
+        start[c] = k
 
 
 @wp.kernel
@@ -151,7 +170,8 @@ def read_back(a: wp.array, host: wp.array) -> np.ndarray:
 
 
 class NeighbourGrid:
-    """Hash grid over particle positions with periodic axes; ``radius`` is the search radius [m]."""
+    """The cells of the neighbour search over a box with periodic axes (``radius``: the search
+    radius [m]), the sort of the particles into them, and (for Verlet lists) a HashGrid over them."""
 
     def __init__(self, *, lo, hi, periodic, radius: float, count: int, dim: int, device):
         lo = np.asarray(lo, dtype=np.float64)
@@ -175,20 +195,29 @@ class NeighbourGrid:
                 dims[a] = int(math.ceil(length[a] / cell)) + 2 * CELLS_PER_RADIUS + 1
         self.radius = float(radius)
         self.query_radius = float(radius / width[:dim].min())
-        self.inv_width = wp.vec3(*(1.0 / width))
-        self.lo = wp.vec3(*lo)
         self.dims = tuple(int(d) for d in dims)
-        self.device = device
-        self.grid = wp.HashGrid(*self.dims, device=device)
-        self.points = wp.empty(count, dtype=wp.vec3, device=device)
-        self.grid.reserve(count)
+        self.cells = Cells()
+        self.cells.lo = wp.vec3(*lo)
+        self.cells.width = wp.vec3(*width)
+        self.cells.inv_width = wp.vec3(*(1.0 / width))
+        self.cells.radius = float(radius) * (1 + 1e-5)  # a margin over float32 rounding of the cells' distances
+        self.cells.dims = wp.vec3i(*self.dims)
+        active = np.arange(3) < dim
+        self.cells.reach = wp.vec3i(*np.where(active, CELLS_PER_RADIUS, 0))
+        self.cells.span = wp.vec3i(*np.where(active, np.minimum(2 * CELLS_PER_RADIUS + 1, dims), 1))
+        self.count, self.device = count, device
+        self.grid = None  # the HashGrid and its points, made at the first ``build``
         self._order = wp.empty(count, dtype=wp.int32, device=device)  # a batched ensemble's new order
         self._none = wp.empty(0, dtype=wp.int32, device=device)
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
     def build(self, x: wp.array, member: wp.array | None = None):
-        """Rebuild the grid from positions x [m]; ``member``: each particle's group (batched ensembles)."""
-        wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.lo, self.inv_width, self.points],
+        """Rebuild the HashGrid from positions x [m]; ``member``: each particle's group (batched ensembles)."""
+        if self.grid is None:
+            self.grid = wp.HashGrid(*self.dims, device=self.device)
+            self.grid.reserve(self.count)
+            self.points = wp.empty(self.count, dtype=wp.vec3, device=self.device)
+        wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.cells.lo, self.cells.inv_width, self.points],
                   device=self.device)
         self.grid.build(self.points, 1.0, groups=member)
 
@@ -199,14 +228,13 @@ class NeighbourGrid:
         that a restart sorting by the positions of the last build restores the order of the run
         (and with it the order of every sum over neighbours). With ``member``, each member keeps
         its range of places, reordered where ``rebuild[member]`` is set, as it was elsewhere."""
-        n = self.points.shape[0]
+        n = self.count
         groups = 1 if member is None else rebuild.shape[0]
         keys = wp.empty(2 * n, dtype=wp.int64, device=self.device)
         places = wp.empty(2 * n, dtype=wp.int32, device=self.device)
-        wp.launch(sort_keys, dim=n, device=self.device,
-                  inputs=[x, pid, self._none if member is None else member, self.lo, self.inv_width,
-                          wp.vec3i(*self.dims), keys, places])
-        wp.utils.radix_sort_pairs(keys, places, n, end_bit=31 + (groups * math.prod(self.dims) - 1).bit_length())
+        wp.launch(sort_keys, dim=n, inputs=[x, pid, self._none if member is None else member, self.cells, keys, places],
+                  device=self.device)
+        wp.utils.radix_sort_pairs(keys, places, n, end_bit=PID_BITS + (groups * math.prod(self.dims) - 1).bit_length())
         order = places
         if member is not None:
             order = self._order
@@ -219,7 +247,32 @@ class NeighbourGrid:
             wp.copy(a, scratch)
 
 
-class VerletList:
+class Builds:
+    """What a list build redoes (``rebuild``: 1 for each member to rebuild) and the check that
+    asks for one (``moved``)."""
+
+    def __init__(self, box: Box, device, members: int):
+        self.box, self.device = box, device
+        self._moved = wp.zeros(members, dtype=wp.int32, device=device)  # set by ``moved_beyond``
+        self.rebuild = wp.ones(members, dtype=wp.int32, device=device)
+        self._host = wp.zeros(members, dtype=wp.int32, device="cpu", pinned=wp.get_device(device).is_cuda)
+        self._none = wp.empty(0, dtype=wp.int32, device=device)
+
+    def moved(self, x: wp.array, x_built: wp.array, length: float, count: int,
+              member: wp.array | None = None) -> np.ndarray:
+        """Per member (one, without ``member``): 1 when one of its particles among the first
+        ``count`` is more than ``length`` [m] (minimum image) from its position at the build,
+        x_built (one int per member read back to the host)."""
+        wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length,
+                                                   self._none if member is None else member, self._moved],
+                  device=self.device)
+        flags = read_back(self._moved, self._host)
+        if flags.any():
+            self._moved.zero_()
+        return flags
+
+
+class VerletList(Builds):
     """Neighbours within ``radius`` of every particle, one list per cluster of ``cluster``
     consecutive particles (the union of its members' neighbours; a pass skips j == i). With
     particles sorted into cells the K threads of a cluster share their index and position
@@ -227,16 +280,15 @@ class VerletList:
     and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
     a memory option. The capacity grows to fit the longest list."""
 
+    search = "lists"
+
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1,
                  members: int = 1):
-        self.grid, self.box, self.device, self.cluster = grid, box, grid.device, int(cluster)
+        super().__init__(box, grid.device, members)
+        self.grid, self.cluster = grid, int(cluster)
         clusters = -(-count // self.cluster)
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
-        self._moved = wp.zeros(members, dtype=wp.int32, device=self.device)  # set by ``moved_beyond``
-        self.rebuild = wp.ones(members, dtype=wp.int32, device=self.device)  # the members a build redoes
-        self._host = wp.zeros(members, dtype=wp.int32, device="cpu", pinned=wp.get_device(self.device).is_cuda)
-        self._none = wp.empty(0, dtype=wp.int32, device=self.device)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
 
     def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None) -> bool:
@@ -258,18 +310,45 @@ class VerletList:
             wp.copy(nbr[:self.nbr.shape[0]], self.nbr)  # the lists of members not rebuilt stay
             self.nbr, grown = nbr, True
 
-    def moved(self, x: wp.array, x_built: wp.array, length: float, count: int,
-              member: wp.array | None = None) -> np.ndarray:
-        """Per member (one, without ``member``): 1 when one of its particles among the first
-        ``count`` is more than ``length`` [m] (minimum image) from its position at the build,
-        x_built (one int per member read back to the host)."""
-        wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length,
-                                                   self._none if member is None else member, self._moved],
+    def struct(self) -> NeighbourList:
+        """The passes' view of this list."""
+        nl = NeighbourList()
+        nl.nbr, nl.count, nl.cluster = self.nbr, self.count, self.cluster
+        return nl
+
+
+class CellList(Builds):
+    """The list-free search: the particles sorted by (member, cell) at each build (``sort_by_cell``)
+    and the first place of each cell, ``start``; a pass visits the particles of the cells around
+    a particle's cell at the build, a range of places per row of cells, and keeps those within
+    the support. No list in memory (a cell of half the search radius holds about 4.5 particles
+    in 3D: a start of one int32 per cell); the candidates are the cells' particles, about 5 times
+    the neighbours in 3D against a list's 1.3."""
+
+    search = "cells"
+    cluster = 1
+
+    def __init__(self, grid: NeighbourGrid, box: Box, count: int, members: int = 1):
+        super().__init__(box, grid.device, members)
+        self.grid = grid
+        self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
+        self._member = self._none
+
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None) -> bool:
+        """After the sort by cell of x [m] (``NeighbourGrid.sort_by_cell``): x_built = x for the
+        members set in ``rebuild`` (where ``member`` gives each particle's), and the cells' first
+        places at x_built; False (nothing is reallocated)."""
+        self._member = self._none if member is None else member
+        wp.launch(keep_built, dim=x.shape[0], inputs=[x, self._member, self.rebuild, x_built], device=self.device)
+        wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x_built, self._member, self.grid.cells, self.start],
                   device=self.device)
-        flags = read_back(self._moved, self._host)
-        if flags.any():
-            self._moved.zero_()
-        return flags
+        return False
+
+    def struct(self) -> NeighbourCells:
+        """The passes' view of these cells."""
+        nl = NeighbourCells()
+        nl.start, nl.member, nl.cells = self.start, self._member, self.grid.cells
+        return nl
 
 
 def make_box(lo, hi, periodic) -> Box:

@@ -148,16 +148,16 @@ def solver_for(scenario, overrides=None, device="cpu", **options) -> tuple:
     return solver, p, setup
 
 
-def start(setup, device, *, comm=None, split_axis=None, checkpoint=None) -> Solver:
+def start(setup, device, *, comm=None, split_axis=None, checkpoint=None, search: str = "lists") -> Solver:
     """A solver on the set-up's particles, calibrated on the initial lattice, with the Verlet list
     built: on one device, or on this rank's slab of ``comm`` (rank 0 calibrates on the global
     lattice and broadcasts: the same values as one rank, bit for bit). ``checkpoint``: arrays of a
-    restart, which replace the initial state."""
+    restart, which replace the initial state; ``search``: the neighbour search (Solver)."""
     model = setup.model
     if comm is None:
         device = str(wp.get_device(device))
         solver = Solver(model=model, state=State.from_numpy(model.fields, setup.particles, device),
-                        domain=setup.domain, device=device)
+                        domain=setup.domain, device=device, search=search)
         solver.calibrate(solver.lattice_calibration(), setup.density)
         if checkpoint is not None:
             for name in solver.state.primary():
@@ -179,38 +179,39 @@ def start(setup, device, *, comm=None, split_axis=None, checkpoint=None) -> Solv
     initial = State.from_numpy(model.fields, setup.particles, "cpu")
     host = checkpoint if checkpoint is not None else initial.to_numpy(initial.primary())
     solver = Solver(model=model, state=part.distribute(host, "x" if checkpoint is None else "x_built"),
-                    domain=setup.domain, device=device, decomposition=part)
+                    domain=setup.domain, device=device, decomposition=part, search=search)
     solver.calibrate(values, setup.density)
     solver.build_neighbours(sort=False, from_built=checkpoint is not None)
     return solver
 
 
 def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, stop_step=None,
-        checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None) -> RunResult:
+        checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> RunResult:
     """Run ``scenario`` with parameter ``overrides`` (strings or values), on ``device`` or, with an
     MPI ``comm``, over its ranks (``split_axis`` 0, 1, 2 or None for the longest axis).
 
     Writes ``out_dir/<name>.h5`` (H5MD) and ``out_dir/<name>.checkpoint.h5`` (rank 0). ``restart``
     continues from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a
-    crash). Every rank returns; only rank 0's result holds ``final`` and ``results``.
+    crash). ``search``: the neighbour search, "lists" or "cells" (warpsph.solver.Solver; the same
+    numbers bit for bit). Every rank returns; only rank 0's result holds ``final`` and ``results``.
     """
     return advance_runs(scenario, overrides, None, out_dir=out_dir, device=device, restart=restart,
                         stop_step=stop_step, checkpoint_every=checkpoint_every, quiet=quiet, log=log, comm=comm,
-                        split_axis=split_axis)[0]
+                        split_axis=split_axis, search=search)[0]
 
 
 def run_batch(scenario, overrides, seeds, *, out_dir="runs", device=None, first: int = 0, quiet=False,
-              log=print) -> list:
+              log=print, search="lists") -> list:
     """The members of an ensemble, runs of ``scenario`` with ``overrides`` and each seed of
     ``seeds``, advanced together in the same launches on one device (a batched model). Member k
     writes what its run alone would, in ``out_dir/realisation_<first + k>``, with the same numbers
     bit for bit on the same device; returns their RunResults."""
     return advance_runs(scenario, overrides, list(seeds), out_dir=out_dir, device=device, first=first, quiet=quiet,
-                        log=log)
+                        log=log, search=search)
 
 
 def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restart=None, stop_step=None,
-                 checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None) -> list:
+                 checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> list:
     """``run`` (``seeds`` None: one run, its output in ``out_dir``) or ``run_batch`` (the members
     of ``seeds``, one device): one loop for both."""
     rank = 0 if comm is None else comm.Get_rank()
@@ -253,7 +254,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     if checkpoint is not None and sorted(checkpoint) != sorted(primary):
         raise ParameterError(f"restart: the checkpoint holds the fields {sorted(checkpoint)}; this model's are "
                              f"{sorted(primary)}")
-    solver = start(setup, device, comm=comm, split_axis=split_axis, checkpoint=checkpoint)
+    solver = start(setup, device, comm=comm, split_axis=split_axis, checkpoint=checkpoint, search=search)
     part, count = solver.part, len(setup.particles["x"])
     outputs = [f for f in model.fields if f.output]
     meta = {"version": __version__, "device": solver.device, "device_name": wp.get_device(solver.device).name,

@@ -3,9 +3,10 @@
 One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation, or the terms'
 density stages); the terms' stages after the density (the walls' pressure); a from the force
 pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The passes walk a Verlet list
-from the HashGrid, rebuilt when a particle has moved past a trigger (checked every few steps,
-LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity. The acceleration
-is part of the state, so a restart continues bit for bit.
+from the HashGrid (or, list-free, the particles of the cells around each particle), rebuilt when
+a particle has moved past a trigger (checked every few steps, LAMMPS ``neigh_modify check yes``).
+The force pass uses the half-step velocity. The acceleration is part of the state, so a restart
+continues bit for bit.
 
 The same plan runs on one device (``WholeDomain``) and on one MPI rank's slab with its halo
 (warpsph.parallel.halo.SlabHalo): there the halo exchanges between the passes refresh the halo
@@ -20,8 +21,8 @@ import warp as wp
 
 from warpsph.engine import kernels_of
 from warpsph.kernels.integrate import FAULT_LEFT_DOMAIN, FAULT_NAMES
-from warpsph.kernels.passes import NeighbourList
-from warpsph.neighbours import NeighbourGrid, VerletList, make_box
+from warpsph.kernels.passes import SEARCHES
+from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
 
 
@@ -92,7 +93,9 @@ class Solver:
     ``model``: warpsph.model.Model; ``state``: its warpsph.state.State; ``domain``: the box;
     ``device``; ``reorder``: sort the particles into cell order at every list build; ``graph``:
     replay each step as captured CUDA graphs (CUDA devices only); ``skin``: Verlet skin / support
-    radius; ``cluster``: particles sharing one Verlet list (> 1 needs ``reorder``);
+    radius; ``cluster``: particles sharing one Verlet list (> 1 needs ``reorder``); ``search``:
+    the passes walk Verlet lists ("lists"), or the particles of the cells around each particle
+    ("cells": no lists in memory, the memory path; needs ``reorder``, one device);
     ``decomposition``: which particles this solver owns and how halos are kept (WholeDomain, or
     parallel.halo.SlabHalo on MPI ranks). A batched model (``Model.batched``: the members of an
     ensemble in one state, each in its own range of particles) runs on one device, without
@@ -106,7 +109,13 @@ class Solver:
     """
 
     def __init__(self, *, model, state, domain: Domain, device, reorder: bool = True, graph: bool = True,
-                 skin: float = 0.1, cluster: int = 1, decomposition=None):
+                 skin: float = 0.1, cluster: int = 1, search: str = "lists", decomposition=None):
+        if search not in SEARCHES:
+            raise ParameterError(f"parameter 'search' = {search!r} is not allowed: must be one of {', '.join(SEARCHES)}")
+        if search == "cells" and not (reorder and cluster == 1 and decomposition is None):
+            raise ParameterError("search = 'cells' visits the particles sorted into cells, on one device: it needs "
+                                 f"reorder = True, cluster = 1 and no MPI slabs (got reorder = {reorder!r}, cluster = "
+                                 f"{cluster!r}{', MPI slabs' if decomposition is not None else ''})")
         if not (cluster == 1 or (reorder and 1 < cluster <= 64)):
             raise ParameterError(f"parameter 'cluster' = {cluster!r} is not allowed: must be 1, or 2 ... 64 "
                                  f"with particles sorted into cells (reorder)")
@@ -117,8 +126,8 @@ class Solver:
         self.part = decomposition or WholeDomain()
         self.reorder = reorder and not self.part.sorts
         self.graph = graph and wp.get_device(self.device).is_cuda
-        self.skin, self.cluster = skin, cluster
-        self.kernels = kernels_of(model)
+        self.skin, self.cluster, self.search = skin, cluster, search
+        self.kernels = kernels_of(model, search)
         self.types = self.kernels.types
         self.local = self.part.local_domain(domain)  # this solver's box (a rank's: its slab and halo)
         self.box = make_box(self.local.lo, self.local.hi, self.local.periodic)
@@ -130,7 +139,7 @@ class Solver:
         self.control.fault = wp.zeros(5, dtype=wp.int32, device=self.device)
         self._clock = (None, None)  # host copy of (dt, step)
         self._no_out = wp.empty(0, dtype=float, device=self.device)
-        self.builds = 0  # Verlet-list builds so far
+        self.builds = 0  # list builds so far
         self.set_state(state)
 
     def set_state(self, state):
@@ -140,16 +149,19 @@ class Solver:
         self.grid = NeighbourGrid(lo=self.local.lo, hi=self.local.hi, periodic=self.local.periodic,
                                   radius=self.model.fluid.support * (1 + self.skin), count=state.count,
                                   dim=self.model.fluid.dim, device=self.device)
-        self.verlet = VerletList(self.grid, self.box, state.count, cluster=self.cluster, members=self.model.members)
+        if self.search == "cells":
+            self.neighbours = CellList(self.grid, self.box, state.count, members=self.model.members)
+        else:
+            self.neighbours = VerletList(self.grid, self.box, state.count, cluster=self.cluster,
+                                         members=self.model.members)
         self.member = state.member if self.model.batched else None
         self._segments = None  # the recorded step, made at the first step (after calibration)
 
     # --- launches -----------------------------------------------------------------------------
 
-    def neighbour_list(self) -> NeighbourList:
-        nl = NeighbourList()
-        nl.nbr, nl.count, nl.cluster = self.verlet.nbr, self.verlet.count, self.verlet.cluster
-        return nl
+    def neighbour_list(self):
+        """The passes' view of the neighbours (kernels.passes.NeighbourList or NeighbourCells)."""
+        return self.neighbours.struct()
 
     def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False, extra=()):
         inputs = [*extra, self.particles, self.constants, self.control]
@@ -276,17 +288,18 @@ class Solver:
     # --- neighbour lists --------------------------------------------------------------------------
 
     def build_neighbours(self, *, sort: bool, from_built: bool = False, members=None):
-        """Sort into cell order (``sort``) and rebuild the Verlet list at the current positions, or
-        at the positions of the last build (``from_built``: a restart rebuilds the same list).
-        ``members``: of a batched ensemble, 1 for each member to rebuild (default: all)."""
+        """Sort into cell order (``sort``) and rebuild the Verlet list (or the cells' starts) at the
+        current positions, or at the positions of the last build (``from_built``: a restart
+        rebuilds the order and the list of the run). ``members``: of a batched ensemble, 1 for
+        each member to rebuild (default: all)."""
         s = self.state
         if self.member is not None:
-            self.verlet.rebuild.assign(np.ones(self.model.members, np.int32) if members is None
-                                       else np.asarray(members, dtype=np.int32))
+            self.neighbours.rebuild.assign(np.ones(self.model.members, np.int32) if members is None
+                                           else np.asarray(members, dtype=np.int32))
         if sort:
             self.grid.sort_by_cell(list(s.arrays.values()), s.x_built if from_built else s.x, s.pid, self.member,
-                                   self.verlet.rebuild)
-        if self.verlet.build(s.x_built if from_built else s.x, s.x_built, self.member):
+                                   self.neighbours.rebuild)
+        if self.neighbours.build(s.x_built if from_built else s.x, s.x_built, self.member):
             self._segments = None
         self.builds += 1
 
@@ -299,7 +312,7 @@ class Solver:
         self.build_neighbours(sort=self.reorder, members=members)
         built = self.constants.member_built
         if self.member is not None:
-            wp.copy(built, self.verlet.rebuild)
+            wp.copy(built, self.neighbours.rebuild)
         for st, kernel in self.stages("build"):
             self._stage(st, kernel)
             self.part.exchange(self, st.halo)
@@ -377,7 +390,7 @@ class Solver:
         self.set_clock(dt, first_step)
         for k, step in enumerate(range(first_step, first_step + count)):
             if step % every == 0:
-                moved = self.verlet.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
+                moved = self.neighbours.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
                 if self.part.any(bool(moved.any())):
                     self.check()  # a broken step must not migrate
                     self.rebuild(moved if self.member is not None else None)

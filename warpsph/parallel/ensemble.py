@@ -16,12 +16,13 @@ from warpsph.run import run_batch
 
 
 def ensemble(scenario, overrides=None, *, realisations: int, comm=None, out_dir="runs", device=None, quiet=False,
-             log=print) -> dict | None:
+             log=print, search="lists") -> dict | None:
     """``realisations`` independent runs of ``scenario`` with seeds seed + k (k = 0, 1, ...), each
     writing ``out_dir/realisation_k``: one batch on ``device``, or with an MPI ``comm`` a batch of
     consecutive members on each rank's device. Rank 0 writes ``out_dir/NAME.ensemble.h5``: every
     numeric result per realisation, its mean and standard error (sample standard deviation /
-    sqrt(N)); it returns {name: (mean, stderr)}, the others None."""
+    sqrt(N)); it returns {name: (mean, stderr)}, the others None. ``search``: the neighbour search
+    (warpsph.solver.Solver)."""
     rank, size = (0, 1) if comm is None else (comm.Get_rank(), comm.Get_size())
     if "seed" not in scenario.params:
         raise ParameterError(f"--ensemble: scenario {scenario.name!r} has no 'seed' parameter; its runs "
@@ -34,7 +35,8 @@ def ensemble(scenario, overrides=None, *, realisations: int, comm=None, out_dir=
     bounds = [realisations * r // size for r in range(size + 1)]  # rank r: members bounds[r] ... bounds[r+1] - 1
     mine = range(bounds[rank], bounds[rank + 1])
     runs = run_batch(scenario, overrides, [params["seed"] + k for k in mine], out_dir=out_dir, device=device,
-                     first=mine.start, quiet=True, log=log if rank == 0 and not quiet else (lambda *_: None))
+                     first=mine.start, quiet=True, log=log if rank == 0 and not quiet else (lambda *_: None),
+                     search=search)
     results = [{key: np.asarray(v, dtype=np.float64) for key, v in res.results.items() if np.asarray(v).dtype.kind in "biuf"}
                for res in runs]
     table = {}
