@@ -85,6 +85,12 @@ def _memory(device) -> int:
     return wp.get_mempool_used_mem_current(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
 
 
+def _peak(device) -> int:
+    """The process's high-water mark of the memory pool [B] (no reset: a variant's peak where it is
+    the process's largest, e.g. alone in it)."""
+    return wp.get_mempool_used_mem_high(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
+
+
 def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, scenario: str, overrides: dict,
                  terms: tuple) -> dict:
     """One variant: ``scenario`` (a periodic box, slab or Taylor-Green vortex) of about n_target particles."""
@@ -111,7 +117,8 @@ def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple 
     build_s, _ = _time(solver.rebuild, 3, device)
     return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
-            "bytes_per_particle": (_memory(device) - mem0) / state.count}
+            "bytes_per_particle": (_memory(device) - mem0) / state.count,
+            "peak_bytes_per_particle": (_peak(device) - mem0) / state.count}
 
 
 def time_warp_example(n_target: int, *, device, steps: int) -> dict:
@@ -148,7 +155,8 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
     r = np.linalg.norm(np.array(np.meshgrid(*[np.arange(-4, 5)] * 3, indexing="ij")).reshape(3, -1).T / 3, axis=1)
     return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
             "builds_per_100_steps": 100.0, "s_per_build": np.nan,  # its grid, at every step, inside the step
-            "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n}
+            "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n,
+            "peak_bytes_per_particle": (_peak(device) - mem0) / n}
 
 
 def bench_render(n: int = 100_000, frames: int = 100, size=(1280, 720), log=print) -> float:
@@ -273,7 +281,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
     log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
         f"baseline: Warp's example_sph.py kernels (3D)")
     log(f"{'variant':<26} {'N':>9} {'nbrs':>5} {'ms/step':>9} {'ns/particle-step':>16} {'interactions/s':>14} "
-        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'speed-up':>8}")
+        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'peak B':>7} {'speed-up':>8}")
     rows = []
     for n in sizes:
         base = time_warp_example(int(n), device=device, steps=steps) if dim == 3 else None
@@ -291,7 +299,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
             log(f"{name:<26} {r['particles']:>9d} {r['neighbours']:>5.0f} {r['s_per_step'] * 1e3:>9.3f} {ns:>16.2f} "
                 f"{r['interactions_per_s']:>14.3e} {r['builds_per_100_steps']:>16.1f} {r['s_per_build'] * 1e3:>8.3f} "
                 f"{r['launches']:>8d} "
-                f"{r['bytes_per_particle']:>10.0f} {speedup:>8.2f}")
+                f"{r['bytes_per_particle']:>10.0f} {r['peak_bytes_per_particle']:>7.0f} {speedup:>8.2f}")
     if poiseuille:
         with tempfile.TemporaryDirectory() as out:
             res = run(get_scenario("poiseuille"), {}, out_dir=out, device=str(device), quiet=True, log=lambda *_: None)
