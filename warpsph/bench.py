@@ -91,6 +91,19 @@ def _peak(device) -> int:
     return wp.get_mempool_used_mem_high(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
 
 
+def held_bytes(*holders) -> int:
+    """Bytes of the distinct Warp arrays that ``holders`` (objects, or dicts of arrays) keep as
+    attributes or values, one level deep: what a solver's state, grid and neighbours hold on any
+    device (not a HashGrid's own buffers, nor the temporaries of a sort)."""
+    arrays = {}
+    for h in holders:
+        for v in (h.values() if isinstance(h, dict) else vars(h).values()):
+            for a in (v.values() if isinstance(v, dict) else (v,)):
+                if isinstance(a, wp.array) and a.ptr:
+                    arrays[a.ptr] = a.capacity
+    return sum(arrays.values())
+
+
 def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, scenario: str, overrides: dict,
                  terms: tuple) -> dict:
     """One variant: ``scenario`` (a periodic box, slab or Taylor-Green vortex) of about n_target particles."""
@@ -118,7 +131,9 @@ def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple 
     return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count,
-            "peak_bytes_per_particle": (_peak(device) - mem0) / state.count}
+            "peak_bytes_per_particle": (_peak(device) - mem0) / state.count,
+            "held_bytes_per_particle": held_bytes(solver.state.arrays, solver.grid, solver.grid._scratch,
+                                                  solver.neighbours) / state.count}
 
 
 def time_warp_example(n_target: int, *, device, steps: int) -> dict:
@@ -156,7 +171,8 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
     return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
             "builds_per_100_steps": 100.0, "s_per_build": np.nan,  # its grid, at every step, inside the step
             "launches": 5, "bytes_per_particle": (_memory(device) - mem0) / n,
-            "peak_bytes_per_particle": (_peak(device) - mem0) / n}
+            "peak_bytes_per_particle": (_peak(device) - mem0) / n,
+            "held_bytes_per_particle": held_bytes({"x": x, "v": v, "rho": rho, "a": a}) / n}
 
 
 def bench_render(n: int = 100_000, frames: int = 100, size=(1280, 720), log=print) -> float:
@@ -275,13 +291,20 @@ def bench_ensemble(case: str, *, members: int, device, steps: int = 100, repeats
     return table
 
 
-def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print) -> list:
-    """Print and return the timings; optionally time the default 2D Poiseuille run to t = 1 s."""
+def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print, out: str | None = None) -> list:
+    """Print and return the timings (written to ``out``, JSON, with their provenance); optionally
+    time the default 2D Poiseuille run to t = 1 s. Memory per particle: on CUDA the pool's use after
+    the variant and its high-water mark (``_peak``); on any device the arrays the solver holds
+    (``held_bytes``)."""
+    from warpsph.provenance import commit, device_name
+    from warpsph.studies import write_json
+
     device = wp.get_device(device)
     log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
         f"baseline: Warp's example_sph.py kernels (3D)")
     log(f"{'variant':<26} {'N':>9} {'nbrs':>5} {'ms/step':>9} {'ns/particle-step':>16} {'interactions/s':>14} "
-        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'peak B':>7} {'speed-up':>8}")
+        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'peak B':>7} {'held B':>7} "
+        f"{'speed-up':>8}")
     rows = []
     for n in sizes:
         base = time_warp_example(int(n), device=device, steps=steps) if dim == 3 else None
@@ -299,10 +322,16 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
             log(f"{name:<26} {r['particles']:>9d} {r['neighbours']:>5.0f} {r['s_per_step'] * 1e3:>9.3f} {ns:>16.2f} "
                 f"{r['interactions_per_s']:>14.3e} {r['builds_per_100_steps']:>16.1f} {r['s_per_build'] * 1e3:>8.3f} "
                 f"{r['launches']:>8d} "
-                f"{r['bytes_per_particle']:>10.0f} {r['peak_bytes_per_particle']:>7.0f} {speedup:>8.2f}")
+                f"{r['bytes_per_particle']:>10.0f} {r['peak_bytes_per_particle']:>7.0f} "
+                f"{r['held_bytes_per_particle']:>7.0f} {speedup:>8.2f}")
     if poiseuille:
         with tempfile.TemporaryDirectory() as out:
             res = run(get_scenario("poiseuille"), {}, out_dir=out, device=str(device), quiet=True, log=lambda *_: None)
         log(f"default 2D Poiseuille to t = 1 s: {res.steps} steps in {res.wall_time:.2f} s "
             f"(steady-state L2 error {res.results['l2_error'][-1]:.2e})")
+    if out:
+        write_json(out, {"benchmark": "box", "commit": commit(), "date": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime()),
+                         "device": str(device), "device_name": device_name(device),
+                         "parameters": {"dim": dim, "sizes": list(sizes), "steps": steps, "variants": list(variants)},
+                         "rows": rows})
     return rows

@@ -87,7 +87,7 @@ def cmd_bench(args) -> int:
         return 0
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     bench(sizes, dim=args.dim, device=args.device, steps=args.steps, variants=args.variants.split(","),
-          poiseuille=args.poiseuille)
+          poiseuille=args.poiseuille, out=args.out)
     return 0
 
 
@@ -185,7 +185,7 @@ def main(argv=None) -> int:
     p.add_argument("--ensemble", choices=("thermal_box", "wall_drop"), default=None,
                    help="time a batched ensemble of --members runs against one system of as many particles instead")
     p.add_argument("--members", type=int, default=256, help="with --ensemble: its members (default 256)")
-    p.add_argument("--out", default=None, help="with --solids or --ensemble: write the timings there (JSON)")
+    p.add_argument("--out", default=None, help="write the timings there (JSON, with their provenance)")
     p.set_defaults(func=cmd_bench)
     p = sub.add_parser("validate", parents=[common], help="run a validation study and draw its chart")
     p.add_argument("study", help="channel-convergence, fdt-timestep, ... (warpsph.studies.STUDIES)")
