@@ -7,9 +7,10 @@ Every row is measured in the same process on the same device. The baseline is th
 bounds, kick, drift; threads in grid order, no particle reordering, no CUDA graph) on a lattice
 of spacing h/3 (about 113 neighbours inside its support h) with the same N. Speeds are
 reported as ns per particle-step and as ratios to the baseline, with the Verlet-list builds per
-100 timed steps and the time of one build (sort, list, and n re-summed with the continuity
-equation); absolute times mean something only on a GPU (on the CPU Warp runs each kernel on
-one thread).
+100 timed steps, the time of one build (sort, list, and n re-summed with the continuity
+equation) and the time per step between builds (variants compared at the same number of
+builds); absolute times mean something only on a GPU (on the CPU Warp runs each kernel on one
+thread).
 """
 
 import tempfile
@@ -303,8 +304,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
     log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
         f"baseline: Warp's example_sph.py kernels (3D)")
     log(f"{'variant':<26} {'N':>9} {'nbrs':>5} {'ms/step':>9} {'ns/particle-step':>16} {'interactions/s':>14} "
-        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'peak B':>7} {'held B':>7} "
-        f"{'speed-up':>8}")
+        f"{'builds/100 steps':>16} {'ms/build':>8} {'launches':>8} {'B/particle':>10} {'speed-up':>8}")
     rows = []
     for n in sizes:
         base = time_warp_example(int(n), device=device, steps=steps) if dim == 3 else None
@@ -316,14 +316,17 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
                                  overrides=overrides, terms=terms)
             ns = r["s_per_step"] / r["particles"] * 1e9
             speedup = (base["s_per_step"] / base["particles"]) / (r["s_per_step"] / r["particles"]) if base else np.nan
-            r.update(variant=name, ns_per_particle_step=ns, speedup=speedup,
+            between = r["s_per_step"] - r["builds_per_100_steps"] / 100 * np.nan_to_num(r["s_per_build"])
+            r.update(variant=name, ns_per_particle_step=ns, speedup=speedup, ns_between_builds=between / r["particles"] * 1e9,
                      interactions_per_s=2 * r["particles"] * r["neighbours"] / r["s_per_step"])
             rows.append(r)
             log(f"{name:<26} {r['particles']:>9d} {r['neighbours']:>5.0f} {r['s_per_step'] * 1e3:>9.3f} {ns:>16.2f} "
                 f"{r['interactions_per_s']:>14.3e} {r['builds_per_100_steps']:>16.1f} {r['s_per_build'] * 1e3:>8.3f} "
                 f"{r['launches']:>8d} "
-                f"{r['bytes_per_particle']:>10.0f} {r['peak_bytes_per_particle']:>7.0f} "
-                f"{r['held_bytes_per_particle']:>7.0f} {speedup:>8.2f}")
+                f"{r['bytes_per_particle']:>10.0f} {speedup:>8.2f}")
+            log(f"{'':<26} between list builds {r['ns_between_builds']:.2f} ns per particle-step; per particle "
+                f"{r['held_bytes_per_particle']:.0f} B held in arrays, {r['peak_bytes_per_particle']:.0f} B at the "
+                f"pool's peak (CUDA)")
     if poiseuille:
         with tempfile.TemporaryDirectory() as out:
             res = run(get_scenario("poiseuille"), {}, out_dir=out, device=str(device), quiet=True, log=lambda *_: None)
