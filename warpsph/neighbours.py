@@ -1,4 +1,5 @@
-"""Neighbour search: ``wp.HashGrid`` with periodic axes, and Verlet lists built from it.
+"""Neighbour search: cells with periodic axes, the sort of the particles into them, and Verlet
+lists built from a ``wp.HashGrid`` over them, or (list-free) the cells themselves.
 
 The grid is built on positions in *cell units*, ``q_a = (x_a - lo_a) / w_a``, with one cell
 width ``w_a >= r / 2`` (r the search radius) per axis chosen so that every periodic length is a
@@ -14,7 +15,13 @@ The SPH passes do not query the grid: they walk a Verlet list of every particle 
 list is valid while no particle has moved more than skin / 2 since the build (checked in the
 drift); the solver rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger.
 Lists are stored column-major, ``nbr[k, c]`` for particle (or cluster of particles) c, so that
-the threads of a warp read their k-th neighbours from one cache line.
+the threads of a warp read their k-th neighbours from one cache line. The sort orders the
+particles by (cell, id): the order is a function of the positions at the build and the ids, and
+a restart that sorts by the positions of the last build continues the run bit for bit.
+
+Without lists (``CellList``), a pass visits the particles of the cells within ``r_c + skin`` of
+a particle's position at the last build, row by row in place order: the order of the grid's
+query, so that every sum over neighbours is the one a list gives, bit for bit.
 
 A batched ensemble (several members, each a run of its own seed, in one state) builds the grid
 with the members as Warp's point groups: a query visits only its own member's points, each
@@ -207,7 +214,7 @@ class NeighbourGrid:
         self.cells.span = wp.vec3i(*np.where(active, np.minimum(2 * CELLS_PER_RADIUS + 1, dims), 1))
         self.count, self.device = count, device
         self.grid = None  # the HashGrid and its points, made at the first ``build``
-        self._order = wp.empty(count, dtype=wp.int32, device=device)  # a batched ensemble's new order
+        self._order = None  # a batched ensemble's new order, made at its first sort
         self._none = wp.empty(0, dtype=wp.int32, device=device)
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
@@ -237,6 +244,8 @@ class NeighbourGrid:
         wp.utils.radix_sort_pairs(keys, places, n, end_bit=PID_BITS + (groups * math.prod(self.dims) - 1).bit_length())
         order = places
         if member is not None:
+            if self._order is None:
+                self._order = wp.empty(n, dtype=wp.int32, device=self.device)
             order = self._order
             wp.launch(keep_members, dim=n, inputs=[places, member, rebuild, order], device=self.device)
         for a in arrays:
@@ -280,8 +289,6 @@ class VerletList(Builds):
     and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
     a memory option. The capacity grows to fit the longest list."""
 
-    search = "lists"
-
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1,
                  members: int = 1):
         super().__init__(box, grid.device, members)
@@ -319,14 +326,11 @@ class VerletList(Builds):
 
 class CellList(Builds):
     """The list-free search: the particles sorted by (member, cell) at each build (``sort_by_cell``)
-    and the first place of each cell, ``start``; a pass visits the particles of the cells around
-    a particle's cell at the build, a range of places per row of cells, and keeps those within
-    the support. No list in memory (a cell of half the search radius holds about 4.5 particles
-    in 3D: a start of one int32 per cell); the candidates are the cells' particles, about 5 times
-    the neighbours in 3D against a list's 1.3."""
-
-    search = "cells"
-    cluster = 1
+    and the first place of each cell, ``start``; a pass visits the particles of the cells that
+    come within the search radius of a particle's position at the build, a range of places per
+    row of cells (kernels.passes.row_of_cells), and keeps those within the support. No list in
+    memory (a cell of half the search radius holds about 4.5 particles in 3D: one int32 per
+    cell); the candidates are about 3.4 times the neighbours in 3D, against a list's 1.3."""
 
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, members: int = 1):
         super().__init__(box, grid.device, members)
