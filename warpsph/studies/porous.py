@@ -15,6 +15,10 @@ from warpsph.scenarios import get_scenario
 from warpsph.studies import register
 
 CYLINDERS_T_END = 6000.0  # [s]: U steady to < 1e-3 over the last tenth at 80 per diameter
+# the cylinders' Mach number: at 0.1 (the porous flows' default) U drifts by 0.69% and 0.37% over the
+# last tenth at 20 and 40 per diameter (the fluid's density, and with it the particles' arrangement,
+# varies by ~Ma^2); at 0.05 by 0.09% and 0.03%, for no more steps (dt is the viscous limit's)
+CYLINDERS_MACH = 0.05
 
 
 def finished(table: dict, key: str) -> list:
@@ -35,12 +39,13 @@ def run_case(scenario: str, overrides: dict, device: str, log, keep: str | None 
 
 
 def cylinder_array(table: dict, device: str, log=print, resolutions=None, fractions=None, image=None,
-                   t_end: float = CYLINDERS_T_END, movie: str = ""):
+                   t_end: float = CYLINDERS_T_END, mach: float = CYLINDERS_MACH, movie: str = ""):
     """The square array of cylinders (c = 0.1257, Re ~ 0.17): K at ``resolutions`` particles per
     diameter against Sangani and Acrivos, with the drag on the body; with ``image``, the image
     route (4 pixels per dx) at each resolution up to 40; everything moving at V = 2 U along y
     (Galilean invariance) at the coarsest; and K at the solid ``fractions`` (default 0.05, 0.2) at 20
-    per diameter, with both definitions of the drag (module docstring of warpsph.scenarios.porous).
+    per diameter, with both definitions of the drag (module docstring of warpsph.scenarios.porous);
+    every run at Mach number ``mach`` (CYLINDERS_MACH).
     The image route runs where scipy is (its distance transform). ``movie``: keep the finest run's
     file there for a movie. Defaults: 20, 40 and 80 per diameter on a GPU, 20 and 40 on a CPU (80
     would take about four hours there)."""
@@ -48,28 +53,29 @@ def cylinder_array(table: dict, device: str, log=print, resolutions=None, fracti
     resolutions = tuple(resolutions or ((20, 40, 80) if gpu else (20, 40)))
     fractions = tuple(fractions if fractions is not None else (0.05, 0.2))
     image = importlib.util.find_spec("scipy") is not None if image is None else image
-    table.update(resolutions=list(resolutions), image_route=image, t_end=t_end)
+    table.update(resolutions=list(resolutions), image_route=image, t_end=t_end, mach=mach)
+    base = {"t_end": t_end, "mach": mach}
     for n in resolutions:
         keep = movie if movie and n == resolutions[-1] else None
-        r = table.setdefault("analytic", {})[str(n)] = run_case("cylinder_array", {"n_diameter": n, "t_end": t_end},
+        r = table.setdefault("analytic", {})[str(n)] = run_case("cylinder_array", {**base, "n_diameter": n},
                                                                   device, log, keep)
         log(f"cylinders, {n} per diameter: K = {r['K']:.3f} (Sangani-Acrivos {r['K_reference']:.2f}, "
             f"{r['K'] / r['K_reference'] - 1:+.2%}); U changed {r['U_change_last_tenth']:+.1e} over the last tenth; "
             f"drag / rho F V = {r['drag_over_rho_F_V']:.4f}; {r['steps']} steps in {r['wall_s']:.0f} s")
     for n in [n for n in resolutions if n <= 40 and image]:
-        r = table.setdefault("image", {})[str(n)] = run_case("cylinder_array", {"n_diameter": n, "t_end": t_end,
+        r = table.setdefault("image", {})[str(n)] = run_case("cylinder_array", {**base, "n_diameter": n,
                                                                                  "route": "image"}, device, log)
         log(f"cylinders from an image, {n} per diameter: K = {r['K']:.3f}, "
             f"{r['K'] / table['analytic'][str(n)]['K'] - 1:+.2%} from the analytic route")
     n = resolutions[0]
     fixed = table["analytic"][str(n)]
-    r = table["galilean"] = run_case("cylinder_array", {"n_diameter": n, "t_end": t_end, "speed": 2 * fixed["U"]},
+    r = table["galilean"] = run_case("cylinder_array", {**base, "n_diameter": n, "speed": 2 * fixed["U"]},
                                      device, log)
     log(f"cylinders moving at V = 2 U along y, {n} per diameter: drag {r['drag_over_rho_F_V'] / fixed['drag_over_rho_F_V'] - 1:+.2%}, "
         f"U relative to the cylinders {r['U'] / fixed['U'] - 1:+.2%} from the fixed array")
     for c in fractions:
         radius = float(np.sqrt(c * 0.01 / np.pi))
-        r = table.setdefault("fractions", {})[str(c)] = run_case("cylinder_array", {"n_diameter": 20, "t_end": t_end,
+        r = table.setdefault("fractions", {})[str(c)] = run_case("cylinder_array", {**base, "n_diameter": 20,
                                                                                      "radius": radius}, device, log)
         log(f"cylinders at c = {c}: K = {r['K']:.3f} (Sangani-Acrivos {r['K_reference']:.2f}); with the force on the "
             f"body alone, (1 - c) K = {(1 - c) * r['K']:.3f}")
