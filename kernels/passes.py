@@ -131,18 +131,19 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                 for dz in range(g.span[2]):
                     for dy in range(g.span[1]):
                         places = row_of_cells(nl.start, first, q, dy, dz, g)
-                        j0, n0, j1, n1 = places[0], places[1], places[2], places[3]
-                        # the candidate test of the lists' loop, written out again: a @wp.func for both
-                        # keeps the kernel's constants out of registers (density pass: 70 -> 85 PTX per entry)
-                        for k in range(n0 + n1):
-                            j = wp.where(k < n0, j0 + k, j1 + k - n0)
-                            if j == i:
-                                continue
-                            r_ij = minimum_image(xi - s.x[j], m.box)
-                            r = wp.length(r_ij)
-                            if r >= m.kernel.support:
-                                continue
-                            o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
+                        for part in range(2):  # the row's two ranges of places (it wraps at most once)
+                            j0 = wp.where(part == 0, places[0], places[2])
+                            # the candidate test of the lists' loop, written out again: a @wp.func for
+                            # both keeps the kernel's constants out of registers (density pass: 70 -> 85
+                            # PTX per entry)
+                            for j in range(j0, j0 + wp.where(part == 0, places[1], places[3])):
+                                if j == i:
+                                    continue
+                                r_ij = minimum_image(xi - s.x[j], m.box)
+                                r = wp.length(r_ij)
+                                if r >= m.kernel.support:
+                                    continue
+                                o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
             wp.static(finish)(o, i, s, m, c, out)
 
     return kernel
