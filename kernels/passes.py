@@ -4,10 +4,10 @@ update of each particle by itself. Both are factories: a pass is made of small `
 kernel with ``wp.static``, so that a pass is one fused loop and a hook that is not there costs
 nothing.
 
-Every kernel takes the same four structs: where the neighbours are (``NeighbourList`` or ``NeighbourCells``), the particle arrays
-(``s``), the model's constants (``m``) and the step's control (``c``); their struct types are made
-per model (``structure``), so the hooks are generic (``typing.Any``) and read the fields they need
-by name (``s.v[j]``, ``m.viscosity.mu``).
+Every kernel takes the same four structs: where the neighbours are (``NeighbourList`` or
+``NeighbourCells``), the particle arrays (``s``), the model's constants (``m``) and the step's
+control (``c``); their struct types are made per model (``structure``), so the hooks are generic
+(``typing.Any``) and read the fields they need by name (``s.v[j]``, ``m.viscosity.mu``).
 """
 
 from dataclasses import dataclass
@@ -98,8 +98,9 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     ``search``: the candidates j are i's Verlet list ("lists"), or the particles of the cells that
     come within the search radius of i's position at the last build ("cells": no list in memory;
     a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
-    query and so summed in the same order: the same numbers bit for bit. ``types`` (PassTypes) holds the struct types of the model; ``out`` is the pass's own
-    result array (diagnostics), element type ``out_dtype``."""
+    query and so summed in the same order: the same numbers bit for bit. ``types`` (PassTypes)
+    holds the struct types of the model; ``out`` is the pass's own result array (diagnostics),
+    element type ``out_dtype``."""
     Particles, Constants, Control = types.Particles, types.Constants, types.Control
     if search not in SEARCHES:
         raise ValueError(f"neighbour search {search!r}: must be one of {tuple(SEARCHES)}")
