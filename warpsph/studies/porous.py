@@ -16,8 +16,9 @@ from warpsph.studies import register
 
 CYLINDERS_T_END = 6000.0  # [s]: U steady to < 1e-3 over the last tenth at 80 per diameter
 # the cylinders' Mach number: at 0.1 (the porous flows' default) U drifts by 0.69% and 0.37% over the
-# last tenth at 20 and 40 per diameter (the fluid's density, and with it the particles' arrangement,
-# varies by ~Ma^2); at 0.05 by 0.09% and 0.03%, for no more steps (dt is the viscous limit's)
+# last tenth at 20 and 40 per diameter (this study at 2e8583a: the density, and with it the particles'
+# arrangement, varies by ~Ma^2); at 0.05 it is steady to the rule, for no more steps (dt is the
+# viscous limit's)
 CYLINDERS_MACH = 0.05
 
 
