@@ -24,12 +24,18 @@ PARAMS = {
 }
 
 
+def box_domain(p: dict) -> Domain:
+    """The periodic box of n_side^dim lattice spacings dx."""
+    side = p["n_side"] * p["dx"]
+    return Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if p["dim"] == 3 else 0.0),
+                  periodic=(True, True, p["dim"] == 3))
+
+
 def periodic_box(p: dict, *, v_max: float, t_out, v=None, terms=(), seed: int = 0) -> Setup:
     """A lattice filling a periodic box of n_side^dim particles, with the COMMON terms and ``terms``."""
     dim, dx, n = p["dim"], p["dx"], p["n_side"]
     x = lattice([n] * dim, dx, (0.0, 0.0, 0.0))
-    side = n * dx
-    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side, side, side if dim == 3 else 0.0), periodic=(True, True, dim == 3))
+    domain = box_domain(p)
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=v_max / p["mach"], v_max=v_max, seed=seed)
     model = Model(fluid=fluid, terms=[*fluid_terms(p, nu=p["nu"]), *terms])

@@ -18,9 +18,9 @@ force on a body in the flow driven by a mean pressure gradient G, which is G L^d
 on the fluid alone drives the same flow at G = rho F, and the force on the body is then
 rho F (L^d - V_solid), without the mean gradient's buoyancy G V_solid, so K takes rho F L^d
 (warpsph.analytic.square_array_drag). With rho F (L^d - V_solid) instead, K would be (1 - c)
-times lower at every c (measured at 20 particles per diameter, c = 0.05, 0.1257 and 0.2: 15.99,
-30.38 and 51.31 against the tables' 15.56, 30.30 and 51.53 with L^2; 15.19, 26.56 and 41.05
-with L^2 - pi a^2).
+times lower at every c (the cylinder-array study, 20 particles per diameter, c = 0.05, 0.1257 and
+0.2: 15.60, 30.46 and 51.84 against the tables' 15.56, 30.30 and 51.53 with L^2; 14.82, 26.63 and
+41.47 with L^2 - pi a^2).
 """
 
 import math

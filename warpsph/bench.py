@@ -26,6 +26,7 @@ from warpsph.scenario import Setup
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
+from warpsph.kernels.philox import philox4x32_10, seed_key, unit_uniform4, vec2u, vec4u
 from warpsph.terms.random_stress import RandomStress
 
 GRAPH = {"reorder": True, "graph": True}
@@ -105,14 +106,45 @@ def held_bytes(*holders) -> int:
     return sum(arrays.values())
 
 
+@wp.kernel
+def box_on_device(counts: wp.vec3i, dx: wp.float64, v_rms: float, key: vec2u, x: wp.array(dtype=wp.vec3),
+                  v: wp.array(dtype=wp.vec3), pid: wp.array(dtype=wp.int32)):
+    """Particle i of the box's lattice (warpsph.geometry.lattice: (k + 1/2) dx, the last axis
+    fastest; an axis of one cell stays at 0), its id, and a velocity uniform with rms v_rms per
+    axis drawn by Philox from (i, key)."""
+    i = wp.tid()
+    k = wp.vec3i(i // (counts[1] * counts[2]), (i // counts[2]) % counts[1], i % counts[2])
+    p = wp.vec3(0.0)
+    for a in range(3):
+        if counts[a] > 1:
+            p[a] = float((wp.float64(k[a]) + wp.float64(0.5)) * dx)
+    x[i] = p
+    u = unit_uniform4(philox4x32_10(vec4u(wp.uint32(i), wp.uint32(0), wp.uint32(0), wp.uint32(0)), key))
+    v[i] = v_rms * wp.vec3(u[0], wp.where(counts[1] > 1, u[1], 0.0), wp.where(counts[2] > 1, u[2], 0.0))
+    pid[i] = i
+
+
 def time_warpsph(n_target: int, *, dim: int, device, steps: int, options: dict, scenario: str, overrides: dict,
-                 terms: tuple) -> dict:
-    """One variant: ``scenario`` (a periodic box, slab or Taylor-Green vortex) of about n_target particles."""
+                 terms: tuple, on_device: bool = False) -> dict:
+    """One variant: ``scenario`` (a periodic box, slab or Taylor-Green vortex) of about n_target
+    particles; ``on_device``: the box made on the device (``box_on_device``: no particle on the host)."""
     sc = get_scenario(scenario)
     side = max(7, round(n_target ** (1.0 / dim)))
     size = {"n_x": side, "n_y": side} if scenario == "slab" else {"n_side": side}
     p = resolve(sc.params, {"dim": dim, **size, **overrides})
-    return time_setup(sc.setup(p), device=device, steps=steps, options=options, terms=terms)
+    if not on_device:
+        return time_setup(sc.setup(p), device=device, steps=steps, options=options, terms=terms)
+    from warpsph.scenarios.box import box_domain
+
+    setup = sc.setup({**p, "n_side": 2})  # the box's model and terms: they do not depend on its size
+    model = setup.model.replace(terms=setup.model.terms + tuple(terms))
+    mem0 = _memory(device)
+    state = State.zeros(model.fields, side ** dim, device)
+    counts = wp.vec3i(*([side] * dim + [1] * (3 - dim)))
+    wp.launch(box_on_device, dim=state.count, device=device,
+              inputs=[counts, wp.float64(p["dx"]), float(p["v_rms"]), seed_key(p["seed"]), state.x, state.v, state.pid])
+    return time_state(model, state, box_domain(p), None, device=device, steps=steps, options=options, mem0=mem0,
+                      neighbours=mean_neighbours(setup))
 
 
 def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple = ()) -> dict:
@@ -120,8 +152,16 @@ def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple 
     model = setup.model.replace(terms=setup.model.terms + tuple(terms))
     mem0 = _memory(device)
     state = State.from_numpy(model.fields, setup.particles, device)
-    solver = Solver(model=model, state=state, domain=setup.domain, device=device, **options)
-    solver.calibrate(solver.lattice_calibration(), setup.density)
+    return time_state(model, state, setup.domain, setup.density, device=device, steps=steps, options=options,
+                      mem0=mem0, neighbours=mean_neighbours(setup))
+
+
+def time_state(model, state: State, domain, density, *, device, steps: int, options: dict, mem0: int,
+               neighbours: float) -> dict:
+    """Time steps of ``model`` from ``state`` (calibrated as a run is; ``density``: the set-up's
+    initial density, None for the reference densities); ``mem0``: the pool's use before the state."""
+    solver = Solver(model=model, state=state, domain=domain, device=device, **options)
+    solver.calibrate(solver.lattice_calibration(), density)
     dt = min(model.dt_limits().values())
     solver.initialise(dt)
     counter = iter(range(10**9))
@@ -129,7 +169,7 @@ def time_setup(setup: Setup, *, device, steps: int, options: dict, terms: tuple 
                             lambda: solver.builds)
     solver.check()
     build_s, _ = _time(solver.rebuild, 3, device)
-    return {"particles": state.count, "neighbours": mean_neighbours(setup), "s_per_step": elapsed,
+    return {"particles": state.count, "neighbours": neighbours, "s_per_step": elapsed,
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count,
             "peak_bytes_per_particle": (_peak(device) - mem0) / state.count,
@@ -292,13 +332,21 @@ def bench_ensemble(case: str, *, members: int, device, steps: int = 100, repeats
     return table
 
 
-def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print, out: str | None = None) -> list:
+def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, log=print, out: str | None = None,
+          on_device: bool = False) -> list:
     """Print and return the timings (written to ``out``, JSON, with their provenance); optionally
-    time the default 2D Poiseuille run to t = 1 s. Memory per particle: on CUDA the pool's use after
-    the variant and its high-water mark (``_peak``); on any device the arrays the solver holds
-    (``held_bytes``)."""
+    time the default 2D Poiseuille run to t = 1 s. ``on_device``: the boxes made on the device.
+    Memory per particle: on CUDA the pool's use after the variant and its high-water mark
+    (``_peak``); on any device the arrays the solver holds (``held_bytes``)."""
     from warpsph.provenance import commit, device_name
     from warpsph.studies import write_json
+
+    unknown = [v for v in variants if v not in VARIANTS]
+    if unknown:
+        raise ParameterError(f"--variants: {', '.join(unknown)} unknown; allowed: {', '.join(VARIANTS)}")
+    if on_device and any(VARIANTS[v][1] != "box" for v in variants):
+        raise ParameterError("--on-device makes the box only; not the scenarios of "
+                             + ", ".join(f"{v} ({VARIANTS[v][1]})" for v in variants if VARIANTS[v][1] != "box"))
 
     device = wp.get_device(device)
     log(f"device {device} ({device.name}); periodic {dim}D box, quintic kernel (support 3 dx); "
@@ -313,7 +361,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
             if r is None:
                 options, scenario, overrides, terms = VARIANTS[name]
                 r = time_warpsph(int(n), dim=dim, device=device, steps=steps, options=options, scenario=scenario,
-                                 overrides=overrides, terms=terms)
+                                 overrides=overrides, terms=terms, on_device=on_device)
             ns = r["s_per_step"] / r["particles"] * 1e9
             speedup = (base["s_per_step"] / base["particles"]) / (r["s_per_step"] / r["particles"]) if base else np.nan
             between = r["s_per_step"] - r["builds_per_100_steps"] / 100 * np.nan_to_num(r["s_per_build"])
@@ -335,6 +383,7 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
     if out:
         write_json(out, {"benchmark": "box", "commit": commit(), "date": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime()),
                          "device": str(device), "device_name": device_name(device),
-                         "parameters": {"dim": dim, "sizes": list(sizes), "steps": steps, "variants": list(variants)},
+                         "parameters": {"dim": dim, "sizes": list(sizes), "steps": steps, "variants": list(variants),
+                                        "on_device": on_device},
                          "rows": rows})
     return rows

@@ -87,7 +87,7 @@ def cmd_bench(args) -> int:
         return 0
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     bench(sizes, dim=args.dim, device=args.device, steps=args.steps, variants=args.variants.split(","),
-          poiseuille=args.poiseuille, out=args.out)
+          poiseuille=args.poiseuille, out=args.out, on_device=args.on_device)
     return 0
 
 
@@ -179,6 +179,8 @@ def main(argv=None) -> int:
     p.add_argument("--variants", default="plain,reorder,reorder+graph",
                    help="comma-separated: plain, reorder, reorder+graph, noise+graph")
     p.add_argument("--poiseuille", action="store_true", help="also time the default 2D Poiseuille run")
+    p.add_argument("--on-device", action="store_true",
+                   help="make the boxes on the device, no particle on the host (the variants of the box)")
     p.add_argument("--render", action="store_true", help="time rendering 100 frames of 1e5 particles at 1280x720 instead")
     p.add_argument("--solids", type=int, default=0, metavar="N",
                    help="time the cylinder array at N particles per diameter against a fluid box of as many instead")

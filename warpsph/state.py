@@ -54,6 +54,11 @@ class State:
             arrays[f.name] = wp.array(values, dtype=f.dtype, device=device)
         return cls(fields, arrays)
 
+    @classmethod
+    def zeros(cls, fields, count: int, device) -> "State":
+        """A state of ``count`` particles, every field zero, made on ``device`` (no host copy)."""
+        return cls(fields, {f.name: wp.zeros(count, dtype=f.dtype, device=device) for f in fields})
+
     def to_numpy(self, names=None) -> dict:
         """Host copies of the named fields (all by default)."""
         return {name: self.arrays[name].numpy() for name in (names or self.arrays)}

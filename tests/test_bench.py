@@ -1,0 +1,40 @@
+"""The benchmark's box made on the device is the box scenario's lattice, bit for bit, with
+velocities of the box's rms; a variant timed on it runs as on the host's box."""
+
+import numpy as np
+import pytest
+import warp as wp
+
+from warpsph.bench import box_on_device, time_warpsph
+from warpsph.kernels.philox import seed_key
+from warpsph.params import resolve
+from warpsph.scenarios import get_scenario
+
+
+@pytest.mark.parametrize("dim,side", [(2, 40), (3, 14)])
+def test_the_box_made_on_the_device_is_the_lattice(dim, side, device):
+    box = get_scenario("box")
+    p = resolve(box.params, {"dim": dim, "n_side": side, "v_rms": 1e-3})
+    host = box.setup(p).particles
+    n = side ** dim
+    x, v = wp.zeros(n, dtype=wp.vec3, device=device), wp.zeros(n, dtype=wp.vec3, device=device)
+    pid = wp.zeros(n, dtype=wp.int32, device=device)
+    wp.launch(box_on_device, dim=n, device=device, inputs=[wp.vec3i(*([side] * dim + [1] * (3 - dim))),
+                                                           wp.float64(p["dx"]), 1e-3, seed_key(7), x, v, pid])
+    assert np.array_equal(x.numpy(), host["x"].astype(np.float32))
+    assert np.array_equal(pid.numpy(), np.arange(n))
+    v = v.numpy().astype(np.float64)
+    assert not v[:, dim:].any()
+    # uniform draws: the variance of v^2 / v_rms^2 is 4/5, so the rms over n dim draws is within
+    # 4 sqrt(4/5 / (n dim)) / 2 of 1 (four standard errors)
+    rms = np.sqrt(np.mean(v[:, :dim] ** 2)) / 1e-3
+    assert abs(rms - 1) < 2 * np.sqrt(0.8 / (n * dim))
+
+
+def test_a_variant_times_the_box_made_on_the_device(device):
+    options = {"reorder": True, "graph": True, "search": "cells"}
+    made = {on: time_warpsph(3000, dim=3, device=wp.get_device(device), steps=2, options=options, scenario="box",
+                             overrides={"density": "continuity"}, terms=(), on_device=on) for on in (False, True)}
+    assert made[True]["particles"] == made[False]["particles"] == 14 ** 3
+    assert made[True]["neighbours"] == made[False]["neighbours"] == 92
+    assert made[True]["held_bytes_per_particle"] == made[False]["held_bytes_per_particle"]
