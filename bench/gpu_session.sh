@@ -16,7 +16,8 @@
 #   ensemble  warpsph bench --ensemble: 256 thermal boxes of 4,096 and 64 2D wall drops against one system each
 #   charts  the accuracy-against-speed studies on CUDA: Poiseuille, the 2D drop, the 2D Taylor-Green vortex
 #   cells   the list-free search against the lists at 1e6 and 1e7 (3D box; noise and two phases)
-#   huge    the list-free search alone in its process at $HUGE particles (default 2e8): its peak memory
+#   huge    the list-free search alone in its process at $HUGE particles (default 2e8), the box made on
+#           the GPU: its time per step and peak memory
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -58,11 +59,13 @@ for step in $WHAT; do
     cells)
       { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6,1e7 --steps 100 --variants \
-          continuity+graph,cells+continuity+graph,noise+two-phase+graph,cells+noise+two-phase+graph 2>&1
+          continuity+graph,cells+continuity+graph,noise+two-phase+graph,cells+noise+two-phase+graph \
+          --out $OUT/cells.json 2>&1
       } | tee $OUT/cells.txt ;;
     huge)
       { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
-        $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${HUGE:-2e8} --steps 20 --variants cells+continuity+graph 2>&1
+        $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${HUGE:-2e8} --steps 20 --variants cells+continuity+graph \
+          --on-device --out $OUT/huge.json 2>&1
       } | tee $OUT/huge.txt ;;
     tg3d)
       $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
