@@ -19,6 +19,7 @@ import time
 import numpy as np
 import warp as wp
 
+from warpsph.kernels.philox import philox4x32_10, seed_key, unit_uniform4, vec2u, vec4u
 from warpsph.params import ParameterError, resolve
 from warpsph.members import batch
 from warpsph.run import run
@@ -26,7 +27,6 @@ from warpsph.scenario import Setup
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
-from warpsph.kernels.philox import philox4x32_10, seed_key, unit_uniform4, vec2u, vec4u
 from warpsph.terms.random_stress import RandomStress
 
 GRAPH = {"reorder": True, "graph": True}
@@ -376,8 +376,8 @@ def bench(sizes, *, dim: int, device, steps: int, variants, poiseuille: bool, lo
                 f"{r['held_bytes_per_particle']:.0f} B held in arrays, {r['peak_bytes_per_particle']:.0f} B at the "
                 f"pool's peak (CUDA)")
     if poiseuille:
-        with tempfile.TemporaryDirectory() as out:
-            res = run(get_scenario("poiseuille"), {}, out_dir=out, device=str(device), quiet=True, log=lambda *_: None)
+        with tempfile.TemporaryDirectory() as tmp:
+            res = run(get_scenario("poiseuille"), {}, out_dir=tmp, device=str(device), quiet=True, log=lambda *_: None)
         log(f"default 2D Poiseuille to t = 1 s: {res.steps} steps in {res.wall_time:.2f} s "
             f"(steady-state L2 error {res.results['l2_error'][-1]:.2e})")
     if out:
