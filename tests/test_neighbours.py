@@ -177,3 +177,16 @@ def test_bad_search_is_rejected(options, match):
     with pytest.raises(ParameterError, match=match):
         Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
                domain=setup.domain, device="cpu", **options)
+
+
+def test_cells_over_mpi_slabs_are_refused_before_any_work(tmp_path):
+    class TwoRanks:  # stands for an MPI communicator: the refusal comes before any message
+        def Get_rank(self):
+            return 0
+
+        def Get_size(self):
+            return 2
+
+    with pytest.raises(ParameterError, match="--search cells runs on one device; over 2 MPI slabs"):
+        run(get_scenario("box"), {"dim": 2}, out_dir=str(tmp_path), comm=TwoRanks(), search="cells")
+    assert not any(tmp_path.iterdir())

@@ -217,6 +217,9 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     rank = 0 if comm is None else comm.Get_rank()
     log = log if rank == 0 else (lambda *_: None)
     params = resolve(scenario.params, overrides)
+    if search == "cells" and comm is not None and comm.Get_size() > 1:
+        raise ParameterError(f"--search cells runs on one device; over {comm.Get_size()} MPI slabs the passes walk "
+                             "lists (--search lists)")
     if seeds is not None and scenario.runner is not None:
         raise ParameterError(f"--ensemble: scenario {scenario.name!r} is not a particle flow (it has its own runner); "
                              "ensembles are batches of particle flows: run its seeds one by one")
