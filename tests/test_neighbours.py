@@ -1,5 +1,6 @@
 """HashGrid neighbour sets equal a brute-force O(N^2) search, with and without periodic axes; the
-Verlet list is rebuilt when, and only when, a particle has moved past the trigger."""
+Verlet list is rebuilt when, and only when, a particle has moved past the trigger; the list-free
+pass over sorted cells gives the numbers of the lists bit for bit."""
 
 import numpy as np
 import pytest
