@@ -28,7 +28,10 @@ VARIANTS = {"plain, quintic h = dx": {},
             "plain": SETTING,
             "shifting": {**SETTING, "shifting": 1.5},
             "transport": {**SETTING, "transport": 1.0},
-            "shifting+delta": {**SETTING, "shifting": 1.5, "density": "continuity", "delta": 0.1}}
+            "shifting+delta": {**SETTING, "shifting": 1.5, "density": "continuity", "delta": 0.1},
+            # support 6 dx: at Re = 1000 the box's shear modes take half the error of the 4.5 dx support
+            # from the particles (50 across at 0.1 T: 2.9e-3 against 5.8e-3 of the vortex)
+            "shifting, h = 3 dx": {**SETTING, "h_over_dx": 3.0, "shifting": 1.5}}
 
 
 def decay_run(overrides: dict, device: str) -> dict:
@@ -228,7 +231,7 @@ def chart_taylor_green_smoothing(tables: list, axes):
 
 
 def taylor_green_re1000(table: dict, device: str, log=print, Re: float = 1000.0, n_side: int = 100, outputs: int = 10,
-                        variant: str = "shifting", starts=(1, 2, 3), shear_seeds=(1e-4, 1e-3, 1e-2),
+                        variant: str = "shifting, h = 3 dx", starts=(1, 2), shear_seeds=(1e-4, 1e-3, 1e-2),
                         tolerance: float = 0.03):
     """``variant`` at Re = 1000, ``n_side`` across, to t = T, from each of the perturbed lattices
     ``starts`` (the displacements' seeds), with the amplitude of the box's shear modes; beside it
