@@ -231,7 +231,7 @@ def chart_taylor_green_smoothing(tables: list, axes):
 
 
 def taylor_green_re1000(table: dict, device: str, log=print, Re: float = 1000.0, n_side: int = 100, outputs: int = 10,
-                        variant: str = "shifting, h = 3 dx", starts=(1, 2), shear_seeds=(1e-4, 1e-3, 1e-2),
+                        variant: str = "shifting, h = 3 dx", starts=(1, 2, 3), shear_seeds=(1e-4, 1e-3, 1e-2),
                         tolerance: float = 0.03):
     """``variant`` at Re = 1000, ``n_side`` across, to t = T, from each of the perturbed lattices
     ``starts`` (the displacements' seeds), with the amplitude of the box's shear modes; beside it
