@@ -69,7 +69,8 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     wp.config.quiet = True
     table = {"benchmark": "ptx", "commit": commit(), "date": datetime.datetime.now(datetime.timezone.utc).isoformat(
-        timespec="seconds"), "warp": wp.__version__, "arch": args.arch, "variants": {}}
+        timespec="seconds"), "device": f"sm_{args.arch} (PTX from Warp's NVRTC, no GPU)", "warp": wp.__version__,
+             "arch": args.arch, "variants": {}}
     for name in args.variants.split(","):
         table["variants"][name] = loops = variant_ptx(name, args.arch)
         for kernel, counts in loops.items():
