@@ -1,80 +1,122 @@
-"""PTX instructions per neighbour in the passes of bench variants, compiled for a GPU architecture
-on any machine (Warp's NVRTC: no GPU needed). The force pass is bound by instruction issue
+"""Instructions per neighbour in the passes of bench variants, compiled for a GPU architecture on
+any machine (Warp's NVRTC: no GPU needed). The force pass is bound by instruction issue
 (bench/NOTES.md), so the count of its neighbour loop is the proxy for its time that a machine
 without a GPU can measure.
 
-    python -m bench.ptx [--variants continuity+graph,cells+continuity+graph] [--arch 90] [--out FILE.json]
+    python -m bench.ptx [--variants continuity+graph,cells+continuity+graph] [--arch 90] [--sass] [--out FILE.json]
 
 For each variant its model's kernels are generated (``warpsph.engine.kernels_of``, the variant's
-search), its module compiled to PTX for sm_``arch``, and for the density and force passes the
-static instructions of every loop body are counted (a backward branch closes a loop). The
-smallest body is the one per neighbour-list entry, or per candidate of the cell pass; a body the
-compiler unrolled twice counts two entries.
+search), its module compiled for sm_``arch``, and for the density and force passes the static
+instructions of every loop body are counted (a backward branch closes a loop): PTX, and with
+``--sass`` the machine code (SASS) that the GPU issues, from the module's cubin disassembled by
+``nvdisasm`` (on PATH, or from the pip package ``nvidia-cuda-nvdisasm``). PTX counts a division
+or a square root as one instruction; SASS counts the ten to fifteen it takes. The smallest body
+is the one per neighbour-list entry, or per candidate of the cell pass; a body the compiler
+unrolled twice counts two entries.
 """
 
 import argparse
 import datetime
+import glob
+import os
 import re
+import shutil
+import subprocess
 import tempfile
 
 import warp as wp
 
 from warpsph.bench import VARIANTS
 from warpsph.engine import kernels_of
-from warpsph.params import resolve
+from warpsph.params import ParameterError, resolve
 from warpsph.provenance import commit
 from warpsph.scenarios import get_scenario
 from warpsph.studies import write_json
 
-LABEL = re.compile(r"^(\$L__BB\d+_\d+):")
-BRANCH = re.compile(r"bra(?:\.uni)?\s+(\$L__BB\d+_\d+);")
+KERNELS = ("number_density", "force")
+# per format: the kernel's first line, a label, a backward-branch target, an instruction line
+FORMATS = {"ptx": (r"\.visible \.entry {}", re.compile(r"^(\$L__BB\d+_\d+):"),
+                   re.compile(r"bra(?:\.uni)?\s+(\$L__BB\d+_\d+);"), re.compile(r"^\s*[^\s$/]")),
+           "sass": (r"^\.text\.{}", re.compile(r"^(\.L_x_\d+):"), re.compile(r"BRA\s+`\((\.L_x_\d+)\)"),
+                    re.compile(r"^\s+/\*[0-9a-f]+\*/"))}
 
 
-def loop_bodies(ptx: str, kernel: str) -> list:
-    """Instruction counts of the loop bodies of the kernel whose entry name starts with ``kernel``
-    (labels, comments and blank lines left out), in the order of their closing branches."""
-    lines = ptx.split("\n")
-    start = next(i for i, line in enumerate(lines) if f".entry {kernel}" in line)
-    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith(".visible .entry")), len(lines))
+def loop_bodies(code: str, kernel: str, fmt: str = "ptx") -> list:
+    """Instruction counts of the loop bodies of the kernel whose name starts with ``kernel``
+    (``fmt``: "ptx" or "sass"), in the order of their closing branches."""
+    entry, label, branch, instruction = FORMATS[fmt]
+    first = re.compile(entry.format(kernel))
+    lines = code.split("\n")
+    start = next(i for i, line in enumerate(lines) if first.search(line))
+    next_kernel = re.compile(entry.format(""))
+    end = next((i for i in range(start + 1, len(lines)) if next_kernel.search(lines[i])), len(lines))
     body = lines[start:end]
-    labels = {m.group(1): i for i, line in enumerate(body) if (m := LABEL.match(line))}
+    labels = {m.group(1): i for i, line in enumerate(body) if (m := label.match(line))}
     counts = []
     for i, line in enumerate(body):
-        m = BRANCH.search(line)
+        m = branch.search(line)
         if m and labels.get(m.group(1), i) < i:
-            counts.append(sum(1 for s in body[labels[m.group(1)]:i + 1]
-                              if s.strip() and not s.strip().startswith(("$", "//"))))
+            counts.append(sum(1 for s in body[labels[m.group(1)]:i + 1] if instruction.match(s)))
     return counts
 
 
-def variant_ptx(name: str, arch: int) -> dict:
-    """{pass: loop bodies} of variant ``name`` (3D), compiled for sm_``arch``."""
+def nvdisasm() -> str:
+    """The path of nvdisasm: on PATH, or in the pip package nvidia-cuda-nvdisasm."""
+    found = shutil.which("nvdisasm")
+    if found is None:
+        try:
+            import nvidia
+            found = next(iter(sorted(p for root in nvidia.__path__ for p in glob.glob(f"{root}/*/bin/nvdisasm"))), None)
+        except ImportError:
+            pass
+    if found is None:
+        raise ParameterError("--sass needs nvdisasm: put it on PATH or pip install nvidia-cuda-nvdisasm")
+    return found
+
+
+def variant_code(name: str, arch: int, sass: bool) -> dict:
+    """{format: code} of variant ``name``'s model module (3D), compiled for sm_``arch``."""
     options, scenario, overrides, terms = VARIANTS[name]
     sc = get_scenario(scenario)
     size = {"n_x": 8, "n_y": 8} if scenario == "slab" else {"n_side": 8}
     setup = sc.setup(resolve(sc.params, {"dim": 3, **size, **overrides}))
     model = setup.model.replace(terms=setup.model.terms + tuple(terms))
-    kernels = kernels_of(model, options.get("search", "lists"))
+    module = kernels_of(model, options.get("search", "lists")).force.module
+    code = {}
     with tempfile.TemporaryDirectory() as tmp:
-        paths = wp.compile_aot_module(kernels.force.module, arch=arch, module_dir=tmp, use_ptx=True)
-        ptx = "".join(open(p).read() for p in paths if str(p).endswith(".ptx"))
-    return {k: loop_bodies(ptx, k) for k in ("number_density", "force")}
+        paths = wp.compile_aot_module(module, arch=arch, module_dir=tmp, use_ptx=True)
+        code["ptx"] = "".join(open(p).read() for p in paths if str(p).endswith(".ptx"))
+        if sass:
+            paths = wp.compile_aot_module(module, arch=arch, module_dir=os.path.join(tmp, "cubin"), use_ptx=False)
+            cubin = next(str(p) for p in paths if str(p).endswith(".cubin"))
+            code["sass"] = subprocess.run([nvdisasm(), cubin], check=True, capture_output=True, text=True).stdout
+    return code
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variants", default="continuity+graph,cells+continuity+graph")
     parser.add_argument("--arch", type=int, default=90)
+    parser.add_argument("--sass", action="store_true", help="count the machine code too (needs nvdisasm)")
     parser.add_argument("--out", default=None, help="write the counts there (JSON, with their provenance)")
     args = parser.parse_args(argv)
+    unknown = [v for v in args.variants.split(",") if v not in VARIANTS]
+    if unknown:
+        raise ParameterError(f"--variants: {', '.join(unknown)} unknown; allowed: {', '.join(VARIANTS)}")
+    if args.sass:
+        nvdisasm()
     wp.config.quiet = True
     table = {"benchmark": "ptx", "commit": commit(), "date": datetime.datetime.now(datetime.timezone.utc).isoformat(
-        timespec="seconds"), "device": f"sm_{args.arch} (PTX from Warp's NVRTC, no GPU)", "warp": wp.__version__,
-             "arch": args.arch, "variants": {}}
+        timespec="seconds"), "device": f"sm_{args.arch} ({'PTX and SASS' if args.sass else 'PTX'} from Warp's "
+             "NVRTC, no GPU)", "warp": wp.__version__, "arch": args.arch, "variants": {}}
     for name in args.variants.split(","):
-        table["variants"][name] = loops = variant_ptx(name, args.arch)
-        for kernel, counts in loops.items():
-            print(f"{name:<30} {kernel:<16} PTX per loop body (smallest: per entry): {counts}")
+        code = variant_code(name, args.arch, args.sass)
+        table["variants"][name] = loops = {k: loop_bodies(code["ptx"], k) for k in KERNELS}
+        if args.sass:
+            loops["sass"] = {k: loop_bodies(code["sass"], k, "sass") for k in KERNELS}
+        for kernel in KERNELS:
+            print(f"{name:<30} {kernel:<16} PTX per loop body (smallest: per entry): {loops[kernel]}"
+                  + (f"; SASS {loops['sass'][kernel]}" if args.sass else ""))
     if args.out:
         write_json(args.out, table)
     return 0

@@ -20,6 +20,8 @@ the run seed and counted by (min id, max id, step, stream) (kernels.philox).
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import divide, root
+
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
 
@@ -55,7 +57,7 @@ def pressure_acceleration(coef_i: float, coef_j: float, grad_w: wp.vec3) -> wp.v
 def pair_friction(mu: float, inv_n_i: float, inv_n_j: float, r_ij: wp.vec3, grad_w: wp.vec3, eta2: float) -> float:
     """Seed, nonlocal momentum eq., viscous term (Morris 1997 form) as a pair friction [kg/s]:
     gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j); F_ij = -gamma_ij (v_i - v_j)."""
-    return -2.0 * mu * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)
+    return divide(-2.0 * mu * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j, wp.dot(r_ij, r_ij) + eta2)
 
 
 @wp.func
@@ -69,7 +71,7 @@ def pair_conductance(diffusivity: float, rho_i: float, rho_j: float, inv_n_i: fl
                      grad_w: wp.vec3, eta2: float) -> float:
     """Seed, nonlocal diffusion eq.: kappa_ij = -D (rho_i + rho_j) (r_ij . grad W_ij) / ((r_ij^2 + eta^2)
     n_i n_j) [kg/s]; m_i dC_i/dt = -sum_j kappa_ij (C_i - C_j)."""
-    return -diffusivity * (rho_i + rho_j) * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)
+    return divide(-diffusivity * (rho_i + rho_j) * wp.dot(r_ij, grad_w) * inv_n_i * inv_n_j, wp.dot(r_ij, r_ij) + eta2)
 
 
 @wp.func
@@ -77,7 +79,7 @@ def random_pair_force(gamma: float, amplitude: float, xi: wp.vec4, sign: float, 
     """Fluctuation-dissipation partner of the pair friction: sqrt(2 kB T gamma / dt) xi_ij [N]
     along the active axes, with ``amplitude`` = sqrt(2 kB T / dt) [sqrt(J/s)] taken once per
     particle (kB T gamma alone falls below float32's normal range near the cut-off)."""
-    return (sign * amplitude * wp.sqrt(gamma)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
+    return (sign * amplitude * root(gamma)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
 
 
 @wp.func
@@ -85,7 +87,7 @@ def random_diffusion_flux(kappa: float, solute_mass: float, c_i: float, c_j: flo
                           sign: float) -> float:
     """Random solute mass flux of the pair [kg/s]: sqrt(2 m0 C(1 - C) kappa_ij / dt) xi_ij, C the pair mean."""
     c = 0.5 * (c_i + c_j)
-    return sign * wp.sqrt(2.0 * solute_mass * wp.max(c * (1.0 - c), 0.0) * kappa / dt) * xi
+    return sign * root(divide(2.0 * solute_mass * wp.max(c * (1.0 - c), 0.0) * kappa, dt)) * xi
 
 
 @wp.func
@@ -93,7 +95,7 @@ def ghost_friction_ratio(d_i: float, d_j: float) -> float:
     """Morris et al. (1997): the ghost velocity of solid particle j mirrors fluid particle i's
     through the wall, v_i - v_j = (1 + d_j / d_i) (v_i - V_j) for a linear profile (d_i, d_j the
     distances of i and j to the wall plane), so the pair friction on v_i - V_j is gamma_ij times this."""
-    return 1.0 + d_j / d_i
+    return 1.0 + divide(d_j, d_i)
 
 
 @wp.func
@@ -176,4 +178,4 @@ def density_diffusion_rate(coef: float, n_i: float, n_j: float, inv_n_j: float, 
     """Molteni and Colagrossi (2009) delta-SPH term of the continuity equation in number density,
     dn_i/dt += delta h c sum_j 2 (n_i - n_j) (r_ij . grad W_ij) / (r_ij^2 + eta^2) V_j, with
     coef = delta h c [m^2/s]: a Laplacian of n that damps its acoustic noise."""
-    return 2.0 * coef * (n_i - n_j) * wp.dot(r_ij, grad_w) * inv_n_j / (wp.dot(r_ij, r_ij) + eta2)
+    return divide(2.0 * coef * (n_i - n_j) * wp.dot(r_ij, grad_w) * inv_n_j, wp.dot(r_ij, r_ij) + eta2)

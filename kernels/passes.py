@@ -15,6 +15,7 @@ from typing import Any
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import root
 from warpsph.kernels.geometry import Cells, cell_index, minimum_image, wrap_cell
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
@@ -119,7 +120,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                     if j == i:  # a cluster's list holds its own members
                         continue
                     r_ij = minimum_image(xi - s.x[j], m.box)
-                    r = wp.length(r_ij)
+                    r = root(wp.dot(r_ij, r_ij))
                     if r >= m.kernel.support:
                         continue
                     o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
@@ -141,7 +142,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                                 if j == i:
                                     continue
                                 r_ij = minimum_image(xi - s.x[j], m.box)
-                                r = wp.length(r_ij)
+                                r = root(wp.dot(r_ij, r_ij))
                                 if r >= m.kernel.support:
                                     continue
                                 o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)

@@ -18,6 +18,7 @@ import math
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.passes import structure
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
@@ -100,12 +101,12 @@ def kernel_value(r: float, k: QuinticConstants) -> float:  # noqa: F811 (an over
 def kernel_gradient(r_ij: wp.vec3, r: float, k: WendlandC2Constants) -> wp.vec3:
     """grad W(r_ij) = (w_norm / r_c) f'(r / r_c) r_ij / r taken at x_i, r_ij = x_i - x_j, r = |r_ij|
     [1/m^(d+1)], with one division per pair."""
-    return (k.grad_norm / r * wendland_c2_dq(r * k.inv_support)) * r_ij
+    return (divide(k.grad_norm, r) * wendland_c2_dq(r * k.inv_support)) * r_ij
 
 
 @wp.func
 def kernel_gradient(r_ij: wp.vec3, r: float, k: QuinticConstants) -> wp.vec3:  # noqa: F811 (an overload)
-    return (k.grad_norm / r * quintic_spline_dq(r * k.inv_support)) * r_ij
+    return (divide(k.grad_norm, r) * quintic_spline_dq(r * k.inv_support)) * r_ij
 
 
 @dataclass(frozen=True)

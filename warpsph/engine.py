@@ -22,6 +22,7 @@ import hashlib
 import warp as wp
 
 from warpsph.kernels import integrate
+from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box
 from warpsph.kernels.passes import (array_pass, chain, fluid_particles, neighbour_pass, particle_pass, solid_particles,
                                     structure)
@@ -86,7 +87,7 @@ class Kernels:
 def fluid_view(p: Any, o: Any, s: Any, m: Any):
     """Neighbour j as it is, a fluid particle."""
     j = p.j
-    p.inv_nj = 1.0 / s.n[j]
+    p.inv_nj = divide(1.0, s.n[j])
     p.p_j = s.p[j]
     p.v_ij = o.vi - s.v[j]
     return p

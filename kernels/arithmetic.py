@@ -1,0 +1,32 @@
+"""Divisions and square roots of the neighbour loops: on a GPU the hardware's approximations
+(about 2 ulp, 2 instructions instead of the 10 to 15 of the correctly rounded ones, which the
+force pass, bound by instruction issue, pays per pair), on the CPU the correctly rounded ones.
+The physics is the same on both: a float32 rounding's difference in a pair term."""
+
+import warp as wp
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+return __fdividef(a, b);
+#else
+return a / b;
+#endif
+""")
+def divide(a: float, b: float) -> float:
+    """a / b (on a GPU: 2 ulp for |b| < 2^126)."""
+    ...
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+float r;
+asm("sqrt.approx.ftz.f32 %0, %1;" : "=f"(r) : "f"(x));
+return r;
+#else
+return sqrtf(x);
+#endif
+""")
+def root(x: float) -> float:
+    """sqrt(x) for x >= 0 (on a GPU: the hardware's approximation, exact at 0, 0 below 1e-38)."""
+    ...
