@@ -1,9 +1,11 @@
-"""Smoothing kernels: normalisation, lattice sums, odd gradient equal to the derivative of W."""
+"""Smoothing kernels: normalisation, lattice sums, odd gradient equal to the derivative of W; the
+pair loops' divisions and roots."""
 
 import numpy as np
 import pytest
 import warp as wp
 
+from warpsph.kernels.arithmetic import divide, root
 from warpsph.kernels.smoothing import KERNELS, kernel_gradient, kernel_value
 
 NAMES = sorted(KERNELS)
@@ -130,3 +132,26 @@ def test_gradient_is_odd_and_the_gradient_of_w(name, device):
     assert np.max(np.abs(fd - g)) < 1e-3 * np.max(np.abs(g))
     w_out, g_out = gradients(name, unit * 1.01 * rc, device)
     assert np.all(w_out == 0.0) and np.all(g_out == 0.0)  # nothing beyond the support
+
+
+@wp.kernel
+def quotients_and_roots(a: wp.array(dtype=float), b: wp.array(dtype=float), q: wp.array(dtype=float),
+                        r: wp.array(dtype=float)):
+    i = wp.tid()
+    q[i] = divide(a[i], b[i])
+    r[i] = root(a[i])
+
+
+def test_pair_arithmetic_is_exact_on_the_cpu_and_within_two_ulp_on_a_gpu(device):
+    """kernels.arithmetic: correctly rounded on the CPU, the GPU's approximations within 2 ulp, over
+    the magnitudes of SI pair terms (quotients 1e-30 .. 1e30), and sqrt(0) = 0."""
+    rng = np.random.default_rng(5)
+    a = np.concatenate([[0.0], 10.0 ** rng.uniform(-15, 15, 4095)]).astype(np.float32)
+    b = (10.0 ** rng.uniform(-15, 15, 4096)).astype(np.float32)
+    arrays = [wp.array(v, dtype=float, device=device) for v in (a, b, np.zeros_like(a), np.zeros_like(a))]
+    wp.launch(quotients_and_roots, dim=len(a), inputs=arrays, device=device)
+    q, r = arrays[2].numpy(), arrays[3].numpy()
+    exact_q, exact_r = np.float32(a / b), np.sqrt(a)
+    ulps = 0 if device == "cpu" else 2
+    assert np.all(np.abs(q - exact_q) <= ulps * np.spacing(exact_q))
+    assert np.all(np.abs(r - exact_r) <= ulps * np.spacing(exact_r)) and r[0] == 0.0
