@@ -1,7 +1,8 @@
-"""Divisions and square roots of the neighbour loops: on a GPU the hardware's approximations
-(about 2 ulp, 2 instructions instead of the 10 to 15 of the correctly rounded ones, which the
-force pass, bound by instruction issue, pays per pair), on the CPU the correctly rounded ones.
-The physics is the same on both: a float32 rounding's difference in a pair term."""
+"""The divisions, square roots, and the shape functions' cos and exp of the neighbour loops: on a
+GPU the hardware's approximations (a few ulp; two instructions instead of the 10 to 20 of the
+correctly rounded ones, which the force pass, bound by instruction issue, pays per pair), on the
+CPU the correctly rounded ones. The physics is the same on both: a float32 rounding's difference
+in a pair term."""
 
 import warp as wp
 
@@ -29,4 +30,31 @@ return sqrtf(x);
 """)
 def root(x: float) -> float:
     """sqrt(x) for x >= 0 (on a GPU: the hardware's approximation, exact at 0, 0 below 1e-38)."""
+    ...
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+return __cosf(x);
+#else
+return cosf(x);
+#endif
+""")
+def cosine(x: float) -> float:
+    """cos(x) for the bounded arguments of a pair's shape function, |x| < 2 pi (on a GPU: the
+    hardware's, absolute error below 1e-6; the correctly rounded one carries a reduction of large
+    arguments that no pair needs)."""
+    ...
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+return __expf(x);
+#else
+return expf(x);
+#endif
+""")
+def exponential(x: float) -> float:
+    """exp(x) for the bounded arguments of a pair's shape function, |x| < 10 (on a GPU: the
+    hardware's, relative error below 1e-6)."""
     ...

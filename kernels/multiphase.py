@@ -9,6 +9,8 @@ from functools import cache
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import cosine, divide, exponential
+
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
 
@@ -17,7 +19,7 @@ def cosine_shape(q: float) -> float:
     """phi = cos(3 pi q / 2) at q = r / h_int <= 1 (seed, slide 18)."""
     if q > 1.0:
         return 0.0
-    return wp.cos(4.71238898038469 * q)
+    return cosine(4.71238898038469 * q)
 
 
 @wp.func
@@ -26,14 +28,14 @@ def gaussian_shape(q: float) -> float:
     at q = 1/3: e^(3/2) exp(-18 q^2) - exp(-9 q^2 / 2) = u (e^(3/2) u^3 - 1), u = exp(-9 q^2 / 2)."""
     if q > 1.0:
         return 0.0
-    u = wp.exp(-4.5 * q * q)
+    u = exponential(-4.5 * q * q)
     return u * (4.4816890703380645 * u * u * u - 1.0)
 
 
 @wp.func
 def pairwise_force(s_ab: float, phi: float, r_ij: wp.vec3, r: float) -> wp.vec3:
     """Seed, slide 18: F_int(x_i, x_j) = s_ab phi(|x_i - x_j|) (x_i - x_j) / |x_i - x_j| [N]."""
-    return (s_ab * phi / r) * r_ij
+    return divide(s_ab * phi, r) * r_ij
 
 
 SHAPES = {"cosine": cosine_shape, "gaussian": gaussian_shape}

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from warpsph.kernels.arithmetic import divide, root
+from warpsph.kernels.arithmetic import cosine, divide, exponential, root
 from warpsph.kernels.smoothing import KERNELS, kernel_gradient, kernel_value
 
 NAMES = sorted(KERNELS)
@@ -135,23 +135,30 @@ def test_gradient_is_odd_and_the_gradient_of_w(name, device):
 
 
 @wp.kernel
-def quotients_and_roots(a: wp.array(dtype=float), b: wp.array(dtype=float), q: wp.array(dtype=float),
-                        r: wp.array(dtype=float)):
+def pair_arithmetic(a: wp.array(dtype=float), b: wp.array(dtype=float), q: wp.array(dtype=float),
+                    r: wp.array(dtype=float), c: wp.array(dtype=float), e: wp.array(dtype=float)):
     i = wp.tid()
     q[i] = divide(a[i], b[i])
     r[i] = root(a[i])
+    x = 4.72 * float(i) / float(q.shape[0])  # the cosine shape's arguments, 0 .. 3 pi / 2
+    c[i] = cosine(x)
+    e[i] = exponential(-0.95 * x)  # the gaussian shape's, 0 .. -4.5
 
 
 def test_pair_arithmetic_is_exact_on_the_cpu_and_within_two_ulp_on_a_gpu(device):
-    """kernels.arithmetic: correctly rounded on the CPU, the GPU's approximations within 2 ulp, over
-    the magnitudes of SI pair terms (quotients 1e-30 .. 1e30), and sqrt(0) = 0."""
+    """kernels.arithmetic: quotients and roots correctly rounded on the CPU, within 2 ulp on a GPU,
+    over the magnitudes of SI pair terms (quotients 1e-30 .. 1e30), and sqrt(0) = 0; cos and exp
+    over the shape functions' arguments within 2e-6 (absolute) and 1e-6 (relative)."""
     rng = np.random.default_rng(5)
     a = np.concatenate([[0.0], 10.0 ** rng.uniform(-15, 15, 4095)]).astype(np.float32)
     b = (10.0 ** rng.uniform(-15, 15, 4096)).astype(np.float32)
-    arrays = [wp.array(v, dtype=float, device=device) for v in (a, b, np.zeros_like(a), np.zeros_like(a))]
-    wp.launch(quotients_and_roots, dim=len(a), inputs=arrays, device=device)
-    q, r = arrays[2].numpy(), arrays[3].numpy()
+    arrays = [wp.array(v, dtype=float, device=device) for v in (a, b) + (np.zeros_like(a),) * 4]
+    wp.launch(pair_arithmetic, dim=len(a), inputs=arrays, device=device)
+    q, r, c, e = (v.numpy() for v in arrays[2:])
     exact_q, exact_r = np.float32(a / b), np.sqrt(a)
     ulps = 0 if device == "cpu" else 2
     assert np.all(np.abs(q - exact_q) <= ulps * np.spacing(exact_q))
     assert np.all(np.abs(r - exact_r) <= ulps * np.spacing(exact_r)) and r[0] == 0.0
+    x = 4.72 * np.arange(len(a)) / len(a)
+    assert np.abs(c - np.cos(x)).max() < 2e-6  # CUDA's __cosf: 4e-7 within pi, more beyond
+    assert np.abs(e / np.exp(-0.95 * x) - 1.0).max() < 1e-6  # __expf: 2 + 1.2 |x| ulp
