@@ -9,13 +9,15 @@ import warp as wp
 
 @wp.func_native("""
 #if defined(__CUDA_ARCH__)
-return __fdividef(a, b);
+float q;
+asm("div.approx.ftz.f32 %0, %1, %2;" : "=f"(q) : "f"(a), "f"(b));
+return q;
 #else
 return a / b;
 #endif
 """)
 def divide(a: float, b: float) -> float:
-    """a / b (on a GPU: 2 ulp for |b| < 2^126)."""
+    """a / b (on a GPU: 2 ulp for 1.2e-38 < |b| < 8e37; a quotient below 1.2e-38 is 0)."""
     ...
 
 
