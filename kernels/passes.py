@@ -138,7 +138,8 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                             # the candidate test of the lists' loop, written out again: a @wp.func for
                             # both keeps the kernel's constants out of registers (density pass: 70 -> 85
                             # PTX per entry)
-                            for j in range(j0, j0 + wp.where(part == 0, places[1], places[3])):
+                            for place in range(j0, j0 + wp.where(part == 0, places[1], places[3])):
+                                j = place & 0x7FFFFFFF  # as the list's j: the mask spares the negative-index wrap
                                 if j == i:
                                     continue
                                 r_ij = minimum_image(xi - s.x[j], m.box)

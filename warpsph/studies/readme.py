@@ -94,13 +94,16 @@ def engine(root: str) -> str:
     rows = []
     for path in sorted(glob.glob(os.path.join(root, "bench", "results", "agreement_*_vs_*.json"))):
         t = load(path)
-        arrays = {n: [v for v in r.values() if isinstance(v, dict) and "max_relative" in v] for n, r in t["runs"].items()}
+        not_run = [n for n, r in t["runs"].items() if "error" in r]  # e.g. the ranks, where MPI is missing
+        arrays = {n: [v for v in r.values() if isinstance(v, dict) and "max_relative" in v] for n, r in t["runs"].items()
+                  if n not in not_run}
         bitwise = [n for n, values in arrays.items() if values and all(v["bitwise"] for v in values)]
         differ = {n: max(v["max_relative"] for v in values) for n, values in arrays.items() if n not in bitwise}
         rows.append((f"{t['this']} against {t['against']}: {len(arrays)} runs through the command line, every "
                      "result and the final positions and velocities",
                      f"{len(bitwise)} bitwise equal" + ("; largest relative difference of the others: " + ", ".join(
-                         f"{n} {w:.1e}" for n, w in differ.items()) if differ else ""),
+                         f"{n} {w:.1e}" for n, w in differ.items()) if differ else "")
+                     + (f"; not run here: {', '.join(not_run)}" if not_run else ""),
                      f"`python -m bench.agreement --against {t['against']}` ({t['device']}, {t['date'][:10]})"))
     return markdown(("comparison", "result", "result of"), rows)
 
