@@ -18,6 +18,8 @@
 #   cells   the list-free search against the lists at 1e6 and 1e7 (3D box; noise and two phases)
 #   huge    the list-free search alone in its process at $HUGE particles (default 2e8), the box made on
 #           the GPU: its time per step and peak memory
+#   profile Nsight Compute on one force pass of continuity+graph and cells+continuity+graph at 1e6:
+#           issue slots, IPC, occupancy, DRAM and L1 throughput against the GPU's peaks (CSV)
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -67,6 +69,14 @@ for step in $WHAT; do
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${HUGE:-2e8} --steps 20 --variants cells+continuity+graph \
           --on-device --out $OUT/huge.json 2>&1
       } | tee $OUT/huge.txt ;;
+    profile)
+      for variant in continuity+graph cells+continuity+graph; do
+        ncu --kernel-name regex:'^force' --launch-skip 3 --launch-count 1 --csv --page raw \
+            --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
+            --section Occupancy --section LaunchStats \
+            $py -m bench.kernel_times $variant --size 1e6 --steps 5 > $OUT/ncu_force_$variant.csv 2> $OUT/ncu_$variant.err
+        tail -2 $OUT/ncu_$variant.err
+      done ;;
     tg3d)
       $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
     regularise)
