@@ -106,7 +106,7 @@ def wall_reference_velocity(v_wall: wp.vec3, d_i: float, d_j: float, normal: wp.
     = -drive_t, the momentum balance at the wall (drive = g - a_wall): gamma_ij (1 + d_j / d_i)
     (v_i - v_ref) = gamma_ij (v_i - v_ghost) with v_ref = V - d_i d_j / (2 nu) drive_t."""
     drive_t = drive - wp.dot(drive, normal) * normal
-    return v_wall - (d_i * d_j / (2.0 * nu)) * drive_t
+    return v_wall - divide(d_i * d_j, 2.0 * nu) * drive_t
 
 
 NAVIER_INVERSE_SLIP_MAX = wp.constant(1.0e30)  # [1/m]: 1 / l of a no-slip wall (l = 0)

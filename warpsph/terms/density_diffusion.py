@@ -18,6 +18,7 @@ import math
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.fluid import density_diffusion_rate
 from warpsph.params import ParameterError
 from warpsph.terms import Hooks, Term, register
@@ -33,7 +34,7 @@ class DensityDiffusionConstants:
 def density_diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
     if not p.solid:
         k = m.density_diffusion
-        o.dn += density_diffusion_rate(k.coefficient, 1.0 / o.inv_ni, 1.0 / p.inv_nj, p.inv_nj, p.r_ij, p.grad_w,
+        o.dn += density_diffusion_rate(k.coefficient, divide(1.0, o.inv_ni), divide(1.0, p.inv_nj), p.inv_nj, p.r_ij, p.grad_w,
                                        k.eta2)
     return o
 

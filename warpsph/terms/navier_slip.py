@@ -37,6 +37,7 @@ from typing import Any
 
 import warp as wp
 
+from warpsph.kernels.arithmetic import root
 from warpsph.kernels.fluid import (NAVIER_INVERSE_SLIP_MAX, ghost_friction_ratio, navier_curvature_flow,
                                    navier_friction_ratio, navier_inverse_slip)
 from warpsph.terms import Field
@@ -84,10 +85,10 @@ def navier_pair(thermal: bool):
             + navier_curvature_flow(p.wall_di, p.wall_dj, s2, wp.dot(p.wall_drive, t2) * t2, nu))
         if wp.static(thermal):
             xi = wp.cw_mul(wp.vec3(p.xi[0], p.xi[1], p.xi[2]), m.axes)
-            o.wall_noise += (p.sign * wp.sqrt(a) * wp.dot(xi, n)) * n
+            o.wall_noise += (p.sign * root(a) * wp.dot(xi, n)) * n
             # (a driving wall, b < 0, is not dissipative: it has no noise)
-            o.wall_noise_t += p.sign * ((wp.sqrt(wp.max(b1, 0.0)) * wp.dot(xi, t1)) * t1
-                                        + (wp.sqrt(wp.max(b2, 0.0)) * wp.dot(xi, t2)) * t2)
+            o.wall_noise_t += p.sign * ((root(wp.max(b1, 0.0)) * wp.dot(xi, t1)) * t1
+                                        + (root(wp.max(b2, 0.0)) * wp.dot(xi, t2)) * t2)
         return o
 
     return pair
