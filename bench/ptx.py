@@ -28,7 +28,7 @@ import warp as wp
 
 from warpsph.bench import VARIANTS
 from warpsph.engine import kernels_of
-from warpsph.params import ParameterError, resolve
+from warpsph.params import resolve
 from warpsph.provenance import commit
 from warpsph.scenarios import get_scenario
 from warpsph.studies import write_json
@@ -56,12 +56,14 @@ def loop_bodies(code: str, kernel: str, fmt: str = "ptx") -> list:
     for i, line in enumerate(body):
         m = branch.search(line)
         if m and labels.get(m.group(1), i) < i:
-            counts.append(sum(1 for s in body[labels[m.group(1)]:i + 1] if instruction.match(s)))
+            n = sum(1 for s in body[labels[m.group(1)]:i + 1] if instruction.match(s))
+            if n > 1:  # not the branch to itself that closes a cubin's kernel
+                counts.append(n)
     return counts
 
 
-def nvdisasm() -> str:
-    """The path of nvdisasm: on PATH, or in the pip package nvidia-cuda-nvdisasm."""
+def nvdisasm() -> str | None:
+    """The path of nvdisasm: on PATH, or in the pip package nvidia-cuda-nvdisasm (None: neither)."""
     found = shutil.which("nvdisasm")
     if found is None:
         try:
@@ -69,8 +71,6 @@ def nvdisasm() -> str:
             found = next(iter(sorted(p for root in nvidia.__path__ for p in glob.glob(f"{root}/*/bin/nvdisasm"))), None)
         except ImportError:
             pass
-    if found is None:
-        raise ParameterError("--sass needs nvdisasm: put it on PATH or pip install nvidia-cuda-nvdisasm")
     return found
 
 
@@ -102,9 +102,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     unknown = [v for v in args.variants.split(",") if v not in VARIANTS]
     if unknown:
-        raise ParameterError(f"--variants: {', '.join(unknown)} unknown; allowed: {', '.join(VARIANTS)}")
-    if args.sass:
-        nvdisasm()
+        parser.error(f"--variants: {', '.join(unknown)} unknown; allowed: {', '.join(VARIANTS)}")
+    if args.sass and nvdisasm() is None:
+        parser.error("--sass needs nvdisasm: put it on PATH or pip install nvidia-cuda-nvdisasm")
     wp.config.quiet = True
     table = {"benchmark": "ptx", "commit": commit(), "date": datetime.datetime.now(datetime.timezone.utc).isoformat(
         timespec="seconds"), "device": f"sm_{args.arch} ({'PTX and SASS' if args.sass else 'PTX'} from Warp's "
