@@ -1,5 +1,5 @@
 """Smoothing kernels: normalisation, lattice sums, odd gradient equal to the derivative of W; the
-pair loops' divisions and roots."""
+pair loops' divisions, roots, cos and exp."""
 
 import numpy as np
 import pytest
@@ -145,7 +145,7 @@ def pair_arithmetic(a: wp.array(dtype=float), b: wp.array(dtype=float), q: wp.ar
     e[i] = exponential(-0.95 * x)  # the gaussian shape's, 0 .. -4.5
 
 
-def test_pair_arithmetic_is_exact_on_the_cpu_and_within_two_ulp_on_a_gpu(device):
+def test_pair_arithmetic_on_each_device(device):
     """kernels.arithmetic: quotients and roots correctly rounded on the CPU, within 2 ulp on a GPU,
     over the magnitudes of SI pair terms (quotients 1e-30 .. 1e30), and sqrt(0) = 0; cos and exp
     over the shape functions' arguments within 2e-6 (absolute) and 1e-6 (relative)."""
