@@ -44,8 +44,8 @@ return cosf(x);
 """)
 def cosine(x: float) -> float:
     """cos(x) for the bounded arguments of a pair's shape function, |x| < 2 pi (on a GPU: the
-    hardware's, absolute error below 1e-6; the correctly rounded one carries a reduction of large
-    arguments that no pair needs)."""
+    hardware's, absolute error 4e-7 within pi and below 2e-6 to 3 pi / 2; the correctly rounded
+    one carries a reduction of large arguments that no pair needs)."""
     ...
 
 
