@@ -32,3 +32,36 @@ def test_restart_continues_bitwise(tmp_path, name, search):
             assert np.array_equal(f[f"particles/all/{field}/value"][:], g[f"particles/all/{field}/value"][:])
             assert np.array_equal(f[f"particles/all/{field}/step"][:], g[f"particles/all/{field}/step"][:])
         assert f["parameters"].attrs["status"] == "complete"
+
+
+def test_study_work_folder_reads_back_and_continues(tmp_path):
+    """``warpsph validate --work``: a study's complete run is read back, not run again; a stopped one
+    continues from its checkpoint to the numbers of the uninterrupted run; ``--set`` is checked."""
+    from warpsph import studies
+    from warpsph.params import ParameterError
+
+    def compute(table, device, log, n_across=20):
+        table["run"] = studies.run_case("poiseuille", {**CASES["poiseuille"], "n_across": str(n_across)}, device, log)
+
+    studies.register("work-folder-test", compute, lambda tables, axes: None)
+    try:
+        lines = []
+        go = dict(out=str(tmp_path / "out"), device="cpu", log=lines.append, work=str(tmp_path / "work"))
+        fresh = studies.run_study("work-folder-test", settings=["n_across=16"], **go)["run"]
+        assert fresh["steps"] > 0 and fresh["commit"] and not any("read back" in line for line in lines)
+        again = studies.run_study("work-folder-test", settings=["n_across=16"], **go)["run"]
+        assert any("read back" in line for line in lines) and again["steps"] == fresh["steps"]
+        assert again["l2_error"] == fresh["l2_error"]
+        folder = tmp_path / "work" / "work-folder-test.cpu" / studies.run_name(
+            "poiseuille", {**CASES["poiseuille"], "n_across": "20"})
+        half = run(get_scenario("poiseuille"), {**CASES["poiseuille"], "n_across": "20"}, out_dir=str(folder),
+                   device="cpu", quiet=True, log=lambda *_: None, stop_step=30)
+        assert half.path.endswith(".part")
+        continued = studies.run_study("work-folder-test", **go)["run"]
+        whole = studies.run_case("poiseuille", {**CASES["poiseuille"], "n_across": "20"}, "cpu", lines.append)
+        assert continued["steps"] == whole["steps"] and continued["l2_error"] == whole["l2_error"]
+        for bad in (["n_across"], ["width=2"], ["n_across=1,a"]):
+            with pytest.raises(ParameterError, match="--set"):
+                studies.run_study("work-folder-test", settings=bad, **go)
+    finally:
+        studies.STUDIES.pop("work-folder-test")

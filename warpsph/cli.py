@@ -119,7 +119,7 @@ def cmd_validate(args) -> int:
     if args.chart_only:
         draw(args.study, args.out)
         return 0
-    run_study(args.study, args.out, args.device or "cpu")
+    run_study(args.study, args.out, args.device or "cpu", settings=args.set, work=args.work)
     return 0
 
 
@@ -193,6 +193,11 @@ def main(argv=None) -> int:
     p.add_argument("study", help="channel-convergence, fdt-timestep, ... (warpsph.studies.STUDIES)")
     p.add_argument("--out", default="docs/figures", help="folder for the PNG (default: docs/figures)")
     p.add_argument("--device", default=None)
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="change a study parameter (a number, true/false, comma-separated numbers or text)")
+    p.add_argument("--work", default=None, metavar="DIR",
+                   help="keep the study's runs in DIR/STUDY.DEVICE: a rerun reads the complete ones back and "
+                        "continues the stopped ones from their checkpoints (default: temporary folders)")
     p.add_argument("--chart-only", action="store_true", help="redraw the chart from OUT/STUDY.<device>.json")
     p.set_defaults(func=cmd_validate)
     p = sub.add_parser("readme", parents=[common], help="make the README's tables of measured numbers from the stored "

@@ -1,13 +1,18 @@
 """Validation studies: parameter sweeps that keep their numbers as JSON and draw their charts.
 
-    warpsph validate STUDY [--out docs/figures] [--device cpu] [--chart-only]
+    warpsph validate STUDY [--out docs/figures] [--device cpu] [--set NAME=VALUE] [--work DIR] [--chart-only]
 
-A study is ``compute(table, device, log)``, which fills ``table`` as it goes (so one stopped by a
-time limit or a signal still keeps the rows it finished), and ``chart(tables, axes)``, which draws
-from the tables of every device. ``run_study`` writes ``OUT/<study>.<device>.json`` (temporary
-file, then rename) with the commit, the date, the device model and the study's parameters beside
-the numbers, and ``OUT/<study>.png`` from every device's file found; ``--chart-only`` redraws it
-(a GPU machine without matplotlib computes, a desktop draws). The study modules register
+A study is ``compute(table, device, log, **parameters)``, which fills ``table`` as it goes (so one
+stopped by a time limit or a signal still keeps the rows it finished), and ``chart(tables, axes)``,
+which draws from the tables of every device. ``--set`` changes one of the study's parameters (its
+keyword arguments). A study's runs go through ``run_case``: in a temporary folder, or with
+``--work DIR`` in ``DIR/<study>.<device>/<run>/``, where a complete run is read back instead of
+run again and a stopped one (a time limit, a lost machine) continues from its checkpoint, so that a
+study longer than a session or a job finishes over several. ``run_study`` writes
+``OUT/<study>.<device>.json`` (temporary file, then rename) with the commit, the date, the device
+model and the study's parameters beside the numbers (and each run's commit), and
+``OUT/<study>.png`` from every device's file found; ``--chart-only`` redraws it (a GPU machine
+without matplotlib computes, a desktop draws). The study modules register
 themselves here, one topic each.
 """
 
@@ -16,40 +21,139 @@ import datetime
 import inspect
 import json
 import os
+import shutil
 import signal
+import tempfile
 import time
+import tomllib
 from typing import Callable
 
+import h5py
+import numpy as np
 import warp as wp
 
 from warpsph import __version__
+from warpsph.io import read_checkpoint
+from warpsph.params import ParameterError, resolve
 from warpsph.provenance import commit, device_name
+from warpsph.run import run
+from warpsph.scenarios import get_scenario
 
 
 @dataclass(frozen=True)
 class Study:
     name: str
-    compute: Callable  # compute(table, device, log)
+    compute: Callable  # compute(table, device, log, **parameters)
     chart: Callable  # chart(tables, axes): the tables of every device, one row of ``panels`` axes
     panels: int = 1
     summary: Callable | None = None  # summary(table) -> [(check, measured, bound), ...]: its rows in the README
 
 
 STUDIES: dict = {}
+_work: str | None = None  # the folder of the running study's runs (run_study's ``work``), or None
 
 
 def register(name: str, compute, chart, panels: int = 1, summary=None):
     STUDIES[name] = Study(name, compute, chart, panels, summary)
 
 
-def provenance(compute, device: str) -> dict:
-    """Where a table comes from: study parameters (the compute function's defaults), commit, date,
-    device and its model, warpsph and Warp versions."""
+def study_value(name: str, text: str):
+    """A ``--set NAME=VALUE`` value: true or false, an integer, a number, comma-separated numbers
+    (a tuple), or text."""
+    def number(word):
+        try:
+            return int(word)
+        except ValueError:
+            return float(word)
+
+    if text in ("true", "false"):
+        return text == "true"
+    if "," in text:
+        try:
+            return tuple(number(w) for w in text.split(","))
+        except ValueError:
+            raise ParameterError(f"--set {name}={text}: a list must be comma-separated numbers") from None
+    try:
+        return number(text)
+    except ValueError:
+        return text
+
+
+def study_parameters(compute, settings) -> dict:
+    """The keyword parameters that ``--set NAME=VALUE`` strings give ``compute``, checked against
+    its signature."""
+    allowed = [k for k, v in inspect.signature(compute).parameters.items()
+               if v.default is not inspect.Parameter.empty and k != "log"]
+    values = {}
+    for setting in settings or ():
+        name, sep, text = setting.partition("=")
+        if not sep or name not in allowed:
+            raise ParameterError(f"--set {setting!r}: expected NAME=VALUE with NAME one of this study's parameters "
+                                 f"({', '.join(allowed)})")
+        values[name] = study_value(name, text)
+    return values
+
+
+def provenance(compute, device: str, values: dict) -> dict:
+    """Where a table comes from: study parameters (the compute function's defaults, with
+    ``values`` set), commit, date, device and its model, warpsph and Warp versions."""
     parameters = {k: v.default for k, v in inspect.signature(compute).parameters.items()
                   if v.default is not inspect.Parameter.empty and k != "log"}
     return {"commit": commit(), "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "device": device, "device_name": device_name(device), "warpsph": __version__,
-            "warp": wp.__version__, "parameters": parameters}
+            "warp": wp.__version__, "parameters": {**parameters, **values}}
+
+
+def run_name(scenario: str, overrides: dict) -> str:
+    """The folder name of a study's run: scenario and overrides, e.g. ``cylinder_array,mach=0.05,n_diameter=80``."""
+    def text(v):
+        return ":".join(map(str, v)) if isinstance(v, (tuple, list)) else str(v)
+
+    return ",".join([scenario] + [f"{k}={text(v)}" for k, v in sorted(overrides.items())])
+
+
+def read_run(folder: str, scenario) -> dict | None:
+    """The results, wall time (s, of its last stretch) and steps of the complete run of ``scenario``
+    in ``folder``, or None."""
+    path = os.path.join(folder, f"{scenario.name}.h5")
+    if not os.path.exists(path):
+        return None
+    with h5py.File(path, "r") as f:
+        attrs = f["parameters"].attrs
+        out = {k: np.asarray(f["results"][k][()]).tolist() for k in f["results"]}
+        out.update(wall_s=float(attrs["wall_time"]), steps=int(attrs["checkpoint_step"]))
+    return out
+
+
+def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
+    """One run of a study: its results (lists), overrides, wall time (s), steps and the commit that
+    ran it. Under ``run_study(..., work=DIR)`` its files stay in DIR: a complete run there with the
+    same parameters is read back, a stopped one continues from its checkpoint. ``keep``: copy its
+    H5MD file there (temporary file, then rename)."""
+    scenario = get_scenario(scenario_name)
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = os.path.join(_work, run_name(scenario_name, overrides)) if _work else tmp
+        setup, ckpt = (os.path.join(folder, f"{scenario.name}.{ext}") for ext in ("toml", "checkpoint.h5"))
+        params = json.loads(json.dumps(resolve(scenario.params, overrides)))
+        saved = read_checkpoint(ckpt)[3] if os.path.exists(ckpt) else None
+        out = read_run(folder, scenario) if saved == params else None
+        if out is not None:
+            log(f"{scenario_name} {overrides}: read back from {folder}")
+        else:
+            restart = ckpt if saved == params else None
+            if saved is not None and restart is None:
+                log(f"{scenario_name} {overrides}: the parameters in {folder} differ; run again")
+            res = run(scenario, overrides, out_dir=folder, device=device, restart=restart, quiet=True,
+                      log=lambda *_: None)
+            out = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in res.results.items()}
+            out.update(wall_s=res.wall_time, steps=res.steps)
+        with open(setup, "rb") as f:
+            out.update(overrides=overrides, commit=tomllib.load(f)["warpsph"]["commit"])
+        if keep:
+            os.makedirs(os.path.dirname(os.path.abspath(keep)), exist_ok=True)
+            shutil.copyfile(os.path.join(folder, f"{scenario.name}.h5"), keep + ".part")
+            os.replace(keep + ".part", keep)
+    return out
 
 
 def write_json(path: str, table: dict):
@@ -89,17 +193,24 @@ def _stop(signum, frame):
     raise SystemExit(f"stopped by signal {signum}")
 
 
-def run_study(name: str, out: str, device: str, log=print) -> dict:
-    """Compute study ``name`` on ``device``, write its JSON, draw its chart if matplotlib is there."""
+def run_study(name: str, out: str, device: str, log=print, settings=(), work: str | None = None) -> dict:
+    """Compute study ``name`` on ``device`` with its parameters changed by ``settings``
+    (``NAME=VALUE`` strings), write its JSON, draw its chart if matplotlib is there. ``work``: keep
+    its runs in ``work/<study>.<device>/`` (run_case)."""
+    global _work
     if name not in STUDIES:
         raise ValueError(f"unknown study {name!r}; available: {', '.join(sorted(STUDIES))}")
     study = STUDIES[name]
-    table = {"study": name, **provenance(study.compute, device)}
+    values = study_parameters(study.compute, settings)
+    table = {"study": name, **provenance(study.compute, device, values),
+             "command": " ".join([f"warpsph validate {name}"] + [f"--set {s}" for s in settings or ()])}
     signal.signal(signal.SIGTERM, _stop)
     t0 = time.perf_counter()
+    _work = os.path.join(work, f"{name}.{device.replace(':', '')}") if work else None
     try:
-        study.compute(table, device, log)
+        study.compute(table, device, log, **values)
     finally:  # an interrupted study (Ctrl-C, SIGTERM from a time limit) keeps the rows it finished
+        _work = None
         table["wall_s"] = time.perf_counter() - t0
         write_json(os.path.join(out, f"{name}.{device.replace(':', '')}.json"), table)
     try:

@@ -4,15 +4,13 @@ moving bodies, Darcy flow through a random pack of discs, and the temperature ne
 
 import importlib.util
 import os
-import tempfile
 from functools import partial
 
 import h5py
 import numpy as np
 
-from warpsph.run import run
 from warpsph.scenarios import get_scenario
-from warpsph.studies import register
+from warpsph.studies import register, run_case
 
 CYLINDERS_T_END = 6000.0  # [s]: U steady to < 1e-3 over the last tenth at 80 per diameter
 # the cylinders' Mach number: at 0.1 (the porous flows' default) U drifts by 0.69% and 0.37% over the
@@ -27,18 +25,6 @@ def finished(table: dict, key: str) -> list:
     return [n for n in table["resolutions"] if str(n) in table.get(key, {})]
 
 
-def run_case(scenario: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
-    """One run's results (lists), wall time and steps; ``keep``: copy its H5MD file there."""
-    with tempfile.TemporaryDirectory() as tmp:
-        res = run(get_scenario(scenario), overrides, out_dir=tmp, device=device, quiet=True, log=lambda *_: None)
-        if keep:
-            os.makedirs(os.path.dirname(os.path.abspath(keep)), exist_ok=True)
-            os.replace(res.path, keep)
-    out = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in res.results.items()}
-    out.update(overrides=overrides, wall_s=res.wall_time, steps=res.steps)
-    return out
-
-
 def cylinder_array(table: dict, device: str, log=print, resolutions=None, fractions=None, image=None,
                    t_end: float = CYLINDERS_T_END, mach: float = CYLINDERS_MACH, movie: str = ""):
     """The square array of cylinders (c = 0.1257, Re ~ 0.17): K at ``resolutions`` particles per
@@ -49,7 +35,7 @@ def cylinder_array(table: dict, device: str, log=print, resolutions=None, fracti
     every run at Mach number ``mach`` (CYLINDERS_MACH).
     The image route runs where scipy is (its distance transform). ``movie``: keep the finest run's
     file there for a movie. Defaults: 20, 40 and 80 per diameter on a GPU, 20 and 40 on a CPU (80
-    would take about four hours there)."""
+    takes 2.5 hours there: ``--set resolutions=20,40,80 --work runs`` lets it span sessions)."""
     gpu = device.startswith("cuda")
     resolutions = tuple(resolutions or ((20, 40, 80) if gpu else (20, 40)))
     fractions = tuple(fractions if fractions is not None else (0.05, 0.2))

@@ -61,7 +61,8 @@ def study_rows(root: str, names) -> list:
     for name in names:
         for f in json_files(name, figures):
             table = load(os.path.join(figures, f))
-            rows += [(*row, f"`warpsph validate {name}` ({source(table)})") for row in STUDIES[name].summary(table)]
+            command = table.get("command", f"warpsph validate {name}")
+            rows += [(*row, f"`{command}` ({source(table)})") for row in STUDIES[name].summary(table)]
     return rows
 
 
