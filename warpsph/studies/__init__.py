@@ -127,7 +127,7 @@ def read_run(folder: str, scenario) -> dict | None:
 
 def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
     """One run of a study: its results (lists), overrides, wall time (s), steps and the commit that
-    ran it. Under ``run_study(..., work=DIR)`` its files stay in DIR: a complete run there with the
+    ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a complete run there with the
     same parameters is read back, a stopped one continues from its checkpoint. ``keep``: copy its
     H5MD file there (temporary file, then rename)."""
     scenario = get_scenario(scenario_name)
@@ -147,8 +147,10 @@ def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | 
                       log=lambda *_: None)
             out = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in res.results.items()}
             out.update(wall_s=res.wall_time, steps=res.steps)
-        with open(setup, "rb") as f:
-            out.update(overrides=overrides, commit=tomllib.load(f)["warpsph"]["commit"])
+        out.update(overrides=overrides, commit=commit())
+        if os.path.exists(setup):  # a particle flow's set-up names the commit that ran it
+            with open(setup, "rb") as f:
+                out["commit"] = tomllib.load(f)["warpsph"]["commit"]
         if keep:
             os.makedirs(os.path.dirname(os.path.abspath(keep)), exist_ok=True)
             shutil.copyfile(os.path.join(folder, f"{scenario.name}.h5"), keep + ".part")

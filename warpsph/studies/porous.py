@@ -9,6 +9,7 @@ from functools import partial
 import h5py
 import numpy as np
 
+from warpsph.measure import convergence_order
 from warpsph.scenarios import get_scenario
 from warpsph.studies import register, run_case
 
@@ -103,7 +104,8 @@ def summary_cylinder_array(table: dict) -> list:
     errors = [abs(a[str(n)]["K"] / a[str(n)]["K_reference"] - 1) for n in ns]
     rows = [(f"square array of cylinders, c = 0.1257: K at {' / '.join(map(str, ns))} per diameter (Sangani-Acrivos "
              f"{a[str(ns[0])]['K_reference']:.2f})", " / ".join(f"{a[str(n)]['K']:.2f}" for n in ns)
-             + f" (errors {' / '.join(f'{e:.1%}' for e in errors)})", "2% at 80 per diameter"),
+             + f" (errors {' / '.join(f'{e:.1%}' for e in errors)}"
+             + (f"; order {convergence_order(ns, errors):.2f}" if len(ns) > 1 else "") + ")", "2% at 80 per diameter"),
             ("... the drag on the body / rho F (L^2 - pi a^2); U's change over the last tenth of the run",
              " / ".join(f"{a[str(n)]['drag_over_rho_F_V']:.4f}" for n in ns) + "; "
              + " / ".join(f"{a[str(n)]['U_change_last_tenth']:.1e}" for n in ns), "1%; 1e-3")]
