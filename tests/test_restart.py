@@ -60,7 +60,7 @@ def test_study_work_folder_reads_back_and_continues(tmp_path):
         continued = studies.run_study("work-folder-test", **go)["run"]
         whole = studies.run_case("poiseuille", {**CASES["poiseuille"], "n_across": "20"}, "cpu", lines.append)
         assert continued["steps"] == whole["steps"] and continued["l2_error"] == whole["l2_error"]
-        for bad in (["n_across"], ["width=2"], ["n_across=1,a"]):
+        for bad in (["n_across"], ["width=2"], ["n_across=1,a"], ["n_across=2.5"]):
             with pytest.raises(ParameterError, match="--set"):
                 studies.run_study("work-folder-test", settings=bad, **go)
     finally:

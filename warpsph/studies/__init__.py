@@ -57,40 +57,50 @@ def register(name: str, compute, chart, panels: int = 1, summary=None):
     STUDIES[name] = Study(name, compute, chart, panels, summary)
 
 
-def study_value(name: str, text: str):
-    """A ``--set NAME=VALUE`` value: true or false, an integer, a number, comma-separated numbers
-    (a tuple), or text."""
+def study_value(name: str, text: str, parameter: inspect.Parameter):
+    """A ``--set NAME=VALUE`` value of the study parameter ``parameter``, of its annotation's type or
+    else its default's: comma-separated numbers for a tuple, true or false, a number, an integer,
+    or text."""
+    annotated = parameter.annotation is not inspect.Parameter.empty
+    kind = str(parameter.annotation) if annotated else type(parameter.default).__name__
+
     def number(word):
         try:
             return int(word)
         except ValueError:
-            return float(word)
+            try:
+                return float(word)
+            except ValueError:
+                raise ParameterError(f"--set {name}={text}: {word!r} is not a number") from None
 
-    if text in ("true", "false"):
+    if "tuple" in kind:
+        return tuple(number(w) for w in text.split(","))
+    if "bool" in kind:
+        if text not in ("true", "false"):
+            raise ParameterError(f"--set {name}={text}: allowed: true, false")
         return text == "true"
-    if "," in text:
-        try:
-            return tuple(number(w) for w in text.split(","))
-        except ValueError:
-            raise ParameterError(f"--set {name}={text}: a list must be comma-separated numbers") from None
-    try:
-        return number(text)
-    except ValueError:
-        return text
+    if "float" in kind:
+        return float(number(text))
+    if "int" in kind:
+        value = number(text)
+        if not isinstance(value, int):
+            raise ParameterError(f"--set {name}={text}: allowed: an integer")
+        return value
+    return text
 
 
 def study_parameters(compute, settings) -> dict:
     """The keyword parameters that ``--set NAME=VALUE`` strings give ``compute``, checked against
     its signature."""
-    allowed = [k for k, v in inspect.signature(compute).parameters.items()
-               if v.default is not inspect.Parameter.empty and k != "log"]
+    allowed = {k: v for k, v in inspect.signature(compute).parameters.items()
+               if v.default is not inspect.Parameter.empty and k != "log"}
     values = {}
     for setting in settings or ():
         name, sep, text = setting.partition("=")
         if not sep or name not in allowed:
             raise ParameterError(f"--set {setting!r}: expected NAME=VALUE with NAME one of this study's parameters "
                                  f"({', '.join(allowed)})")
-        values[name] = study_value(name, text)
+        values[name] = study_value(name, text, allowed[name])
     return values
 
 

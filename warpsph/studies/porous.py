@@ -26,7 +26,8 @@ def finished(table: dict, key: str) -> list:
     return [n for n in table["resolutions"] if str(n) in table.get(key, {})]
 
 
-def cylinder_array(table: dict, device: str, log=print, resolutions=None, fractions=None, image=None,
+def cylinder_array(table: dict, device: str, log=print, resolutions: tuple | None = None,
+                   fractions: tuple | None = None, image: bool | None = None,
                    t_end: float = CYLINDERS_T_END, mach: float = CYLINDERS_MACH, movie: str = ""):
     """The square array of cylinders (c = 0.1257, Re ~ 0.17): K at ``resolutions`` particles per
     diameter against Sangani and Acrivos, with the drag on the body; with ``image``, the image
@@ -120,7 +121,7 @@ def summary_cylinder_array(table: dict) -> list:
     return rows
 
 
-def sphere_array(table: dict, device: str, log=print, resolutions=None, t_end: float = 5000.0):
+def sphere_array(table: dict, device: str, log=print, resolutions: tuple | None = None, t_end: float = 5000.0):
     """The simple cubic array of spheres at solid fraction 0.125 against Zick and Homsy, at
     ``resolutions`` particles per diameter (default 16 and 20; 20 and 40 on a GPU)."""
     resolutions = tuple(resolutions or ((20, 40) if device.startswith("cuda") else (16, 20)))
