@@ -258,9 +258,9 @@ def summary_slip_cylinders(table: dict) -> list:
     if 0.0 in k and 0.001 in k:
         rows.append(("... K at l/a = 0.001 (through the slip friction) / K of the no-slip wall",
                      f"{k[0.001] / k[0.0]:.4f}", "2%"))
-    for n in others:
-        pairs = [(float(r), k_mean(v) / k_mean(runs[first][r])) for r, v in runs[n].items()]
-        rows.append((f"... K at {n} / at {first} per diameter, l/a = " + ", ".join(f"{r:g}" for r, _ in pairs),
+    for coarse, n in zip([first] + others, others):  # each resolution against the one before it
+        pairs = [(float(r), k_mean(v) / k_mean(runs[coarse][r])) for r, v in runs[n].items() if r in runs[coarse]]
+        rows.append((f"... K at {n} / at {coarse} per diameter, l/a = " + ", ".join(f"{r:g}" for r, _ in pairs),
                      " / ".join(f"{q:.4f}" for _, q in pairs), "2%"))
     return rows
 
