@@ -74,8 +74,9 @@ for step in $WHAT; do
         ncu --kernel-name regex:'^force' --launch-skip 3 --launch-count 1 --csv --page raw \
             --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
             --section Occupancy --section LaunchStats \
-            $py -m bench.kernel_times $variant --size 1e6 --steps 5 > $OUT/ncu_force_$variant.csv 2> $OUT/ncu_$variant.err
-        tail -2 $OUT/ncu_$variant.err
+            $py -m bench.kernel_times $variant --size 1e6 --steps 5 > $OUT/ncu_force_${variant//+/_}.csv \
+            2> $OUT/ncu_${variant//+/_}.err  # no '+' in the names of files that come back
+        tail -2 $OUT/ncu_${variant//+/_}.err
       done ;;
     tg3d)
       $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;

@@ -23,9 +23,9 @@ def main(argv=None) -> int:
     wp.config.quiet = True
     wp.config.log_level = wp.LOG_WARNING
     options, scenario, overrides, extra = bench.VARIANTS[args.variant]
-    last = list(inspect.signature(bench.time_warpsph).parameters)[-1]  # terms (or, before v0.2, changes)
+    extras = "terms" if "terms" in inspect.signature(bench.time_warpsph).parameters else "changes"  # before v0.2
     run = {"n_target": int(args.size), "dim": 3, "device": wp.get_device("cuda"), "steps": 3,
-           "options": {**options, "graph": False}, "scenario": scenario, "overrides": overrides, last: extra}
+           "options": {**options, "graph": False}, "scenario": scenario, "overrides": overrides, extras: extra}
     bench.time_warpsph(**run)  # compile and warm up
     wp.timing_begin(cuda_filter=wp.TIMING_KERNEL)
     bench.time_warpsph(**{**run, "steps": args.steps})
