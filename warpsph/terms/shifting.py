@@ -19,6 +19,7 @@ pushed out of the fluid. The shift is not part of a Hamiltonian dynamics, so the
 random stress (kT > 0)."""
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
 import math
 
@@ -52,16 +53,24 @@ def without_normal(du: wp.vec3, normal: wp.vec3) -> wp.vec3:
     return du
 
 
-@wp.func
-def shifting_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    w = kernel_value(p.r, m.kernel)
-    grad_v = p.inv_nj * p.grad_w
-    o.completeness += w * p.inv_nj
-    o.surface_normal -= grad_v
-    o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
-    if not p.solid and s.phase[p.j] != o.phase_i:
-        o.interface_normal -= grad_v
-    return shift_stress(o, p, s, m, c)
+@cache
+def shifting_pair(interfaces: bool):
+    """The pair hook: the kernel sum, the surface normal, the concentration gradient and, with
+    ``interfaces`` (more than one fluid phase), the normal of a fluid-fluid interface."""
+
+    @wp.func(name=f"shifting_pair_{'interfaces' if interfaces else 'one_phase'}")
+    def pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+        w = kernel_value(p.r, m.kernel)
+        grad_v = p.inv_nj * p.grad_w
+        o.completeness += w * p.inv_nj
+        o.surface_normal -= grad_v
+        o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
+        if wp.static(interfaces):
+            if not p.solid and s.phase[p.j] != o.phase_i:
+                o.interface_normal -= grad_v
+        return shift_stress(o, p, s, m, c)
+
+    return pair
 
 
 @wp.func
@@ -119,7 +128,8 @@ class Shifting(Term):
     def hooks(self, model):
         sums = {"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
                 "interface_normal": wp.vec3, **SHIFT_SUMS}
-        return Hooks(sums=sums, begin=shift_begin, pair=shifting_pair, finish=shifting_finish)
+        interfaces = sum(not phase.solid for phase in model.fluid.phases) > 1
+        return Hooks(sums=sums, begin=shift_begin, pair=shifting_pair(interfaces), finish=shifting_finish)
 
     def stages(self, model) -> tuple:
         return (Stage("drift", "drift", "particles", (shifting_drift,)),)
