@@ -89,11 +89,16 @@ def study_value(name: str, text: str, parameter: inspect.Parameter):
     return text
 
 
+def keyword_parameters(compute) -> dict:
+    """{name: inspect.Parameter} of a study's parameters: its keyword arguments with defaults, but ``log``."""
+    return {k: v for k, v in inspect.signature(compute).parameters.items()
+            if v.default is not inspect.Parameter.empty and k != "log"}
+
+
 def study_parameters(compute, settings) -> dict:
     """The keyword parameters that ``--set NAME=VALUE`` strings give ``compute``, checked against
     its signature."""
-    allowed = {k: v for k, v in inspect.signature(compute).parameters.items()
-               if v.default is not inspect.Parameter.empty and k != "log"}
+    allowed = keyword_parameters(compute)
     values = {}
     for setting in settings or ():
         name, sep, text = setting.partition("=")
@@ -107,8 +112,7 @@ def study_parameters(compute, settings) -> dict:
 def provenance(compute, device: str, values: dict) -> dict:
     """Where a table comes from: study parameters (the compute function's defaults, with
     ``values`` set), commit, date, device and its model, warpsph and Warp versions."""
-    parameters = {k: v.default for k, v in inspect.signature(compute).parameters.items()
-                  if v.default is not inspect.Parameter.empty and k != "log"}
+    parameters = {k: v.default for k, v in keyword_parameters(compute).items()}
     return {"commit": commit(), "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "device": device, "device_name": device_name(device), "warpsph": __version__,
             "warp": wp.__version__, "parameters": {**parameters, **values}}
@@ -137,9 +141,9 @@ def read_run(folder: str, scenario) -> dict | None:
 
 def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
     """One run of a study: its results (lists), overrides, wall time (s), steps and the commit that
-    ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a complete run there with the
-    same parameters is read back, a stopped one continues from its checkpoint. ``keep``: copy its
-    H5MD file there (temporary file, then rename)."""
+    ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a
+    complete run there with the same parameters is read back, a stopped one continues from its
+    checkpoint. ``keep``: copy its H5MD file there (temporary file, then rename)."""
     scenario = get_scenario(scenario_name)
     with tempfile.TemporaryDirectory() as tmp:
         folder = os.path.join(_work, run_name(scenario_name, overrides)) if _work else tmp
