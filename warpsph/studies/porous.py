@@ -37,7 +37,7 @@ def cylinder_array(table: dict, device: str, log=print, resolutions: tuple | Non
     every run at Mach number ``mach`` (CYLINDERS_MACH).
     The image route runs where scipy is (its distance transform). ``movie``: keep the finest run's
     file there for a movie. Defaults: 20, 40 and 80 per diameter on a GPU, 20 and 40 on a CPU (80
-    takes 2.5 to 3 hours on one core: ``--set resolutions=20,40,80 --work runs`` lets it span sessions)."""
+    takes hours there: ``--set resolutions=20,40,80 --work runs`` lets it span sessions)."""
     gpu = device.startswith("cuda")
     resolutions = tuple(resolutions or ((20, 40, 80) if gpu else (20, 40)))
     fractions = tuple(fractions if fractions is not None else (0.05, 0.2))
