@@ -48,7 +48,8 @@ def test_study_work_folder_reads_back_and_continues(tmp_path):
         lines = []
         go = dict(out=str(tmp_path / "out"), device="cpu", log=lines.append, work=str(tmp_path / "work"))
         fresh = studies.run_study("work-folder-test", settings=["n_across=16"], **go)["run"]
-        assert fresh["steps"] > 0 and fresh["commit"] and not any("read back" in line for line in lines)
+        assert fresh["steps"] > 0 and fresh["commit"] and not any("read back" in line or "continued" in line
+                                                                  for line in lines)
         again = studies.run_study("work-folder-test", settings=["n_across=16"], **go)["run"]
         assert any("read back" in line for line in lines) and again["steps"] == fresh["steps"]
         assert again["l2_error"] == fresh["l2_error"]
@@ -58,6 +59,7 @@ def test_study_work_folder_reads_back_and_continues(tmp_path):
                    device="cpu", quiet=True, log=lambda *_: None, stop_step=30)
         assert half.path.endswith(".part")
         continued = studies.run_study("work-folder-test", **go)["run"]
+        assert any("continued from the checkpoint" in line for line in lines)
         whole = studies.run_case("poiseuille", {**CASES["poiseuille"], "n_across": "20"}, "cpu", lines.append)
         assert continued["steps"] == whole["steps"] and continued["l2_error"] == whole["l2_error"]
         for bad in (["n_across"], ["width=2"], ["n_across=1,a"], ["n_across=2.5"]):

@@ -155,7 +155,9 @@ def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | 
             log(f"{scenario_name} {overrides}: read back from {folder}")
         else:
             restart = ckpt if saved == params else None
-            if saved is not None and restart is None:
+            if restart is not None:
+                log(f"{scenario_name} {overrides}: continued from the checkpoint in {folder}")
+            elif saved is not None:
                 log(f"{scenario_name} {overrides}: the parameters in {folder} differ; run again")
             res = run(scenario, overrides, out_dir=folder, device=device, restart=restart, quiet=True,
                       log=lambda *_: None)

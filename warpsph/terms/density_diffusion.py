@@ -34,8 +34,8 @@ class DensityDiffusionConstants:
 def density_diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
     if not p.solid:
         k = m.density_diffusion
-        o.dn += density_diffusion_rate(k.coefficient, divide(1.0, o.inv_ni), divide(1.0, p.inv_nj), p.inv_nj, p.r_ij, p.grad_w,
-                                       k.eta2)
+        o.dn += density_diffusion_rate(k.coefficient, divide(1.0, o.inv_ni), divide(1.0, p.inv_nj), p.inv_nj, p.r_ij,
+                                       p.grad_w, k.eta2)
     return o
 
 
