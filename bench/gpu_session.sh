@@ -12,7 +12,9 @@
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
-#   tg3d    the 3D Taylor-Green study (Re = 1600, 64^3 and 128^3) on CUDA
+#   tg3d    the 3D Taylor-Green study (Re = 1600, at $TG3D: default 64,128) on CUDA, its runs kept in
+#           $WORK (default /tmp/work): a call stopped by its limit ($LIMIT s, SIGTERM) is continued by the
+#           next from the checkpoints there, while the machine is held
 #   ensemble  warpsph bench --ensemble: 256 thermal boxes of 4,096 and 64 2D wall drops against one system each
 #   charts  the accuracy-against-speed studies on CUDA: Poiseuille, the 2D drop, the 2D Taylor-Green vortex
 #   cells   the list-free search against the lists at 1e6 and 1e7 (3D box; noise and two phases)
@@ -55,8 +57,9 @@ for step in $WHAT; do
       $py -m warpsph.cli bench --ensemble wall_drop --members 64 --device cuda --steps 100 \
           --out $OUT/ensemble_wall_drop.json 2>&1 | tail -1 | tee -a $OUT/ensemble.txt ;;
     charts)
-      for study in poiseuille-accuracy-speed taylor-green-2d drop-accuracy-speed; do
-        $py -m warpsph.cli validate $study --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee -a $OUT/charts.txt
+      for study in ${CHARTS:-poiseuille-accuracy-speed drop-accuracy-speed taylor-green-2d}; do
+        timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate $study --device cuda --work ${WORK:-/tmp/work} \
+            --out $OUT 2>&1 | grep -v "^Module" | tee -a $OUT/charts.txt
       done ;;
     cells)
       { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
@@ -79,7 +82,8 @@ for step in $WHAT; do
         tail -2 $OUT/ncu_${variant//+/_}.err
       done ;;
     tg3d)
-      $py -m warpsph.cli validate taylor-green-3d --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
+      timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate taylor-green-3d --device cuda --set resolutions=${TG3D:-64,128} \
+          --work ${WORK:-/tmp/work} --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/tg3d.txt ;;
     regularise)
       { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \

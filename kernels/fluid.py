@@ -154,13 +154,14 @@ def extrapolated_wall_pressure(p_f: float, rho_f: float, g: wp.vec3, r_wf: wp.ve
 
 
 @wp.func
-def shift_stress_acceleration(rho_vv_i: wp.vec3, rho_vv_j: wp.vec3, inv_n_i: float, inv_n_j: float, inv_m_i: float,
-                              grad_w: wp.vec3) -> wp.vec3:
-    """Adami, Hu and Adams (2013), eq. 18: (1 / rho) div(rho v (x) du) of particles that drift at
-    v + du, as (1/m_i) sum_j (V_i^2 + V_j^2) (A_i + A_j) / 2 . grad W_ij with V = 1/n and
-    A . grad W = rho v (du . grad W), passed in as rho_vv = rho v (du . grad W_ij) of each
-    particle [kg m^(-d) m/s^2 ...]; antisymmetric per pair, so momentum is conserved."""
-    return (0.5 * (inv_n_i * inv_n_i + inv_n_j * inv_n_j) * inv_m_i) * (rho_vv_i + rho_vv_j)
+def shift_stress_weights(a_i: float, a_j: float, inv_n_i: float, inv_n_j: float, inv_m_i: float) -> wp.vec2:
+    """Adami, Hu and Adams (2013), eq. 18: the pair's share of (1 / rho) div(rho v (x) du) of
+    particles that drift at v + du, (1/m_i) (V_i^2 + V_j^2) (A_i + A_j) / 2 . grad W_ij with
+    V = 1/n and A . grad W = rho v (du . grad W), as c_i v_i + c_j v_j: the weights (c_i, c_j) from
+    a = rho (du . grad W_ij) of each particle [kg m^-d ...]; antisymmetric per pair, so momentum
+    is conserved."""
+    c = 0.5 * (inv_n_i * inv_n_i + inv_n_j * inv_n_j) * inv_m_i
+    return wp.vec2(c * a_i, c * a_j)
 
 
 @wp.func

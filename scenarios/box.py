@@ -38,7 +38,7 @@ def periodic_box(p: dict, *, v_max: float, t_out, v=None, terms=(), seed: int = 
     domain = box_domain(p)
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=v_max / p["mach"], v_max=v_max, seed=seed)
-    model = Model(fluid=fluid, terms=[*fluid_terms(p, nu=p["nu"]), *terms])
+    model = Model(fluid=fluid, terms=[*fluid_terms(p, nu=p["nu"], free_surface=False), *terms])
     particles = {"x": x, "v": np.zeros_like(x) if v is None else v}
     return Setup(particles=particles, model=model, domain=domain, t_out=tuple(t_out), dt=p["dt"])
 

@@ -100,7 +100,7 @@ def setup(p: dict) -> Setup:
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"], sound_speed=sound,
                   v_max=p["U"])
     nu = p["U"] * p["L"] / p["Re"]
-    terms = fluid_terms(p, nu=nu)
+    terms = fluid_terms(p, nu=nu, free_surface=False)
     if p["transport"] > 0:
         terms.append(TransportVelocity(p_background=p["transport"] * p["rho0"] * sound ** 2,
                                        stress=p["transport_stress"]))

@@ -18,8 +18,9 @@ def evaluate(name, q_values, device):
     @wp.kernel(module="unique")
     def eval_shape(q: wp.array(dtype=float), f: wp.array(dtype=float), df: wp.array(dtype=float)):
         i = wp.tid()
-        f[i] = wp.static(k.shape)(q[i])
-        df[i] = wp.static(k.shape_dq)(q[i])
+        shape = wp.static(k.shape)(q[i])
+        f[i] = shape[0]
+        df[i] = shape[1]
 
     q = wp.array(np.asarray(q_values, dtype=np.float32), dtype=float, device=device)
     f = wp.zeros_like(q)

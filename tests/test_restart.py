@@ -10,12 +10,16 @@ from warpsph.scenarios import get_scenario
 
 CASES = {"poiseuille": {"n_across": "20", "t_out": "0.01,0.02"},  # 64 steps in two output intervals
          # the vortex carries particles across cells: the list builds after the checkpoint re-sort them
-         "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05"}}  # 336 steps
+         "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05"},  # 336 steps
+         # the last force pass's dn/dt and the last drift's shift are part of the state (the next step reads them)
+         "taylor_green,shifting": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05",
+                                   "shifting": "1.5", "density": "continuity"}}
 
 
-@pytest.mark.parametrize("name,search", [("poiseuille", "lists"), ("taylor_green", "lists"), ("taylor_green", "cells")])
+@pytest.mark.parametrize("name,search", [("poiseuille", "lists"), ("taylor_green", "lists"), ("taylor_green", "cells"),
+                                         ("taylor_green,shifting", "lists")])
 def test_restart_continues_bitwise(tmp_path, name, search):
-    sc, PARAMS = get_scenario(name), CASES[name]
+    sc, PARAMS = get_scenario(name.split(",")[0]), CASES[name]
     quiet = {"device": "cpu", "quiet": True, "log": lambda *_: None, "search": search}
     full = run(sc, PARAMS, out_dir=str(tmp_path / "full"), **quiet)
     half = run(sc, PARAMS, out_dir=str(tmp_path / "half"), stop_step=full.steps // 2, **quiet)

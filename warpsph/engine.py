@@ -27,7 +27,7 @@ from warpsph.kernels.geometry import Box
 from warpsph.kernels.passes import (array_pass, chain, fluid_particles, neighbour_pass, particle_pass, solid_particles,
                                     structure)
 from warpsph.kernels.philox import pair_noise, vec2u
-from warpsph.kernels.smoothing import get_kernel, kernel_gradient, kernel_value
+from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
 from warpsph.params import ParameterError
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
@@ -46,6 +46,7 @@ CORE_SUMS = {"i": wp.int32,
 CORE_PAIR = {"j": wp.int32,
              "r_ij": wp.vec3,  # x_i - x_j, minimum image [m]
              "r": float,  # |r_ij| [m]
+             "w": float,  # W_ij [1/m^d] (the compiler drops it where no term reads it)
              "grad_w": wp.vec3,  # grad W_ij at x_i [1/m^(d+1)]
              "v_ij": wp.vec3,  # v_i - v_j as i sees j [m/s]
              "inv_nj": float,  # 1 / n_j as i sees j [m^d]
@@ -192,7 +193,9 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         p.j = j
         p.r_ij = r_ij
         p.r = r
-        p.grad_w = kernel_gradient(r_ij, r, m.kernel)
+        shape = kernel_shape(r, m.kernel)
+        p.w = value_of(shape, m.kernel)
+        p.grad_w = gradient_of(shape, r_ij, r, m.kernel)
         return p
 
     @wp.func(module=module, name="force_pair")

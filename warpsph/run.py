@@ -370,7 +370,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     final = save_checkpoint(step, t)
     migrated = part.migrations()
     if rank == 0:
-        set_status("running", checkpoint_step=step, wall_time=wall, **({"migrated": migrated} if comm is not None else {}))
+        set_status("running", checkpoint_step=step, wall_time=wall, timed_steps=step - start_step,
+                   **({"migrated": migrated} if comm is not None else {}))
         for k, writer in enumerate(writers):
             if scenario.analyse is not None:
                 writer.flush()

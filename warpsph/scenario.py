@@ -84,17 +84,18 @@ COMMON = {  # parameters every fluid scenario shares
 }
 
 
-def fluid_terms(p: dict, *, nu: float, p_background: float = 0.0) -> list:
+def fluid_terms(p: dict, *, nu: float, p_background: float = 0.0, free_surface: bool = True) -> list:
     """The terms of the COMMON parameters: pressure (``eos``), viscosity (``nu`` [m^2/s], none at
     0; ``viscous_renormalise``), the density method (``density``) and, where their coefficients
-    are > 0, particle shifting (``shifting``) and density diffusion (``delta``)."""
+    are > 0, particle shifting (``shifting``; ``free_surface``: whether the scene may have one)
+    and density diffusion (``delta``)."""
     terms = [Pressure(eos=p["eos"], p_background=p_background)]
     if nu > 0:
         terms.append(Viscosity(nu=nu, renormalise=p["viscous_renormalise"]))
     if p["density"] == "continuity":
         terms.append(Continuity())
     if p["shifting"] > 0:
-        terms.append(Shifting(coefficient=p["shifting"]))
+        terms.append(Shifting(coefficient=p["shifting"], free_surface=free_surface))
     if p["delta"] > 0:
         if p["density"] != "continuity":
             raise ParameterError(f"parameter 'delta' = {p['delta']!r}: density diffusion acts on the continuity "

@@ -127,21 +127,22 @@ def run_name(scenario: str, overrides: dict) -> str:
 
 
 def read_run(folder: str, scenario) -> dict | None:
-    """The results, wall time (s, of its last stretch) and steps of the complete run of ``scenario``
-    in ``folder``, or None."""
+    """The results, wall time (s) and steps of the complete run of ``scenario`` in ``folder``, and
+    its time per step (s, of its last stretch: a continued run's), or None."""
     path = os.path.join(folder, f"{scenario.name}.h5")
     if not os.path.exists(path):
         return None
     with h5py.File(path, "r") as f:
         attrs = f["parameters"].attrs
         out = {k: np.asarray(f["results"][k][()]).tolist() for k in f["results"]}
-        out.update(wall_s=float(attrs["wall_time"]), steps=int(attrs["checkpoint_step"]))
+        out.update(wall_s=float(attrs["wall_time"]), steps=int(attrs["checkpoint_step"]),
+                   step_s=float(attrs["wall_time"]) / max(int(attrs.get("timed_steps", attrs["checkpoint_step"])), 1))
     return out
 
 
 def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
-    """One run of a study: its results (lists), overrides, wall time (s), steps and the commit that
-    ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a
+    """One run of a study: its results (lists), overrides, wall time (s), steps, time per step (s)
+    and the commit that ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a
     complete run there with the same parameters is read back, a stopped one continues from its
     checkpoint. ``keep``: copy its H5MD file there (temporary file, then rename)."""
     scenario = get_scenario(scenario_name)
@@ -159,10 +160,11 @@ def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | 
                 log(f"{scenario_name} {overrides}: continued from the checkpoint in {folder}")
             elif saved is not None:
                 log(f"{scenario_name} {overrides}: the parameters in {folder} differ; run again")
+            first = read_checkpoint(restart)[1] if restart else 0
             res = run(scenario, overrides, out_dir=folder, device=device, restart=restart, quiet=True,
                       log=lambda *_: None)
             out = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in res.results.items()}
-            out.update(wall_s=res.wall_time, steps=res.steps)
+            out.update(wall_s=res.wall_time, steps=res.steps, step_s=res.wall_time / max(res.steps - first, 1))
         out.update(overrides=overrides, commit=commit())
         if os.path.exists(setup):  # a particle flow's set-up names the commit that ran it
             with open(setup, "rb") as f:

@@ -188,7 +188,7 @@ register("slip-channels-order", partial(slip_channels, ratios=(0.1,), h_over_dx=
 
 
 def slip_cylinders(table: dict, device: str, log=print, ratios=(0.0, 0.001, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0),
-                   resolutions=None, second=(0.1, 1.0, 10.0), t_end: float = 12000.0, frames: int = 30,
+                   resolutions: tuple | None = None, second=(0.1, 1.0, 10.0), t_end: float = 12000.0, frames: int = 30,
                    free: bool = True):
     """The square array of cylinders of the solids issue (c = 0.1257) with Navier walls: K against
     l / a for l / a in ``ratios`` (0: the no-slip wall) and free slip (l = inf, beta = 0) at the

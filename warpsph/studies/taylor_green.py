@@ -13,11 +13,10 @@ import numpy as np
 
 from warpsph.analytic import taylor_green_seeded
 from warpsph.measure import convergence_order
-from warpsph.run import run, solver_for
-from warpsph.scenarios import get_scenario
+from warpsph.run import solver_for
 from warpsph.scenarios.taylor_green import mode_amplitude
 from warpsph.solver import InstabilityError
-from warpsph.studies import register
+from warpsph.studies import register, run_case
 
 # the kernel and start of the regularised runs: Wendland C2 with support 4.5 dx (h = 2.25 dx, the
 # smallest L2 error of the taylor-green-smoothing study; delta+-SPH takes 4 dx), and the lattice
@@ -34,17 +33,13 @@ VARIANTS = {"plain, quintic h = dx": {},
             "shifting, h = 3 dx": {**SETTING, "h_over_dx": 3.0, "shifting": 1.5}}
 
 
-def decay_run(overrides: dict, device: str) -> dict:
-    """A taylor_green run: its results as lists, its wall time [s], or the fault that stopped it."""
-    with tempfile.TemporaryDirectory() as tmp:
-        try:
-            res = run(get_scenario("taylor_green"), overrides, out_dir=tmp, device=device, quiet=True,
-                      log=lambda *_: None)
-        except InstabilityError as e:
-            return {"fault": str(e).split(";")[0]}
-    out = {k: np.asarray(v).tolist() for k, v in res.results.items()}
-    out["wall_s"] = res.wall_time
-    return out
+def decay_run(overrides: dict, device: str, log=lambda *_: None) -> dict:
+    """A taylor_green run (``run_case``: kept and continued under ``--work``): its results as
+    lists, its wall time [s], or the fault that stopped it."""
+    try:
+        return run_case("taylor_green", overrides, device, log)
+    except InstabilityError as e:
+        return {"fault": str(e).split(";")[0]}
 
 
 def taylor_green_2d(table: dict, device: str, log=print, Re: float = 100.0, n_side: int = 50, outputs: int = 20,
@@ -317,23 +312,25 @@ register("taylor-green-smoothing", taylor_green_smoothing, chart_taylor_green_sm
 REFERENCE_PEAK_3D = (0.0127, 9.0)
 
 
-def taylor_green_3d(table: dict, device: str, log=print, Re: float = 1600.0, resolutions=None, t_end: float = 12.0,
+def taylor_green_3d(table: dict, device: str, log=print, Re: float = 1600.0, resolutions: tuple | None = None,
+                    t_end: float = 12.0,
                     outputs: int = 48, variant: str = "shifting", h_over_dx: float = 2.0):
     """The 3D vortex at Re = 1600 to t_end L / V0 at each resolution (particles along the box side
     2 pi L): E(t), -dE/dt and its peak against the spectral DNS's. ``variant`` at ``h_over_dx``
     (support 4 dx: 270 neighbours, where the 2D setting's 4.5 dx would take 380). ``resolutions``
-    default to 24 and 32 on a CPU, 64 and 128 on a GPU (256^3 takes about 16,000 steps:
-    checkpointed calls of ``warpsph run taylor_green --set dim=3 --set n_side=256 ... --restart``)."""
+    default to 24 and 32 on a CPU, 64 and 128 on a GPU (256^3 takes about 16,000 steps: under
+    ``--work DIR`` a call stopped by its time limit leaves a checkpoint that the next continues)."""
     for n in resolutions or ((64, 128) if device.startswith("cuda") else (24, 32)):
         r = table.setdefault("runs", {})[str(n)] = decay_run(
             {"dim": 3, "Re": Re, "n_side": n, "t_end": t_end, "outputs": outputs, **VARIANTS[variant],
-             "h_over_dx": h_over_dx}, device)
+             "h_over_dx": h_over_dx}, device, log)
         if "fault" in r:
             log(f"{n}^3: {r['fault']}")
             continue
         k = int(np.argmax(r["dissipation"]))
         r["peak"] = [r["dissipation"][k], r["dissipation_time"][k]]
-        log(f"{n}^3: peak -dE/dt {r['peak'][0]:.5f} at t = {r['peak'][1]:.2f} ({r['wall_s']:.0f} s)")
+        log(f"{n}^3: peak -dE/dt {r['peak'][0]:.5f} at t = {r['peak'][1]:.2f} ({r['steps']} steps, "
+            f"{1e3 * r['step_s']:.1f} ms per step of {n ** 3} particles)")
 
 
 def summary_taylor_green_3d(table: dict) -> list:
@@ -344,8 +341,16 @@ def summary_taylor_green_3d(table: dict) -> list:
         if "peak" not in r:
             rows.append((what, r.get("fault", "did not reach the peak"), f"within 10% of {rate:g}; of {time:g}"))
             continue
+        speed = f"; {1e3 * r['step_s']:.1f} ms per step of {int(n) ** 3} particles" if "step_s" in r else ""
         rows.append((what, f"{r['peak'][0]:.4f} ({100 * (r['peak'][0] / rate - 1):+.0f}%); {r['peak'][1]:.2f} "
-                     f"({100 * (r['peak'][1] / time - 1):+.0f}%)", f"within 10% of {rate:g}; of {time:g} (256^3)"))
+                     f"({100 * (r['peak'][1] / time - 1):+.0f}%){speed}", f"within 10% of {rate:g}; of {time:g} (256^3)"))
+    peaks = [(int(n), r["peak"]) for n, r in table["runs"].items() if "peak" in r]
+    if len(peaks) > 1:
+        errors = [(n, abs(p[0] / rate - 1), abs(p[1] / time - 1)) for n, p in sorted(peaks)]
+        falls = all(b[1] < a[1] and b[2] < a[2] for a, b in zip(errors, errors[1:]))
+        rows.append(("Taylor-Green 3D: error of the peak rate; of its time, against resolution",
+                     ", ".join(f"{n}^3: {100 * e:.0f}%; {100 * t:.0f}%" for n, e, t in errors)
+                     + (" (falls)" if falls else " (does not fall)"), "falls with resolution"))
     return rows
 
 

@@ -27,7 +27,7 @@ def continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
 @wp.func
 def shifted_continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
     # dn_i/dt = sum_j (v_i + du_i - v_j - du_j) . grad W_ij (du_j = 0 for a solid)
-    o.dn += wp.dot(p.v_ij + o.du_i - s.shift_velocity[p.j], p.grad_w)
+    o.dn += wp.dot(p.v_ij, p.grad_w) + wp.dot(o.du_i, p.grad_w) - wp.dot(s.shift_velocity[p.j], p.grad_w)
     return o
 
 
@@ -44,7 +44,7 @@ class Continuity(Term):
 
     name = "continuity"
     fields = (Field("n", float, "m-d", "number density", halo="density", output="number_density"),
-              Field("dndt", float, "m-d s-1", "dn/dt of the last force pass", primary=False))
+              Field("dndt", float, "m-d s-1", "dn/dt of the last force pass (checkpointed: the next step takes it)"))
 
     def key(self, model) -> tuple:
         return (shifted(model),)

@@ -57,7 +57,7 @@ class Diffusion(Term):
 
     name = "diffusion"
     fields = (Field("conc", float, "", "solute mass fraction C", halo="drift", output="concentration"),
-              Field("dcdt", float, "s-1", "dC/dt of the last force pass", primary=False))
+              Field("dcdt", float, "s-1", "dC/dt of the last force pass (checkpointed: the next step takes it)"))
     Constants = DiffusionConstants
 
     diffusivity: float = 0.0  # D [m^2/s]

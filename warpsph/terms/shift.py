@@ -7,13 +7,14 @@ from typing import Any
 
 import warp as wp
 
-from warpsph.kernels.fluid import shift_stress_acceleration
+from warpsph.kernels.fluid import shift_stress_weights
 from warpsph.kernels.integrate import move
 from warpsph.terms import Field
 
-# du of the fluid's drift, v~ - v, set by the drift and read by the next force pass (0 for solids)
+# du of the fluid's drift, v~ - v, set by the drift and read by the next force pass (0 for solids);
+# checkpointed, so that a restart continues bit for bit
 SHIFT_VELOCITY = Field("shift_velocity", wp.vec3, "m s-1", "the drift velocity less v of the last drift",
-                       primary=False, halo="drift")
+                       halo="drift")
 SHIFT_SUMS = {"du_i": wp.vec3}  # the force pass's du of particle i (set by shift_begin)
 
 
@@ -25,12 +26,11 @@ def shift_begin(o: Any, i: int, s: Any, m: Any, c: Any):
 
 @wp.func
 def shift_stress(o: Any, p: Any, s: Any, m: Any, c: Any):
-    # (1 / rho) div(rho v (x) du): Adami et al. 2013, eq. 18
-    rho_vv_j = wp.vec3(0.0)
-    if not p.solid:
-        rho_vv_j = (s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w)) * (o.vi - p.v_ij)
-    rho_vv_i = (s.rho[o.i] * wp.dot(o.du_i, p.grad_w)) * o.vi
-    o.acc += shift_stress_acceleration(rho_vv_i, rho_vv_j, o.inv_ni, p.inv_nj, o.inv_mi, p.grad_w)
+    # (1 / rho) div(rho v (x) du): Adami et al. 2013, eq. 18 (du_j = 0 for a solid)
+    weights = shift_stress_weights(s.rho[o.i] * wp.dot(o.du_i, p.grad_w),
+                                   s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w), o.inv_ni, p.inv_nj, o.inv_mi)
+    o.acc += weights[0] * o.vi
+    o.acc += weights[1] * s.v[p.j]
     return o
 
 

@@ -15,7 +15,8 @@ the tangential part of du (Lind et al. 2012, section 3.2): within r_c of a fluid
 (where i has neighbours of another phase; the normal is their colour gradient), so that particles
 do not cross it, and within about r_c of a free surface (where i's kernel is not filled, sum_j
 W_ij V_j + W(0) / n_i < 0.97; the normal is the gradient of that sum), so that particles are not
-pushed out of the fluid. The shift is not part of a Hamiltonian dynamics, so the term refuses the
+pushed out of the fluid; a scene without one (``free_surface = False``: a periodic box, a filled
+channel) compiles that test out. The shift is not part of a Hamiltonian dynamics, so the term refuses the
 random stress (kT > 0)."""
 
 from dataclasses import dataclass
@@ -26,7 +27,7 @@ import math
 import warp as wp
 
 from warpsph.kernels.fluid import shifting_weight
-from warpsph.kernels.smoothing import get_kernel, kernel_value
+from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
 from warpsph.terms import Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
@@ -54,37 +55,45 @@ def without_normal(du: wp.vec3, normal: wp.vec3) -> wp.vec3:
 
 
 @cache
-def shifting_pair(interfaces: bool):
-    """The pair hook: the kernel sum, the surface normal, the concentration gradient and, with
-    ``interfaces`` (more than one fluid phase), the normal of a fluid-fluid interface."""
+def shifting_pair(interfaces: bool, free_surface: bool):
+    """The pair hook: the concentration gradient, with ``free_surface`` the kernel sum and the
+    surface normal, and with ``interfaces`` (more than one fluid phase) the normal of a fluid-fluid
+    interface."""
 
-    @wp.func(name=f"shifting_pair_{'interfaces' if interfaces else 'one_phase'}")
+    @wp.func(name=f"shifting_pair_{int(interfaces)}{int(free_surface)}")
     def pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-        w = kernel_value(p.r, m.kernel)
-        grad_v = p.inv_nj * p.grad_w
-        o.completeness += w * p.inv_nj
-        o.surface_normal -= grad_v
-        o.concentration_gradient += shifting_weight(w, m.shifting.inv_w_dx) * grad_v
+        if wp.static(free_surface):
+            o.completeness += p.w * p.inv_nj
+            o.surface_normal -= p.inv_nj * p.grad_w
+        o.concentration_gradient += (shifting_weight(p.w, m.shifting.inv_w_dx) * p.inv_nj) * p.grad_w
         if wp.static(interfaces):
             if not p.solid and s.phase[p.j] != o.phase_i:
-                o.interface_normal -= grad_v
+                o.interface_normal -= p.inv_nj * p.grad_w
         return shift_stress(o, p, s, m, c)
 
     return pair
 
 
-@wp.func
-def shifting_finish(o: Any, i: int, s: Any, m: Any, c: Any):
-    # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j; tangential near a surface or an interface; capped
-    du = -m.shifting.diffusivity * o.concentration_gradient
-    du = without_normal(du, o.interface_normal)
-    if o.completeness + m.shifting.w0 * o.inv_ni < wp.static(SURFACE_COMPLETENESS):
-        du = without_normal(du, o.surface_normal)
-    speed = wp.length(du)
-    if speed > m.shifting.du_max:
-        du = du * (m.shifting.du_max / speed)
-    s.shift[i] = du
-    return o
+@cache
+def shifting_finish(free_surface: bool):
+    """The finish hook: du from the concentration gradient, tangential near an interface and, with
+    ``free_surface``, near a free surface; capped."""
+
+    @wp.func(name=f"shifting_finish_{int(free_surface)}")
+    def finish(o: Any, i: int, s: Any, m: Any, c: Any):
+        # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j; tangential near a surface or an interface; capped
+        du = -m.shifting.diffusivity * o.concentration_gradient
+        du = without_normal(du, o.interface_normal)
+        if wp.static(free_surface):
+            if o.completeness + m.shifting.w0 * o.inv_ni < wp.static(SURFACE_COMPLETENESS):
+                du = without_normal(du, o.surface_normal)
+        speed = wp.length(du)
+        if speed > m.shifting.du_max:
+            du = du * (m.shifting.du_max / speed)
+        s.shift[i] = du
+        return o
+
+    return finish
 
 
 @wp.func
@@ -102,6 +111,7 @@ class Shifting(Term):
     Constants = ShiftingConstants
 
     coefficient: float = 2.0  # A: du = -A h v_max grad C
+    free_surface: bool = True  # the scene may have a free surface (False: a box filled with fluid, a channel)
 
     def check(self, model):
         if not (math.isfinite(self.coefficient) and 0 < self.coefficient <= 10):
@@ -120,16 +130,22 @@ class Shifting(Term):
         w = kernel.norm(f.dim, f.h)
         k = ShiftingConstants()
         k.diffusivity = self.coefficient * f.h * f.v_max
-        k.inv_w_dx = 1.0 / (w * kernel.shape(f.dx / kernel.support(f.h)))
-        k.w0 = w * kernel.shape(0.0)
+        k.inv_w_dx = 1.0 / (w * kernel.shape(f.dx / kernel.support(f.h))[0])
+        k.w0 = w * kernel.shape(0.0)[0]
         k.du_max = SHIFT_CAP * f.v_max
         return k
 
-    def hooks(self, model):
-        sums = {"completeness": float, "surface_normal": wp.vec3, "concentration_gradient": wp.vec3,
-                "interface_normal": wp.vec3, **SHIFT_SUMS}
+    def key(self, model) -> tuple:
         interfaces = sum(not phase.solid for phase in model.fluid.phases) > 1
-        return Hooks(sums=sums, begin=shift_begin, pair=shifting_pair(interfaces), finish=shifting_finish)
+        return (interfaces, self.free_surface)
+
+    def hooks(self, model):
+        sums = {"concentration_gradient": wp.vec3, "interface_normal": wp.vec3, **SHIFT_SUMS}
+        if self.free_surface:
+            sums.update(completeness=float, surface_normal=wp.vec3)
+        interfaces, free_surface = self.key(model)
+        return Hooks(sums=sums, begin=shift_begin, pair=shifting_pair(interfaces, free_surface),
+                     finish=shifting_finish(free_surface))
 
     def stages(self, model) -> tuple:
         return (Stage("drift", "drift", "particles", (shifting_drift,)),)
