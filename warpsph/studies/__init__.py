@@ -127,8 +127,8 @@ def run_name(scenario: str, overrides: dict) -> str:
 
 
 def read_run(folder: str, scenario) -> dict | None:
-    """The results, wall time (s) and steps of the complete run of ``scenario`` in ``folder``, and
-    its time per step (s, of its last stretch: a continued run's), or None."""
+    """The results, steps, wall time and time per step (s, of its last stretch: a continued run's)
+    of the complete run of ``scenario`` in ``folder``, or None."""
     path = os.path.join(folder, f"{scenario.name}.h5")
     if not os.path.exists(path):
         return None
