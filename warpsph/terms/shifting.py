@@ -15,8 +15,8 @@ the tangential part of du (Lind et al. 2012, section 3.2): within r_c of a fluid
 (where i has neighbours of another phase; the normal is their colour gradient), so that particles
 do not cross it, and within about r_c of a free surface (where i's kernel is not filled, sum_j
 W_ij V_j + W(0) / n_i < 0.97; the normal is the gradient of that sum), so that particles are not
-pushed out of the fluid; a scene without one (``free_surface = False``: a periodic box, a filled
-channel) compiles that test out. The shift is not part of a Hamiltonian dynamics, so the term refuses the
+pushed out of the fluid; a scene without one (``free_surface = False``: the periodic boxes filled
+with fluid) compiles that test out. The shift is not part of a Hamiltonian dynamics, so the term refuses the
 random stress (kT > 0)."""
 
 from dataclasses import dataclass
@@ -111,7 +111,7 @@ class Shifting(Term):
     Constants = ShiftingConstants
 
     coefficient: float = 2.0  # A: du = -A h v_max grad C
-    free_surface: bool = True  # the scene may have a free surface (False: a box filled with fluid, a channel)
+    free_surface: bool = True  # the scene may have a free surface (False: a periodic box filled with fluid)
 
     def check(self, model):
         if not (math.isfinite(self.coefficient) and 0 < self.coefficient <= 10):
