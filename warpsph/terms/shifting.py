@@ -16,8 +16,8 @@ the tangential part of du (Lind et al. 2012, section 3.2): within r_c of a fluid
 do not cross it, and within about r_c of a free surface (where i's kernel is not filled, sum_j
 W_ij V_j + W(0) / n_i < 0.97; the normal is the gradient of that sum), so that particles are not
 pushed out of the fluid; a scene without one (``free_surface = False``: the periodic boxes filled
-with fluid) compiles that test out. The shift is not part of a Hamiltonian dynamics, so the term refuses the
-random stress (kT > 0)."""
+with fluid) compiles that test out. The shift is not part of a Hamiltonian dynamics, so the term
+refuses the random stress (kT > 0)."""
 
 from dataclasses import dataclass
 from functools import cache
