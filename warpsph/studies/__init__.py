@@ -142,9 +142,10 @@ def read_run(folder: str, scenario) -> dict | None:
 
 def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | None = None) -> dict:
     """One run of a study: its results (lists), overrides, wall time (s), steps, time per step (s)
-    and the commit that ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files stay in DIR: a
-    complete run there with the same parameters is read back, a stopped one continues from its
-    checkpoint. ``keep``: copy its H5MD file there (temporary file, then rename)."""
+    and the commit that ran it (or last continued it). Under ``run_study(..., work=DIR)`` its files
+    stay in DIR: a complete run there with the same parameters is read back, a stopped one
+    continues from its checkpoint. ``keep``: copy its H5MD file there (temporary file, then
+    rename)."""
     scenario = get_scenario(scenario_name)
     with tempfile.TemporaryDirectory() as tmp:
         folder = os.path.join(_work, run_name(scenario_name, overrides)) if _work else tmp

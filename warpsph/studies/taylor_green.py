@@ -343,7 +343,8 @@ def summary_taylor_green_3d(table: dict) -> list:
             continue
         speed = f"; {1e3 * r['step_s']:.1f} ms per step of {int(n) ** 3} particles" if "step_s" in r else ""
         rows.append((what, f"{r['peak'][0]:.4f} ({100 * (r['peak'][0] / rate - 1):+.0f}%); {r['peak'][1]:.2f} "
-                     f"({100 * (r['peak'][1] / time - 1):+.0f}%){speed}", f"within 10% of {rate:g}; of {time:g} (256^3)"))
+                     f"({100 * (r['peak'][1] / time - 1):+.0f}%){speed}",
+                     f"within 10% of {rate:g}; of {time:g} (256^3)"))
     peaks = [(int(n), r["peak"]) for n, r in table["runs"].items() if "peak" in r]
     if len(peaks) > 1:
         errors = [(n, abs(p[0] / rate - 1), abs(p[1] / time - 1)) for n, p in sorted(peaks)]
