@@ -42,6 +42,19 @@ class NeighbourCells:
     cells: Cells
 
 
+@wp.struct
+class Near:
+    """What a pass reads of a neighbour j, in one 32-byte record per particle: the state's x, n, v
+    and P are strided views into an array of these (warpsph.state), so that a pass that reads
+    ``s.near[j]`` computes j's address once for the four (about 18 instructions fewer per pair in
+    the force pass, sm_90) where four arrays took four."""
+
+    x: wp.vec3  # position [m]
+    n: float  # number density [1/m^d]
+    v: wp.vec3  # velocity [m/s]
+    p: float  # pressure [Pa]
+
+
 @dataclass(frozen=True)
 class PassTypes:
     """The struct types every kernel of a model takes: particle arrays, constants, control."""
@@ -96,6 +109,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
             o = pair(o, i, j, r_ij, r, s, m, c)
         finish(o, i, s, m, c, out)
 
+    A particle struct with a ``near`` record array (``Near``) gives the candidates' positions from it.
     ``search``: the candidates j are i's Verlet list ("lists"), or the particles of the cells that
     come within the search radius of i's position at the last build ("cells": no list in memory;
     a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
@@ -106,6 +120,13 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     if search not in SEARCHES:
         raise ValueError(f"neighbour search {search!r}: must be one of {tuple(SEARCHES)}")
     Neighbours = SEARCHES[search]
+    packed = "near" in Particles.vars  # j's position from its record (Near)
+
+    @wp.func(module=module, name=f"{name}_position")
+    def position(s: Particles, j: int) -> wp.vec3:
+        if wp.static(packed):
+            return s.near[j].x
+        return s.x[j]
 
     @wp.kernel(module=module, name=name, enable_backward=False, cuda_max_registers=max_registers)
     def kernel(nl: Neighbours, s: Particles, m: Constants, c: Control, out: wp.array(dtype=out_dtype)):
@@ -119,7 +140,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                     j = nl.nbr[k, cl] & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
                     if j == i:  # a cluster's list holds its own members
                         continue
-                    r_ij = minimum_image(xi - s.x[j], m.box)
+                    r_ij = minimum_image(xi - position(s, j), m.box)
                     r = root(wp.dot(r_ij, r_ij))
                     if r >= m.kernel.support:
                         continue
@@ -142,7 +163,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                                 j = place & 0x7FFFFFFF  # as the list's j: the mask spares the negative-index wrap
                                 if j == i:
                                     continue
-                                r_ij = minimum_image(xi - s.x[j], m.box)
+                                r_ij = minimum_image(xi - position(s, j), m.box)
                                 r = root(wp.dot(r_ij, r_ij))
                                 if r >= m.kernel.support:
                                     continue

@@ -24,8 +24,8 @@ import warp as wp
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box
-from warpsph.kernels.passes import (array_pass, chain, fluid_particles, neighbour_pass, particle_pass, solid_particles,
-                                    structure)
+from warpsph.kernels.passes import (Near, array_pass, chain, fluid_particles, neighbour_pass, particle_pass,
+                                    solid_particles, structure)
 from warpsph.kernels.philox import pair_noise, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
 from warpsph.params import ParameterError
@@ -88,9 +88,9 @@ class Kernels:
 def fluid_view(p: Any, o: Any, s: Any, m: Any):
     """Neighbour j as it is, a fluid particle."""
     j = p.j
-    p.inv_nj = divide(1.0, s.n[j])
-    p.p_j = s.p[j]
-    p.v_ij = o.vi - s.v[j]
+    p.inv_nj = divide(1.0, s.near[j].n)
+    p.p_j = s.near[j].p
+    p.v_ij = o.vi - s.near[j].v
     return p
 
 
@@ -124,7 +124,9 @@ def make_types(model, hooks) -> Types:
                  "phase_solid": wp.array(dtype=wp.int32),  # per phase: 1 for a solid
                  "phase_rho0": wp.array(dtype=float)}  # per phase: reference density [kg/m^d]
     constants.update({t.name: t.Constants for t in model.terms if t.Constants is not None})
-    return Types(Particles=structure("Particles", {f.name: wp.array(dtype=f.dtype) for f in model.fields}),
+    particles = {f.name: wp.array(dtype=f.dtype) for f in model.fields}
+    particles["near"] = wp.array(dtype=Near)  # x, n, v, P of each particle in one record (warpsph.state)
+    return Types(Particles=structure("Particles", particles),
                  Constants=structure("Constants", constants), Control=structure("Control", CONTROL),
                  Sums=structure("Sums", sums), Pair=structure("Pair", pair))
 

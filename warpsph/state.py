@@ -1,13 +1,18 @@
 """Particle state: one ``wp.array`` per field of the model (warpsph.model), one entry per particle
-(fluid and solid), on one device.
+(fluid and solid), on one device. x, n, v and P are strided views into one array of 32-byte
+records (``near``, kernels.passes.Near), which the passes read of a neighbour at one address.
 
 Positions are float32 vec3 in every dimension (2D runs keep z = 0). ``pid`` is a persistent
 particle id kept through any reordering; random numbers are keyed by it. ``phase`` indexes the
 model's phases. The fields a model's terms do not need are not allocated.
 """
 
+import ctypes
+
 import numpy as np
 import warp as wp
+
+from warpsph.kernels.passes import Near
 
 NUMPY = {wp.vec3: (np.float32, 3), wp.vec2: (np.float32, 2), float: (np.float32, 1), wp.float32: (np.float32, 1), wp.int32: (np.int32, 1)}
 
@@ -17,12 +22,29 @@ def host_shape(field, count: int) -> tuple:
     return (count, comps) if comps > 1 else (count,)
 
 
-class State:
-    """The particle arrays of a model's ``fields``, as attributes (``state.x``)."""
+def allocate(fields, count: int, device) -> tuple:
+    """(arrays, near): a zero array of ``count`` per field, those of ``Near``'s fields as views into
+    ``near``, one record per particle (None where the fields are not all there)."""
+    packed = set(Near.vars) <= {f.name for f in fields}  # the core fields (warpsph.model): always, in a fluid model
+    near = wp.zeros(count, dtype=Near, device=device) if packed else None
+    arrays = {}
+    for f in fields:
+        if packed and f.name in Near.vars:
+            arrays[f.name] = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
+                                      shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
+        else:
+            arrays[f.name] = wp.zeros(count, dtype=f.dtype, device=device)
+    return arrays, near
 
-    def __init__(self, fields, arrays: dict):
+
+class State:
+    """The particle arrays of a model's ``fields``, as attributes (``state.x``), and ``near``, the
+    records that x, n, v and P are views into."""
+
+    def __init__(self, fields, arrays: dict, near=None):
         self.fields = tuple(fields)
         self.arrays = arrays
+        self.near = near
         self.count = arrays["x"].shape[0]
         self.device = arrays["x"].device
 
@@ -42,26 +64,22 @@ class State:
         if unknown:
             raise ValueError(f"initial state: fields {unknown} are not fields of the model ({', '.join(sorted(names))})")
         count = len(host["x"])
-        arrays = {}
+        state = cls.zeros(fields, count, device)
         for f in fields:
-            shape = host_shape(f, count)
             if f.name in host:
-                values = np.ascontiguousarray(np.asarray(host[f.name], dtype=NUMPY[f.dtype][0]).reshape(shape))
+                state.arrays[f.name].assign(np.asarray(host[f.name], dtype=NUMPY[f.dtype][0]).reshape(host_shape(f, count)))
             elif f.name == "pid":
-                values = np.arange(count, dtype=np.int32)
-            else:
-                values = np.zeros(shape, dtype=NUMPY[f.dtype][0])
-            arrays[f.name] = wp.array(values, dtype=f.dtype, device=device)
-        return cls(fields, arrays)
+                state.pid.assign(np.arange(count, dtype=np.int32))
+        return state
 
     @classmethod
     def zeros(cls, fields, count: int, device) -> "State":
         """A state of ``count`` particles, every field zero, made on ``device`` (no host copy)."""
-        return cls(fields, {f.name: wp.zeros(count, dtype=f.dtype, device=device) for f in fields})
+        return cls(fields, *allocate(fields, count, device))
 
     def to_numpy(self, names=None) -> dict:
-        """Host copies of the named fields (all by default)."""
-        return {name: self.arrays[name].numpy() for name in (names or self.arrays)}
+        """Host copies of the named fields (all by default), contiguous."""
+        return {name: np.ascontiguousarray(self.arrays[name].numpy()) for name in (names or self.arrays)}
 
     def primary(self) -> list:
         """Names of the fields that define a run (checkpointed)."""
@@ -72,4 +90,6 @@ class State:
         s = types.Particles()
         for name, a in self.arrays.items():
             setattr(s, name, a)
+        if "near" in types.Particles.vars:
+            s.near = self.near
         return s

@@ -30,7 +30,7 @@ def shift_stress(o: Any, p: Any, s: Any, m: Any, c: Any):
     weights = shift_stress_weights(s.rho[o.i] * wp.dot(o.du_i, p.grad_w),
                                    s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w), o.inv_ni, p.inv_nj, o.inv_mi)
     o.acc += weights[0] * o.vi
-    o.acc += weights[1] * s.v[p.j]
+    o.acc += weights[1] * s.near[p.j].v
     return o
 
 

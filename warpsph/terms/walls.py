@@ -90,7 +90,7 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                 drive = drive - m.walls.body_motion[ACCELERATION, s.body[j]]
             if wp.static(not slip):
                 p.wall_ratio = ghost_friction_ratio(d_i, d_j)
-                p.wall_reference = wall_reference_velocity(s.v[j], d_i, d_j, normal, drive, m.walls.nu)
+                p.wall_reference = wall_reference_velocity(s.near[j].v, d_i, d_j, normal, drive, m.walls.nu)
             else:
                 p.wall_n = normal
                 p.wall_di = d_i
@@ -100,8 +100,8 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                 p.wall_kappa = s.wall_curvature[j]
                 p.wall_drive = drive - wp.dot(drive, normal) * normal
             p.inv_nj = o.inv_ni
-            p.p_j = s.p[j]
-            p.v_ij = o.vi - s.v[j]
+            p.p_j = s.near[j].p
+            p.v_ij = o.vi - s.near[j].v
             p.solid = True
         else:
             p = fluid_view(p, o, s, m)
