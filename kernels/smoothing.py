@@ -38,25 +38,22 @@ def wendland_c2(q: float) -> wp.vec2:
 @wp.func
 def quintic_spline(q: float) -> wp.vec2:
     """Quintic spline shape f = (3-s)^5 - 6 (2-s)^5 + 15 (1-s)^5 (positive parts), s = 3 q = r / h,
-    and its slope df/dq, from the same powers."""
+    and its slope df/dq, from the same powers (a part beyond its knot is zero: no branches)."""
     s = 3.0 * q
     f = 0.0
     slope = 0.0
-    if s < 3.0:
-        a = 3.0 - s
-        t = a * a * a * a
-        f += t * a
-        slope -= t
-    if s < 2.0:
-        a = 2.0 - s
-        t = 6.0 * a * a * a * a
-        f -= t * a
-        slope += t
-    if s < 1.0:
-        a = 1.0 - s
-        t = 15.0 * a * a * a * a
-        f += t * a
-        slope -= t
+    a = wp.max(3.0 - s, 0.0)
+    t = a * a * a * a
+    f += t * a
+    slope -= t
+    a = wp.max(2.0 - s, 0.0)
+    t = 6.0 * a * a * a * a
+    f -= t * a
+    slope += t
+    a = wp.max(1.0 - s, 0.0)
+    t = 15.0 * a * a * a * a
+    f += t * a
+    slope -= t
     return wp.vec2(f, 15.0 * slope)
 
 

@@ -1,14 +1,16 @@
 """The benchmark's box made on the device is the box scenario's lattice, bit for bit, with
-velocities of the box's rms; a variant timed on it runs as on the host's box."""
+velocities of the box's rms; a variant timed on it runs as on the host's box; the memory a state
+holds counts its record of x, n, v and P once."""
 
 import numpy as np
 import pytest
 import warp as wp
 
-from warpsph.bench import box_on_device, time_warpsph
+from warpsph.bench import box_on_device, held_bytes, time_warpsph
 from warpsph.kernels.philox import seed_key
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
+from warpsph.state import State
 
 
 @pytest.mark.parametrize("dim,side", [(2, 40), (3, 14)])
@@ -38,3 +40,16 @@ def test_a_variant_times_the_box_made_on_the_device(device):
     assert made[True]["particles"] == made[False]["particles"] == 14 ** 3
     assert made[True]["neighbours"] == made[False]["neighbours"] == 92
     assert made[True]["held_bytes_per_particle"] == made[False]["held_bytes_per_particle"]
+
+
+def test_x_n_v_and_p_are_one_record_per_particle_and_held_once(device):
+    box = get_scenario("box")
+    fields = box.setup(resolve(box.params, {"dim": 3, "n_side": 4})).model.fields
+    state = State.zeros(fields, 64, device)
+    state.v.assign(np.tile([1.0, 2.0, 3.0], (64, 1)).astype(np.float32))
+    state.p.fill_(5.0)
+    near = state.near.numpy()
+    assert np.array_equal(near["v"], state.v.numpy()) and (near["p"] == 5.0).all() and not near["x"].any()
+    # the union of the arrays' address ranges: the record once (a view's range ends up to 28 B past it)
+    element = {wp.vec3: 12, float: 4, wp.int32: 4}
+    assert 0 <= held_bytes(state.arrays, {"near": state.near}) - 64 * sum(element[f.dtype] for f in fields) <= 28
