@@ -46,8 +46,8 @@ class NeighbourCells:
 class Near:
     """What a pass reads of a neighbour j, in one 32-byte record per particle: the state's x, n, v
     and P are strided views into an array of these (warpsph.state), so that a pass that reads
-    ``s.near[j]`` computes j's address once for the four (about 18 instructions fewer per pair in
-    the force pass, sm_90) where four arrays took four."""
+    ``s.near[j]`` computes one address for the four, where four arrays took one each (15 to 18
+    instructions fewer per pair in the force pass, sm_90)."""
 
     x: wp.vec3  # position [m]
     n: float  # number density [1/m^d]

@@ -23,13 +23,12 @@ def host_shape(field, count: int) -> tuple:
 
 
 def allocate(fields, count: int, device) -> tuple:
-    """(arrays, near): a zero array of ``count`` per field, those of ``Near``'s fields as views into
-    ``near``, one record per particle (None where the fields are not all there)."""
-    packed = set(Near.vars) <= {f.name for f in fields}  # the core fields (warpsph.model): always, in a fluid model
-    near = wp.zeros(count, dtype=Near, device=device) if packed else None
+    """(arrays, near): a zero array of ``count`` per field, those of ``Near``'s fields (core fields
+    of every model, warpsph.model) strided views into ``near``, one record per particle."""
+    near = wp.zeros(count, dtype=Near, device=device)
     arrays = {}
     for f in fields:
-        if packed and f.name in Near.vars:
+        if f.name in Near.vars:
             arrays[f.name] = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
                                       shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
         else:
@@ -41,7 +40,7 @@ class State:
     """The particle arrays of a model's ``fields``, as attributes (``state.x``), and ``near``, the
     records that x, n, v and P are views into."""
 
-    def __init__(self, fields, arrays: dict, near=None):
+    def __init__(self, fields, arrays: dict, near):
         self.fields = tuple(fields)
         self.arrays = arrays
         self.near = near
@@ -67,7 +66,8 @@ class State:
         state = cls.zeros(fields, count, device)
         for f in fields:
             if f.name in host:
-                state.arrays[f.name].assign(np.asarray(host[f.name], dtype=NUMPY[f.dtype][0]).reshape(host_shape(f, count)))
+                values = np.asarray(host[f.name], dtype=NUMPY[f.dtype][0])
+                state.arrays[f.name].assign(values.reshape(host_shape(f, count)))
             elif f.name == "pid":
                 state.pid.assign(np.arange(count, dtype=np.int32))
         return state
@@ -90,6 +90,5 @@ class State:
         s = types.Particles()
         for name, a in self.arrays.items():
             setattr(s, name, a)
-        if "near" in types.Particles.vars:
-            s.near = self.near
+        s.near = self.near
         return s
