@@ -50,6 +50,5 @@ def test_x_n_v_and_p_are_one_record_per_particle_and_held_once(device):
     state.p.fill_(5.0)
     near = state.near.numpy()
     assert np.array_equal(near["v"], state.v.numpy()) and (near["p"] == 5.0).all() and not near["x"].any()
-    # the union of the arrays' address ranges: the record once (a view's range ends up to 28 B past it)
     element = {wp.vec3: 12, float: 4, wp.int32: 4}
-    assert 0 <= held_bytes(state.arrays, {"near": state.near}) - 64 * sum(element[f.dtype] for f in fields) <= 28
+    assert held_bytes(state.storage) == 64 * sum(element[f.dtype] for f in fields)

@@ -96,16 +96,14 @@ def _peak(device) -> int:
 def held_bytes(*holders) -> int:
     """Bytes of the distinct Warp arrays that ``holders`` (objects, or dicts of arrays) keep as
     attributes or values, one level deep: what a solver's state, grid and neighbours hold on any
-    device (not a HashGrid's own buffers, nor the temporaries of a sort): the union of their
-    address ranges, so that views into one allocation (the state's x, n, v, P) count it once."""
-    ranges = sorted((a.ptr, a.ptr + a.capacity) for h in holders
-                    for v in (h.values() if isinstance(h, dict) else vars(h).values())
-                    for a in (v.values() if isinstance(v, dict) else (v,)) if isinstance(a, wp.array) and a.ptr)
-    held, end = 0, 0
-    for lo, hi in ranges:
-        held += max(0, hi - max(lo, end))
-        end = max(end, hi)
-    return held
+    device (not a HashGrid's own buffers, nor the temporaries of a sort)."""
+    arrays = {}
+    for h in holders:
+        for v in (h.values() if isinstance(h, dict) else vars(h).values()):
+            for a in (v.values() if isinstance(v, dict) else (v,)):
+                if isinstance(a, wp.array) and a.ptr:
+                    arrays[a.ptr] = a.capacity
+    return sum(arrays.values())
 
 
 @wp.kernel
@@ -175,8 +173,8 @@ def time_state(model, state: State, domain, density, *, device, steps: int, opti
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count,
             "peak_bytes_per_particle": (_peak(device) - mem0) / state.count,
-            "held_bytes_per_particle": held_bytes(solver.state.arrays, {"near": solver.state.near}, solver.grid,
-                                                  solver.grid._scratch, solver.neighbours) / state.count}
+            "held_bytes_per_particle": held_bytes(solver.state.storage, solver.grid, solver.grid._scratch,
+                                                  solver.neighbours) / state.count}
 
 
 def time_warp_example(n_target: int, *, device, steps: int) -> dict:

@@ -81,6 +81,13 @@ class State:
         """Host copies of the named fields (all by default), contiguous."""
         return {name: np.ascontiguousarray(self.arrays[name].numpy()) for name in (names or self.arrays)}
 
+    @property
+    def storage(self) -> dict:
+        """The arrays that hold the state's memory (``near`` and each field that is not a view into
+        it): what it costs (warpsph.bench). A sort reorders the fields, views included, through
+        the scratch arrays of their element types, which a record's own would add to."""
+        return {"near": self.near, **{name: a for name, a in self.arrays.items() if name not in Near.vars}}
+
     def primary(self) -> list:
         """Names of the fields that define a run (checkpointed)."""
         return [f.name for f in self.fields if f.primary]
