@@ -1,6 +1,9 @@
 """The benchmark's box made on the device is the box scenario's lattice, bit for bit, with
 velocities of the box's rms; a variant timed on it runs as on the host's box; the memory a state
-holds counts its record of x, n, v and P once."""
+holds counts its record of x, n, v and P once, and a view into it keeps it alive."""
+
+import gc
+import weakref
 
 import numpy as np
 import pytest
@@ -52,3 +55,11 @@ def test_x_n_v_and_p_are_one_record_per_particle_and_held_once(device):
     assert np.array_equal(near["v"], state.v.numpy()) and (near["p"] == 5.0).all() and not near["x"].any()
     element = {wp.vec3: 12, float: 4, wp.int32: 4}
     assert held_bytes(state.storage) == 64 * sum(element[f.dtype] for f in fields)
+    records = weakref.ref(state.near)
+    x = state.x
+    del state, near
+    gc.collect()
+    assert records() is not None  # a view that outlives its state keeps the records
+    del x
+    gc.collect()
+    assert records() is None

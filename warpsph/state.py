@@ -29,8 +29,9 @@ def allocate(fields, count: int, device) -> tuple:
     arrays = {}
     for f in fields:
         if f.name in Near.vars:
-            arrays[f.name] = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
-                                      shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
+            arrays[f.name] = view = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
+                                             shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
+            view._ref = near  # the view keeps the records alive, as Warp's own views do
         else:
             arrays[f.name] = wp.zeros(count, dtype=f.dtype, device=device)
     return arrays, near
