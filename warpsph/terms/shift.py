@@ -15,19 +15,20 @@ from warpsph.terms import Field
 # checkpointed, so that a restart continues bit for bit
 SHIFT_VELOCITY = Field("shift_velocity", wp.vec3, "m s-1", "the drift velocity less v of the last drift",
                        halo="drift")
-SHIFT_SUMS = {"du_i": wp.vec3}  # the force pass's du of particle i (set by shift_begin)
+SHIFT_SUMS = {"du_i": wp.vec3, "rho_i": float}  # the force pass's du and rho of particle i (set by shift_begin)
 
 
 @wp.func
 def shift_begin(o: Any, i: int, s: Any, m: Any, c: Any):
     o.du_i = s.shift_velocity[i]
+    o.rho_i = s.rho[i]
     return o
 
 
 @wp.func
 def shift_stress(o: Any, p: Any, s: Any, m: Any, c: Any):
     # (1 / rho) div(rho v (x) du): Adami et al. 2013, eq. 18 (du_j = 0 for a solid)
-    weights = shift_stress_weights(s.rho[o.i] * wp.dot(o.du_i, p.grad_w),
+    weights = shift_stress_weights(o.rho_i * wp.dot(o.du_i, p.grad_w),
                                    s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w), o.inv_ni, p.inv_nj, o.inv_mi)
     o.acc += weights[0] * o.vi
     o.acc += weights[1] * s.near[p.j].v
