@@ -84,9 +84,9 @@ class State:
 
     @property
     def storage(self) -> dict:
-        """The arrays that hold the state's memory (``near`` and each field that is not a view into
-        it): what it costs (warpsph.bench). A sort reorders the fields, views included, through
-        the scratch arrays of their element types, which a record's own would add to."""
+        """The arrays that hold the state's memory: ``near`` and each field that is not a view into
+        it (what warpsph.bench counts). A sort reorders the fields, views among them, through
+        scratch arrays of their element types; one for the records would add 32 B a particle."""
         return {"near": self.near, **{name: a for name, a in self.arrays.items() if name not in Near.vars}}
 
     def primary(self) -> list:
