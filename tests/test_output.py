@@ -1,4 +1,5 @@
-"""Results people can look at: rendered frames, the XDMF sidecar, `warpsph info`, bad input."""
+"""Results people can look at: rendered frames, the XDMF sidecar, `warpsph info`, the frames a
+scene stores, bad input."""
 
 import re
 import signal
@@ -13,7 +14,8 @@ import pytest
 from warpsph.cli import main
 from warpsph.info import describe
 from warpsph.render import RenderError, render
-from warpsph.run import run
+from warpsph.params import ParameterError, resolve
+from warpsph.run import frame_fields, run
 from warpsph.scenarios import get_scenario
 
 QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}
@@ -177,3 +179,14 @@ def test_the_first_progress_estimate_is_within_a_factor_of_two_of_the_run_time(t
     elapsed, left = (float(w) for w in re.findall(r"(\d+) s (?:elapsed|left)", line))
     print(f"\n{res.wall_time:.1f} s run; first report: {line}")
     assert res.wall_time >= 20 and 0.5 < (elapsed + left) / res.wall_time < 2.0
+
+
+def test_a_scene_stores_the_frames_it_names_and_a_wrong_name_is_refused(tmp_path):
+    res = run(get_scenario("taylor_green"), {"n_side": 8, "t_end": 0.01, "outputs": 1}, out_dir=str(tmp_path), **QUIET)
+    with h5py.File(res.path) as f:
+        stored = {name for name in f["particles/all"] if "value" in f["particles/all"][name]}
+    assert stored == {"position", "velocity", "species"}
+    setup = get_scenario("taylor_green").setup
+    with pytest.raises(ParameterError, match=r"frames \['speed'\] are not output fields of the model: allowed are "
+                                             r"position, velocity"):
+        frame_fields(setup(resolve(get_scenario("taylor_green").params, {"n_side": 8})).model, ("velocity", "speed"))

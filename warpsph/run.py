@@ -125,6 +125,19 @@ class RunResult:
     final: dict  # primary fields at the end, id order (rank 0)
 
 
+def frame_fields(model, names) -> list:
+    """The model's output fields that each frame stores: those whose output names are in ``names``
+    (Setup.frames), or all of them where ``names`` is None."""
+    fields = [f for f in model.fields if f.output]
+    if names is None:
+        return fields
+    unknown = sorted(set(names) - {f.output for f in fields})
+    if unknown:
+        raise ParameterError(f"frames {unknown} are not output fields of the model: allowed are "
+                             f"{', '.join(f.output for f in fields)}")
+    return [f for f in fields if f.output in names]
+
+
 def write_setup(path: str, name: str, params: dict, header: dict):
     """The run's full set-up as TOML at ``path`` (``warpsph run PATH`` runs it again)."""
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
@@ -257,9 +270,9 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     if checkpoint is not None and sorted(checkpoint) != sorted(primary):
         raise ParameterError(f"restart: the checkpoint holds the fields {sorted(checkpoint)}; this model's are "
                              f"{sorted(primary)}")
+    outputs = frame_fields(model, setup.frames)
     solver = start(setup, device, comm=comm, split_axis=split_axis, checkpoint=checkpoint, search=search)
     part, count = solver.part, len(setup.particles["x"])
-    outputs = [f for f in model.fields if f.output]
     meta = {"version": __version__, "device": solver.device, "device_name": wp.get_device(solver.device).name,
             "scenario": scenario.name, "kT": float(params.get("kT", 0.0)),
             "phase_solid": json.dumps(model.fluid.solid().tolist()), "terms": json.dumps([t.name for t in model.terms])}
@@ -281,8 +294,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                         {"version": __version__, "commit": commit(), "device": meta["device_name"]})
     with_member = ["member"] if model.batched else []
 
-    def gather(names, wrap=False):
-        host = part.gather(solver, names + with_member, wrap=wrap)
+    def gather(names, wrap=False):  # in id order: the ids travel whether or not a frame stores them
+        host = part.gather(solver, names + [n for n in ["pid"] if n not in names] + with_member, wrap=wrap)
         return None if host is None else split_members(host, members)
 
     def save_checkpoint(step, t):
