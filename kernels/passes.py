@@ -7,7 +7,8 @@ nothing.
 Every kernel takes the same four structs: where the neighbours are (``NeighbourList`` or
 ``NeighbourCells``), the particle arrays (``s``), the model's constants (``m``) and the step's
 control (``c``); their struct types are made per model (``structure``), so the hooks are generic
-(``typing.Any``) and read the fields they need by name (``s.v[j]``, ``m.viscosity.mu``).
+(``typing.Any``) and read the fields they need by name (``s.rho[j]``, ``m.viscosity.mu``), a
+neighbour's x, n, v and P from its record (``s.near[j].v``, ``Near``).
 """
 
 from dataclasses import dataclass
@@ -52,7 +53,7 @@ class Near:
     x: wp.vec3  # position [m]
     n: float  # number density [1/m^d]
     v: wp.vec3  # velocity [m/s]
-    p: float  # pressure [Pa]
+    p: float  # pressure [Pa in 3D, N/m in 2D]
 
 
 @dataclass(frozen=True)

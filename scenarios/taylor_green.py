@@ -110,7 +110,7 @@ def setup(p: dict) -> Setup:
     density = model.term("pressure").density(initial_pressure(x, p), p["rho0"], model)
     # frames of what the decay and a movie read: no n, rho, P or ids (28 instead of 44 B a particle in 3D)
     return Setup(particles={"x": x, "v": exact_velocity(x, p, 0.0)}, model=model, domain=domain, t_out=t_out,
-                 dt=p["dt"], density=density, frames=("position", "velocity", "species"))
+                 dt=p["dt"], density=density, frame_fields=("position", "velocity", "species"))
 
 
 def mode_amplitude(x: np.ndarray, v: np.ndarray, p: dict, t: float) -> float:

@@ -15,7 +15,7 @@ from warpsph.cli import main
 from warpsph.info import describe
 from warpsph.render import RenderError, render
 from warpsph.params import ParameterError, resolve
-from warpsph.run import frame_fields, run
+from warpsph.run import run, stored_fields
 from warpsph.scenarios import get_scenario
 
 QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}
@@ -187,6 +187,8 @@ def test_a_scene_stores_the_frames_it_names_and_a_wrong_name_is_refused(tmp_path
         stored = {name for name in f["particles/all"] if "value" in f["particles/all"][name]}
     assert stored == {"position", "velocity", "species"}
     setup = get_scenario("taylor_green").setup
-    with pytest.raises(ParameterError, match=r"frames \['speed'\] are not output fields of the model: allowed are "
-                                             r"position, velocity"):
-        frame_fields(setup(resolve(get_scenario("taylor_green").params, {"n_side": 8})).model, ("velocity", "speed"))
+    model = setup(resolve(get_scenario("taylor_green").params, {"n_side": 8})).model
+    with pytest.raises(ParameterError, match=r"\['speed'\] are not output fields of the model; allowed are position, "):
+        stored_fields(model, ("position", "speed"))
+    with pytest.raises(ParameterError, match=r"frame_fields \['velocity'\]: allowed are .* position among them"):
+        stored_fields(model, ("velocity",))

@@ -37,6 +37,7 @@ CORE_SUMS = {"i": wp.int32,
              "vi": wp.vec3,  # v_i [m/s]
              "inv_ni": float,  # 1 / n_i [m^d]
              "inv_mi": float,  # 1 / m_i [1/kg]
+             "rho_i": float,  # rho_i [kg/m^d] (the compiler drops it where no term reads it)
              "phase_i": wp.int32,
              "pid_i": wp.int32,  # id of i (the pair noise's counter)
              "step": wp.int32,  # index of the step (the pair noise's counter)
@@ -181,6 +182,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         o.vi = s.v[i]
         o.inv_ni = 1.0 / s.n[i]
         o.inv_mi = 1.0 / s.mass[i]
+        o.rho_i = s.rho[i]
         o.phase_i = s.phase[i]
         if wp.static(noise):
             o.pid_i = s.pid[i]

@@ -7,9 +7,10 @@ files, each written to a temporary name and renamed, so the last one is always w
 Layout (H5MD 1.1): ``/h5md`` (version, creator), ``/particles/all/<field>/{value,step,time}``
 with the model's output fields (``position`` [m], ``velocity`` [m/s], ``density`` [kg/m^d],
 ``pressure``, ``number_density`` [1/m^d], ``species`` (phase id), ``id`` (persistent particle
-id), ``concentration`` with the diffusion term), their units as UDUNITS strings on the ``value``
-datasets and "s" on ``time``; ``mass`` [kg] (fixed); ``/particles/all/box`` with ``edges`` as a
-time series and ``offset``; ``/parameters`` with the run's parameters as JSON (SI units), the
+id), ``concentration`` with the diffusion term; a scene may store fewer, ``Setup.frame_fields``,
+the position always), their units as UDUNITS strings on the ``value`` datasets and "s" on
+``time``; ``mass`` [kg] (fixed); ``/particles/all/box`` with ``edges`` as a time series and
+``offset``; ``/parameters`` with the run's parameters as JSON (SI units), the
 warpsph version, device, seed and terms; ``/observables/bodies/{force,torque}`` with the force
 and torque on each solid body at every frame (models with walls); ``/results`` for the
 scenario's results.
@@ -44,8 +45,8 @@ class H5MDWriter:
 
     def __init__(self, path: str, *, parameters: dict, meta: dict, domain, dim: int, mass: np.ndarray, fields,
                  resume: bool = False):
-        """``fields``: the model's fields with an output name (warpsph.terms.Field), each stored in
-        every frame as /particles/all/<output>."""
+        """``fields``: the model's fields with an output name (warpsph.terms.Field) that the frames
+        store (warpsph.run.stored_fields), each in every frame as /particles/all/<output>."""
         self.path = path
         self.part = path + ".part"
         self.dim = dim

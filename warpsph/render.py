@@ -100,8 +100,8 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
     import pyvista as pv
 
     x_all = g["position/value"]
-    species = g["species/value"][todo[0]]
-    is_solid = solid[np.clip(species, 0, len(solid) - 1)] != 0
+    species = g["species/value"][todo[0]] if "species/value" in g else np.zeros(x_all.shape[1], dtype=np.int32)
+    is_solid = solid[np.clip(species, 0, len(solid) - 1)] != 0  # a run that stores no species: all fluid
 
     def points(k):
         x = x_all[k]

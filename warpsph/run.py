@@ -125,16 +125,18 @@ class RunResult:
     final: dict  # primary fields at the end, id order (rank 0)
 
 
-def frame_fields(model, names) -> list:
+def stored_fields(model, names) -> list:
     """The model's output fields that each frame stores: those whose output names are in ``names``
-    (Setup.frames), or all of them where ``names`` is None."""
+    (Setup.frame_fields, which must hold the position: the XDMF index, ``info`` and ``render``
+    read it), or all of them where ``names`` is None."""
     fields = [f for f in model.fields if f.output]
     if names is None:
         return fields
     unknown = sorted(set(names) - {f.output for f in fields})
-    if unknown:
-        raise ParameterError(f"frames {unknown} are not output fields of the model: allowed are "
-                             f"{', '.join(f.output for f in fields)}")
+    if unknown or "position" not in names:
+        wrong = f"{unknown} are not output fields of the model; " if unknown else ""
+        raise ParameterError(f"frame_fields {sorted(names)}: {wrong}allowed are {', '.join(f.output for f in fields)}, "
+                             "position among them")
     return [f for f in fields if f.output in names]
 
 
@@ -270,7 +272,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     if checkpoint is not None and sorted(checkpoint) != sorted(primary):
         raise ParameterError(f"restart: the checkpoint holds the fields {sorted(checkpoint)}; this model's are "
                              f"{sorted(primary)}")
-    outputs = frame_fields(model, setup.frames)
+    outputs = stored_fields(model, setup.frame_fields)
     solver = start(setup, device, comm=comm, split_axis=split_axis, checkpoint=checkpoint, search=search)
     part, count = solver.part, len(setup.particles["x"])
     meta = {"version": __version__, "device": solver.device, "device_name": wp.get_device(solver.device).name,
@@ -295,7 +297,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     with_member = ["member"] if model.batched else []
 
     def gather(names, wrap=False):  # in id order: the ids travel whether or not a frame stores them
-        host = part.gather(solver, names + [n for n in ["pid"] if n not in names] + with_member, wrap=wrap)
+        ids = [] if "pid" in names else ["pid"]
+        host = part.gather(solver, names + ids + with_member, wrap=wrap)
         return None if host is None else split_members(host, members)
 
     def save_checkpoint(step, t):

@@ -28,7 +28,7 @@ class Setup:
     dt: float = 0.0  # fixed time step [s]; 0 chooses it from the stability limits
     density: object = None  # initial density of each particle [kg/m^d] (sets its mass); None: its phase's rho0
     porosity: tuple = ()  # (represented by the fluid particles, geometric) where solids fill part of the domain
-    frames: tuple | None = None  # the output fields (output names) that each frame stores; None: all the model's
+    frame_fields: tuple | None = None  # output names of the fields each frame stores (position among them); None: all
 
 
 @dataclass

@@ -28,7 +28,7 @@ def allocate(fields, count: int, device) -> tuple:
     near = wp.zeros(count, dtype=Near, device=device)
     arrays = {}
     for f in fields:
-        if f.name in Near.vars:
+        if f.name in Near.vars and count > 0:  # (an empty array has no address: a rank with no particles)
             arrays[f.name] = view = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
                                              shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
             view._ref = near  # the view keeps the records alive, as Warp's own views do
@@ -79,14 +79,14 @@ class State:
         return cls(fields, *allocate(fields, count, device))
 
     def to_numpy(self, names=None) -> dict:
-        """Host copies of the named fields (all by default), contiguous."""
+        """Host arrays of the named fields (all by default), contiguous: x, n, v and P copied out of
+        their records; on the CPU the others are the state's own memory, as ``wp.array.numpy``."""
         return {name: np.ascontiguousarray(self.arrays[name].numpy()) for name in (names or self.arrays)}
 
     @property
     def storage(self) -> dict:
-        """The arrays that hold the state's memory: ``near`` and each field that is not a view into
-        it (what warpsph.bench counts). A sort reorders the fields, views among them, through
-        scratch arrays of their element types; one for the records would add 32 B a particle."""
+        """The arrays that hold the state's memory (what warpsph.bench counts): ``near`` and each
+        field that is not a view into it."""
         return {"near": self.near, **{name: a for name, a in self.arrays.items() if name not in Near.vars}}
 
     def primary(self) -> list:

@@ -25,7 +25,6 @@ class DiffusionConstants:
 @wp.func
 def diffusion_begin(o: Any, i: int, s: Any, m: Any, c: Any):
     o.c_i = s.conc[i]
-    o.rho_i = s.rho[i]
     return o
 
 
@@ -76,7 +75,7 @@ class Diffusion(Term):
         return k
 
     def hooks(self, model) -> Hooks:
-        return Hooks(sums={"c_i": float, "rho_i": float, "flux": float}, pair_fields={"kappa": float},
+        return Hooks(sums={"c_i": float, "flux": float}, pair_fields={"kappa": float},
                      begin=diffusion_begin, prepare=diffusion_conductance, pair=diffusion_pair, finish=diffusion_finish)
 
     def stages(self, model) -> tuple:

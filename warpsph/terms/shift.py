@@ -15,13 +15,12 @@ from warpsph.terms import Field
 # checkpointed, so that a restart continues bit for bit
 SHIFT_VELOCITY = Field("shift_velocity", wp.vec3, "m s-1", "the drift velocity less v of the last drift",
                        halo="drift")
-SHIFT_SUMS = {"du_i": wp.vec3, "rho_i": float}  # the force pass's du and rho of particle i (set by shift_begin)
+SHIFT_SUMS = {"du_i": wp.vec3}  # the force pass's du of particle i (set by shift_begin)
 
 
 @wp.func
 def shift_begin(o: Any, i: int, s: Any, m: Any, c: Any):
     o.du_i = s.shift_velocity[i]
-    o.rho_i = s.rho[i]
     return o
 
 

@@ -206,7 +206,7 @@ def wall_pressure_hooks(moving: bool):
             if wp.static(moving):
                 g = g - m.walls.body_motion[ACCELERATION, s.body[i]]
             w = kernel_value(r, m.kernel)
-            o += wp.vec2(extrapolated_wall_pressure(s.p[j], s.rho[j], g, r_ij) * w, w)
+            o += wp.vec2(extrapolated_wall_pressure(s.near[j].p, s.rho[j], g, r_ij) * w, w)
         return o
 
     @wp.func(name=f"wall_pressure_finish_{int(moving)}")
