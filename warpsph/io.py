@@ -10,10 +10,9 @@ with the model's output fields (``position`` [m], ``velocity`` [m/s], ``density`
 id), ``concentration`` with the diffusion term; a scene may store fewer, ``Setup.frame_fields``,
 the position always), their units as UDUNITS strings on the ``value`` datasets and "s" on
 ``time``; ``mass`` [kg] (fixed); ``/particles/all/box`` with ``edges`` as a time series and
-``offset``; ``/parameters`` with the run's parameters as JSON (SI units), the
-warpsph version, device, seed and terms; ``/observables/bodies/{force,torque}`` with the force
-and torque on each solid body at every frame (models with walls); ``/results`` for the
-scenario's results.
+``offset``; ``/parameters`` with the run's parameters as JSON (SI units), the warpsph version,
+device, seed and terms; ``/observables/bodies/{force,torque}`` with the force and torque on each
+solid body at every frame (models with walls); ``/results`` for the scenario's results.
 Particles are stored in id order in every frame. A complete run also gets ``NAME.xdmf``, an
 XDMF index of the same datasets that ParaView opens as a time series.
 """
