@@ -296,7 +296,7 @@ class Solver:
         if self.member is not None:
             self.neighbours.rebuild.assign(np.ones(self.model.members, np.int32) if members is None
                                            else np.asarray(members, dtype=np.int32))
-        if sort:  # the fields, the record's views among them (through the scratch of their types, not 32 B more)
+        if sort:  # every field, the views into the records among them (no 32-B scratch for the records)
             self.grid.sort_by_cell(list(s.arrays.values()), s.x_built if from_built else s.x, s.pid, self.member,
                                    self.neighbours.rebuild)
         if self.neighbours.build(s.x_built if from_built else s.x, s.x_built, self.member):

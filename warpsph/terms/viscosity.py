@@ -66,7 +66,7 @@ def moment_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: An
     # -(1/d) sum_j (r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2) n_j): 1 for exact quadrature, so that
     # the viscous operator's Laplacian is exact on quadratic fields (a wall particle has i's n)
     r2 = r * r
-    nj = s.near[i].n
+    nj = s.n[i]
     if m.phase_solid[s.phase[j]] == 0:
         nj = s.near[j].n
     return o - wp.dot(r_ij, kernel_gradient(r_ij, r, m.kernel)) * r2 / ((r2 + m.viscosity.eta2) * nj)
