@@ -56,6 +56,56 @@ class Near:
     p: float  # pressure [Pa in 3D, N/m in 2D]
 
 
+# half of record j (first float: 0 or 4) as a vec4: on a GPU one 16-byte load (a record is 32 bytes
+# and Warp's arrays start 256-byte aligned), where reading the fields took four 4-byte loads, each
+# spread by a warp over eight times the cache sectors of a field's own array
+_RECORD_HALF = """
+const float* f = reinterpret_cast<const float*>(&near.data[j]) + {first};
+#if defined(__CUDA_ARCH__)
+const float4 q = *reinterpret_cast<const float4*>(f);
+return wp::vec4(q.x, q.y, q.z, q.w);
+#else
+return wp::vec4(f[0], f[1], f[2], f[3]);
+#endif
+"""
+
+
+@wp.func_native(_RECORD_HALF.format(first=0))
+def position_and_density(near: wp.array(dtype=Near), j: int) -> wp.vec4:
+    """(x, n) of record j in one load."""
+
+
+@wp.func_native(_RECORD_HALF.format(first=4))
+def velocity_and_pressure(near: wp.array(dtype=Near), j: int) -> wp.vec4:
+    """(v, P) of record j in one load."""
+
+
+@wp.func
+def neighbour_x(s: Any, j: int) -> wp.vec3:
+    """Neighbour j's position [m]."""
+    q = position_and_density(s.near, j)
+    return wp.vec3(q[0], q[1], q[2])
+
+
+@wp.func
+def neighbour_n(s: Any, j: int) -> float:
+    """Neighbour j's number density [1/m^d]."""
+    return position_and_density(s.near, j)[3]
+
+
+@wp.func
+def neighbour_v(s: Any, j: int) -> wp.vec3:
+    """Neighbour j's velocity [m/s]."""
+    q = velocity_and_pressure(s.near, j)
+    return wp.vec3(q[0], q[1], q[2])
+
+
+@wp.func
+def neighbour_p(s: Any, j: int) -> float:
+    """Neighbour j's pressure."""
+    return velocity_and_pressure(s.near, j)[3]
+
+
 @dataclass(frozen=True)
 class PassTypes:
     """The struct types every kernel of a model takes: particle arrays, constants, control."""
@@ -126,7 +176,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     @wp.func(module=module, name=f"{name}_position")
     def position(s: Particles, j: int) -> wp.vec3:
         if wp.static(packed):
-            return s.near[j].x
+            return neighbour_x(s, j)
         return s.x[j]
 
     @wp.kernel(module=module, name=name, enable_backward=False, cuda_max_registers=max_registers)

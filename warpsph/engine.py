@@ -24,8 +24,8 @@ import warp as wp
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box
-from warpsph.kernels.passes import (Near, array_pass, chain, fluid_particles, neighbour_pass, particle_pass,
-                                    solid_particles, structure)
+from warpsph.kernels.passes import (Near, array_pass, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass,
+                                    neighbour_v, particle_pass, solid_particles, structure)
 from warpsph.kernels.philox import pair_noise, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
 from warpsph.params import ParameterError
@@ -89,9 +89,9 @@ class Kernels:
 def fluid_view(p: Any, o: Any, s: Any, m: Any):
     """Neighbour j as it is, a fluid particle."""
     j = p.j
-    p.inv_nj = divide(1.0, s.near[j].n)
-    p.p_j = s.near[j].p
-    p.v_ij = o.vi - s.near[j].v
+    p.inv_nj = divide(1.0, neighbour_n(s, j))
+    p.p_j = neighbour_p(s, j)
+    p.v_ij = o.vi - neighbour_v(s, j)
     return p
 
 

@@ -9,6 +9,7 @@ import warp as wp
 
 from warpsph.kernels.fluid import shift_stress_weights
 from warpsph.kernels.integrate import move
+from warpsph.kernels.passes import neighbour_v
 from warpsph.terms import Field
 
 # du of the fluid's drift, v~ - v, set by the drift and read by the next force pass (0 for solids);
@@ -30,7 +31,7 @@ def shift_stress(o: Any, p: Any, s: Any, m: Any, c: Any):
     weights = shift_stress_weights(o.rho_i * wp.dot(o.du_i, p.grad_w),
                                    s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w), o.inv_ni, p.inv_nj, o.inv_mi)
     o.acc += weights[0] * o.vi
-    o.acc += weights[1] * s.near[p.j].v
+    o.acc += weights[1] * neighbour_v(s, p.j)
     return o
 
 

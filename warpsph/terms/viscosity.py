@@ -15,7 +15,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.fluid import pair_friction, pair_viscosity
-from warpsph.kernels.passes import fluid_particles
+from warpsph.kernels.passes import fluid_particles, neighbour_n
 from warpsph.kernels.smoothing import kernel_gradient
 from warpsph.params import ParameterError
 from warpsph.terms import Hooks, Stage, Term, register
@@ -68,7 +68,7 @@ def moment_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: An
     r2 = r * r
     nj = s.n[i]
     if m.phase_solid[s.phase[j]] == 0:
-        nj = s.near[j].n
+        nj = neighbour_n(s, j)
     return o - wp.dot(r_ij, kernel_gradient(r_ij, r, m.kernel)) * r2 / ((r2 + m.viscosity.eta2) * nj)
 
 

@@ -36,7 +36,7 @@ import warp as wp
 
 from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
-from warpsph.kernels.passes import solid_particles
+from warpsph.kernels.passes import neighbour_p, neighbour_v, solid_particles
 from warpsph.kernels.smoothing import kernel_value
 from warpsph.terms import Field, Hooks, Stage, Term, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
@@ -90,7 +90,7 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                 drive = drive - m.walls.body_motion[ACCELERATION, s.body[j]]
             if wp.static(not slip):
                 p.wall_ratio = ghost_friction_ratio(d_i, d_j)
-                p.wall_reference = wall_reference_velocity(s.near[j].v, d_i, d_j, normal, drive, m.walls.nu)
+                p.wall_reference = wall_reference_velocity(neighbour_v(s, j), d_i, d_j, normal, drive, m.walls.nu)
             else:
                 p.wall_n = normal
                 p.wall_di = d_i
@@ -100,8 +100,8 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                 p.wall_kappa = s.wall_curvature[j]
                 p.wall_drive = drive - wp.dot(drive, normal) * normal
             p.inv_nj = o.inv_ni
-            p.p_j = s.near[j].p
-            p.v_ij = o.vi - s.near[j].v
+            p.p_j = neighbour_p(s, j)
+            p.v_ij = o.vi - neighbour_v(s, j)
             p.solid = True
         else:
             p = fluid_view(p, o, s, m)
@@ -206,7 +206,7 @@ def wall_pressure_hooks(moving: bool):
             if wp.static(moving):
                 g = g - m.walls.body_motion[ACCELERATION, s.body[i]]
             w = kernel_value(r, m.kernel)
-            o += wp.vec2(extrapolated_wall_pressure(s.near[j].p, s.rho[j], g, r_ij) * w, w)
+            o += wp.vec2(extrapolated_wall_pressure(neighbour_p(s, j), s.rho[j], g, r_ij) * w, w)
         return o
 
     @wp.func(name=f"wall_pressure_finish_{int(moving)}")
