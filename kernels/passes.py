@@ -8,7 +8,7 @@ Every kernel takes the same four structs: where the neighbours are (``NeighbourL
 ``NeighbourCells``), the particle arrays (``s``), the model's constants (``m``) and the step's
 control (``c``); their struct types are made per model (``structure``), so the hooks are generic
 (``typing.Any``) and read the fields they need by name (``s.rho[j]``, ``m.viscosity.mu``), a
-neighbour's x, n, v and P from its record (``s.near[j].v``, ``Near``).
+neighbour's x, n, v and P from its record (``neighbour_v(s, j)``, ``Near``).
 """
 
 from dataclasses import dataclass
@@ -46,9 +46,9 @@ class NeighbourCells:
 @wp.struct
 class Near:
     """What a pass reads of a neighbour j, in one 32-byte record per particle: the state's x, n, v
-    and P are strided views into an array of these (warpsph.state), so that a pass that reads
-    ``s.near[j]`` computes one address for the four, where four arrays took one each (15 to 18
-    instructions fewer per pair in the force pass, sm_90)."""
+    and P are strided views into an array of these (warpsph.state), so that a pass reads them at
+    one address in two 16-byte loads (``neighbour_x``, ``neighbour_n``, ``neighbour_v``,
+    ``neighbour_p``), where four arrays took four addresses and eight loads."""
 
     x: wp.vec3  # position [m]
     n: float  # number density [1/m^d]
