@@ -58,7 +58,7 @@ class Near:
 
 # half of record j (first float: 0 or 4) as a vec4: on a GPU one 16-byte load (a record is 32 bytes
 # and Warp's arrays start 256-byte aligned), where reading the fields took four 4-byte loads, each
-# spread by a warp over eight times the cache sectors of a field's own array
+# spread by a warp over up to eight times the cache sectors of a field's own array
 _RECORD_HALF = """
 const float* f = reinterpret_cast<const float*>(&near.data[j]) + {first};
 #if defined(__CUDA_ARCH__)
