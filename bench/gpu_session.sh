@@ -20,6 +20,8 @@
 #   cells   the list-free search against the lists at 1e6 and 1e7 (3D box; noise and two phases)
 #   huge    the list-free search alone in its process at $HUGE particles (default 2e8), the box made on
 #           the GPU: its time per step and peak memory
+#   kernels bench.kernel_times: each kernel's time per step of continuity+graph and cells+continuity+graph
+#           at 1e6 over 200 steps (list builds included: where a build's time goes)
 #   profile Nsight Compute on one force pass of continuity+graph and cells+continuity+graph at 1e6:
 #           issue slots, IPC, occupancy, DRAM and L1 throughput against the GPU's peaks (CSV)
 set -u
@@ -72,6 +74,12 @@ for step in $WHAT; do
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${HUGE:-2e8} --steps 20 --variants cells+continuity+graph \
           --on-device --out $OUT/huge.json 2>&1
       } | tee $OUT/huge.txt ;;
+    kernels)
+      for variant in continuity+graph cells+continuity+graph; do
+        { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
+          $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
+        } | tee -a $OUT/kernel_times.txt
+      done ;;
     profile)
       for variant in continuity+graph cells+continuity+graph; do
         ncu --kernel-name regex:'^force' --launch-skip 3 --launch-count 1 --csv --page raw \
