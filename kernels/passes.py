@@ -70,6 +70,9 @@ return wp::vec4(f[0], f[1], f[2], f[3]);
 """
 
 
+assert [getattr(Near.ctype, f).offset for f in ("x", "n", "v", "p")] == [0, 12, 16, 28]  # the halves' layout
+
+
 @wp.func_native(_RECORD_HALF.format(first=0))
 def position_and_density(near: wp.array(dtype=Near), j: int) -> wp.vec4:
     """(x, n) of record j in one load."""

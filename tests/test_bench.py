@@ -1,6 +1,7 @@
 """The benchmark's box made on the device is the box scenario's lattice, bit for bit, with
 velocities of the box's rms; a variant timed on it runs as on the host's box; the memory a state
-holds counts its record of x, n, v and P once, and a view into it keeps it alive."""
+holds counts its record of x, n, v and P once, a view into it keeps it alive, and a pass reads a
+neighbour's four out of it."""
 
 import gc
 import weakref
@@ -10,6 +11,7 @@ import pytest
 import warp as wp
 
 from warpsph.bench import box_on_device, held_bytes, time_warpsph
+from warpsph.kernels.passes import Near, position_and_density, velocity_and_pressure
 from warpsph.kernels.philox import seed_key
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
@@ -63,3 +65,25 @@ def test_x_n_v_and_p_are_one_record_per_particle_and_held_once(device):
     del x
     gc.collect()
     assert records() is None
+
+
+@wp.kernel
+def read_records(near: wp.array(dtype=Near), order: wp.array(dtype=wp.int32), xn: wp.array(dtype=wp.vec4),
+                 vp: wp.array(dtype=wp.vec4)):
+    i = wp.tid()
+    xn[i] = position_and_density(near, order[i])
+    vp[i] = velocity_and_pressure(near, order[i])
+
+
+def test_a_pass_reads_the_record_of_a_neighbour_as_the_fields_hold_it(device):
+    box = get_scenario("box")
+    state = State.zeros(box.setup(resolve(box.params, {"dim": 3, "n_side": 4})).model.fields, 64, device)
+    rng = np.random.default_rng(1)
+    x, v, n, p = (rng.normal(size=shape).astype(np.float32) for shape in ((64, 3), (64, 3), 64, 64))
+    for name, value in (("x", x), ("v", v), ("n", n), ("p", p)):
+        getattr(state, name).assign(value)
+    order = rng.permutation(64).astype(np.int32)  # neighbours in no particular order
+    xn, vp = (wp.zeros(64, dtype=wp.vec4, device=device) for _ in range(2))
+    wp.launch(read_records, dim=64, inputs=[state.near, wp.array(order, device=device), xn, vp], device=device)
+    assert np.array_equal(xn.numpy(), np.column_stack([x, n])[order])
+    assert np.array_equal(vp.numpy(), np.column_stack([v, p])[order])
