@@ -1,7 +1,7 @@
 """Instructions per neighbour in the passes of bench variants, compiled for a GPU architecture on
-any machine (Warp's NVRTC: no GPU needed). The force pass is bound by instruction issue
-(bench/NOTES.md), so the count of its neighbour loop is the proxy for its time that a machine
-without a GPU can measure.
+any machine (Warp's NVRTC: no GPU needed). The force pass is bound by instruction issue and the
+L1 cache (bench/NOTES.md), so the count of its neighbour loop is the proxy for its time that a
+machine without a GPU can measure, blind to how many cache sectors its loads touch (192cebc).
 
     python -m bench.ptx [--variants continuity+graph,cells+continuity+graph] [--arch 90] [--sass] [--out FILE.json]
 
