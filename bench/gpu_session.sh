@@ -20,8 +20,9 @@
 #   cells   the list-free search against the lists at 1e6 and 1e7 (3D box; noise and two phases)
 #   huge    the list-free search alone in its process at $HUGE particles (default 2e8), the box made on
 #           the GPU: its time per step and peak memory
-#   kernels bench.kernel_times: each kernel's time per step of continuity+graph and cells+continuity+graph
-#           at 1e6 over 200 steps (list builds included: where a build's time goes)
+#   kernels bench.kernel_times: each kernel's time per step of continuity+graph, cells+continuity+graph
+#           and tg+shifting+continuity+graph (a build every fourth step) at 1e6 over 200 steps, list builds
+#           included: where a build's time goes
 #   profile Nsight Compute on one force pass of continuity+graph and cells+continuity+graph at 1e6:
 #           issue slots, IPC, occupancy, DRAM and L1 throughput against the GPU's peaks (CSV)
 set -u
@@ -75,7 +76,7 @@ for step in $WHAT; do
           --on-device --out $OUT/huge.json 2>&1
       } | tee $OUT/huge.txt ;;
     kernels)
-      for variant in continuity+graph cells+continuity+graph; do
+      for variant in continuity+graph cells+continuity+graph tg+shifting+continuity+graph; do
         { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
           $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
         } | tee -a $OUT/kernel_times.txt
