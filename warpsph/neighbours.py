@@ -38,7 +38,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, minimum_image
-from warpsph.kernels.passes import NeighbourCells, NeighbourList
+from warpsph.kernels.passes import Near, NeighbourCells, NeighbourList, position_and_density
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -113,44 +113,63 @@ def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3
     q[i] = wp.cw_mul(x[i] - lo, inv_width)
 
 
-@wp.kernel
-def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
-                      box: Box, radius: float, cluster: int, member: wp.array(dtype=wp.int32),
-                      rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
-                      nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
-                      longest: wp.array(dtype=wp.int32)):
-    """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
-    ``radius`` (minimum image) of a member other than j, once, added by the first such member in
-    the grid's query order. K = 1: every j != i with |r_ij| < radius. ``member`` (batched
-    ensembles, K = 1; empty otherwise): i's group in the grid; its list is rebuilt only where
-    ``rebuild[member]`` is set."""
-    c = wp.tid()
-    first = c * cluster
-    group = int(0)
-    if member.shape[0] > 0:
-        group = member[first]
-        if rebuild[group] == 0:
-            return
-    last = wp.min(first + cluster, x.shape[0])
-    capacity = nbr.shape[0]
-    radius2 = radius * radius  # squared distances: no root per candidate
-    count = int(0)
-    for m in range(first, last):
-        xm = x[m]
-        for candidate in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points where the grid has no groups
-            j = candidate & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
-            if j != m and wp.length_sq(minimum_image(xm - x[j], box)) < radius2:
-                listed = bool(False)  # already added by an earlier member
-                for e in range(first, m):
-                    if e != j and wp.length_sq(minimum_image(x[e] - x[j], box)) < radius2:
-                        listed = True
-                if not listed:
-                    if count < capacity:
-                        nbr[count, c] = j
-                    count += 1
-        x_built[m] = xm
-    nbr_count[c] = count
-    wp.atomic_max(longest, 0, count)
+def verlet_list_builder(records: bool):
+    """The kernel that builds the Verlet lists, reading a candidate's position from its record
+    (``records``: one 16-byte load on a GPU, kernels.passes.Near) or from the array x (a build at
+    the positions of the last build, or a state without records)."""
+
+    @wp.func
+    def candidate_position(x: wp.array(dtype=wp.vec3), near: wp.array(dtype=Near), j: int) -> wp.vec3:
+        if wp.static(records):
+            q = position_and_density(near, j)
+            return wp.vec3(q[0], q[1], q[2])
+        return x[j]
+
+    @wp.kernel(name=f"build_verlet_list_{'records' if records else 'positions'}")
+    def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
+                          x: wp.array(dtype=wp.vec3), near: wp.array(dtype=Near), box: Box, radius: float,
+                          cluster: int, member: wp.array(dtype=wp.int32), rebuild: wp.array(dtype=wp.int32),
+                          nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
+                          x_built: wp.array(dtype=wp.vec3), longest: wp.array(dtype=wp.int32)):
+        """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
+        ``radius`` (minimum image) of a member other than j, once, added by the first such member
+        in the grid's query order. K = 1: every j != i with |r_ij| < radius. ``member`` (batched
+        ensembles, K = 1; empty otherwise): i's group in the grid; its list is rebuilt only where
+        ``rebuild[member]`` is set. ``near``: the records whose positions x views (read only with
+        ``records``)."""
+        c = wp.tid()
+        first = c * cluster
+        group = int(0)
+        if member.shape[0] > 0:
+            group = member[first]
+            if rebuild[group] == 0:
+                return
+        last = wp.min(first + cluster, x.shape[0])
+        capacity = nbr.shape[0]
+        radius2 = radius * radius  # squared distances: no root per candidate
+        count = int(0)
+        for m in range(first, last):
+            xm = x[m]
+            for candidate in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points without groups
+                j = candidate & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
+                xj = candidate_position(x, near, j)
+                if j != m and wp.length_sq(minimum_image(xm - xj, box)) < radius2:
+                    listed = bool(False)  # already added by an earlier member
+                    for e in range(first, m):
+                        if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
+                            listed = True
+                    if not listed:
+                        if count < capacity:
+                            nbr[count, c] = j
+                        count += 1
+            x_built[m] = xm
+        nbr_count[c] = count
+        wp.atomic_max(longest, 0, count)
+
+    return build_verlet_list
+
+
+BUILD_VERLET_LIST = {records: verlet_list_builder(records) for records in (True, False)}
 
 
 @wp.kernel
@@ -297,17 +316,20 @@ class VerletList(Builds):
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
+        self._no_records = wp.empty(0, dtype=Near, device=self.device)
 
-    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None) -> bool:
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, near: wp.array | None = None) -> bool:
         """Rebuild from positions x [m], copied to ``x_built`` (the lists of the members set in
-        ``rebuild`` where ``member`` gives each particle's); True when the list was reallocated
-        (launches that hold it must be recorded again)."""
+        ``rebuild`` where ``member`` gives each particle's; ``near``: the records that x views, read
+        in one load per candidate); True when the list was reallocated (launches that hold it must
+        be recorded again)."""
         self.grid.build(x, member)
         grown = False
         while True:
             self._longest.zero_()
-            wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
-                      inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x, self.box,
+            wp.launch(BUILD_VERLET_LIST[near is not None], dim=self.count.shape[0], device=self.device,
+                      inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x,
+                              self._no_records if near is None else near, self.box,
                               self.grid.radius, self.cluster, self._none if member is None else member, self.rebuild,
                               self.nbr, self.count, x_built, self._longest])
             longest = int(read_back(self._longest, self._host)[0])
@@ -338,10 +360,10 @@ class CellList(Builds):
         self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
         self._member = self._none
 
-    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None) -> bool:
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, near: wp.array | None = None) -> bool:
         """After the sort by cell of x [m] (``NeighbourGrid.sort_by_cell``): x_built = x for the
         members set in ``rebuild`` (where ``member`` gives each particle's), and the cells' first
-        places at x_built; False (nothing is reallocated)."""
+        places at x_built; False (nothing is reallocated; ``near`` unused: no candidate is read)."""
         self._member = self._none if member is None else member
         wp.launch(keep_built, dim=x.shape[0], inputs=[x, self._member, self.rebuild, x_built], device=self.device)
         wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x_built, self._member, self.grid.cells, self.start],
