@@ -163,8 +163,10 @@ def drop_accuracy_speed(table: dict, device: str, log=print, radii=(10, 15, 20, 
                         reference_steps: int = 60000):
     """Error of sigma from the Young-Laplace jump of one drop (R = 2e-4 m) against wall-clock time, at
     R/dx = ``radii``, each run to the same physical time: ``reference_steps`` steps of the drop at
-    R/dx = ``reference_dx`` (the time step shrinks with dx, so finer drops take more steps)."""
+    R/dx = ``reference_dx`` (the time step shrinks with dx, so finer drops take more steps). The
+    error's standard error is the pressure jump's over the averaged samples (``laplace_summary``)."""
     sc = get_scenario("drop")
+    sigma = 1e-5  # drop_overrides' surface tension [N/m]
 
     def overrides(radius_dx):
         return {**drop_overrides(radius_dx), "dx": 2e-4 / radius_dx, "drop_radius": 2e-4}
@@ -178,11 +180,12 @@ def drop_accuracy_speed(table: dict, device: str, log=print, radii=(10, 15, 20, 
     for radius_dx in radii:
         n = math.ceil(t_end / dt_of(radius_dx) / 20) * 20  # a whole number of the 20 samples
         run = relax("drop", overrides(radius_dx), device, n, 20, drop_laplace, dt_factor=t_end / (n * dt_of(radius_dx)))
-        s = laplace_summary(run, 1e-5)
-        rows.append({"radius_dx": radius_dx, "error": abs(s["ratio"] - 1), "wall_s": run["wall_s"], "steps": n,
-                     "t_end": n * run["dt"], "particles": run["particles"], "failure": run["failure"]})
-        log(f"R/dx = {radius_dx}: |sigma_YL / sigma - 1| = {abs(s['ratio'] - 1):.4f} in {run['wall_s']:.1f} s "
-            f"({n} steps to t = {n * run['dt']:.4g} s, {run['particles']} particles, {device})")
+        s = laplace_summary(run, sigma)
+        rows.append({"radius_dx": radius_dx, "error": abs(s["ratio"] - 1), "error_se": s["dp_se"] * s["radius"] / sigma,
+                     "wall_s": run["wall_s"], "steps": n, "t_end": n * run["dt"], "particles": run["particles"],
+                     "failure": run["failure"]})
+        log(f"R/dx = {radius_dx}: |sigma_YL / sigma - 1| = {rows[-1]['error']:.4f} +- {rows[-1]['error_se']:.4f} in "
+            f"{run['wall_s']:.1f} s ({n} steps to t = {n * run['dt']:.4g} s, {run['particles']} particles, {device})")
 
 
 def slab_shapes(table: dict, device: str, log=print, steps: int = 4000, every: int = 50, last: int = 30):
@@ -299,11 +302,12 @@ def chart_drop_accuracy_speed(tables: list, axes):
     (ax,) = axes
     for table, marker in zip(tables, "os^v"):
         rows = [r for r in table["rows"] if not r["failure"]]
-        ax.loglog([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], marker + "-",
-                  label=table["device_name"])
+        ax.errorbar([r["wall_s"] for r in rows], [max(r["error"], 1e-4) for r in rows], fmt=marker + "-",
+                    yerr=[r.get("error_se", 0.0) for r in rows], capsize=3, label=table["device_name"])
         for r in rows:
             ax.annotate(f"R/dx={r['radius_dx']}", (r["wall_s"], max(r["error"], 1e-4)), fontsize=8)
-    ax.set(xlabel="wall-clock time [s]", ylabel="|sigma_YL / sigma - 1|", title="2D drop: accuracy against speed")
+    ax.set(xscale="log", yscale="log", xlabel="wall-clock time [s]", ylabel="|sigma_YL / sigma - 1| (bars: standard error)",
+           title="2D drop: accuracy against speed")
     ax.legend()
 
 
@@ -348,7 +352,8 @@ def summary_drop_stability(table: dict) -> list:
 def summary_drop_accuracy_speed(table: dict) -> list:
     rows = [r for r in table["rows"] if not r["failure"]]
     return [(f"drop R = 2e-4 m to t = {table['t_end']:.3g} s at R/dx = " + " / ".join(str(r["radius_dx"]) for r in rows)
-             + ": |sigma_YL / sigma - 1|", " / ".join(f"{r['error']:.3f}" for r in rows) + " in " + " / ".join(
+             + ": |sigma_YL / sigma - 1|", " / ".join(f"{r['error']:.3f}" + (f" +- {r['error_se']:.3f}" if "error_se" in r
+                                                                          else "") for r in rows) + " in " + " / ".join(
                  f"{r['wall_s']:.3g}" for r in rows) + " s", "chart")]
 
 
