@@ -166,7 +166,6 @@ def drop_accuracy_speed(table: dict, device: str, log=print, radii=(10, 15, 20, 
     R/dx = ``reference_dx`` (the time step shrinks with dx, so finer drops take more steps). The
     error's standard error is the pressure jump's over the averaged samples (``laplace_summary``)."""
     sc = get_scenario("drop")
-    sigma = 1e-5  # drop_overrides' surface tension [N/m]
 
     def overrides(radius_dx):
         return {**drop_overrides(radius_dx), "dx": 2e-4 / radius_dx, "drop_radius": 2e-4}
@@ -180,6 +179,7 @@ def drop_accuracy_speed(table: dict, device: str, log=print, radii=(10, 15, 20, 
     for radius_dx in radii:
         n = math.ceil(t_end / dt_of(radius_dx) / 20) * 20  # a whole number of the 20 samples
         run = relax("drop", overrides(radius_dx), device, n, 20, drop_laplace, dt_factor=t_end / (n * dt_of(radius_dx)))
+        sigma = overrides(radius_dx)["sigma"]  # [N/m]
         s = laplace_summary(run, sigma)
         rows.append({"radius_dx": radius_dx, "error": abs(s["ratio"] - 1), "error_se": s["dp_se"] * s["radius"] / sigma,
                      "wall_s": run["wall_s"], "steps": n, "t_end": n * run["dt"], "particles": run["particles"],
