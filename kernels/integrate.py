@@ -69,13 +69,6 @@ def euler(y: float, rate: float, dt: float) -> float:
 
 
 @wp.func
-def fluid_euler(y: wp.array(dtype=float), rate: wp.array(dtype=float), i: int, s: Any, m: Any, c: Any):
-    """y_i += dt dy_i/dt of a fluid particle (the concentration C, or n by the continuity equation)."""
-    if m.phase_solid[s.phase[i]] == 0:
-        y[i] = euler(y[i], rate[i], c.dt[0])
-
-
-@wp.func
 def advance_clock(i: int, s: Any, m: Any, c: Any):
     """The step counter (the noise's counter) moves on by one (a launch of one thread)."""
     c.step[0] = c.step[0] + 1

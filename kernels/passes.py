@@ -238,16 +238,22 @@ def particle_pass(*, module: str, name: str, types, update):
     return kernel
 
 
-def array_pass(*, module: str, name: str, types, update):
-    """A kernel that calls ``update(y, rate, i, s, m, c)`` for every particle i: an update of the
-    float array y by the float array rate (the explicit Euler steps of C and n)."""
-    Particles, Constants, Control = types.Particles, types.Constants, types.Control
+def sequence(updates, *, module: str, name: str):
+    """One ``@wp.func`` update(i, s, m, c) that applies ``updates`` to particle i in turn: the
+    per-particle stages that follow one another in a step, as one kernel (``particle_pass``), read
+    and write each particle's fields once, where a kernel each read them again. Each link names the
+    next by ``wp.static``, as ``chain``'s do."""
+    head = updates[0]
+    if len(updates) == 1:
+        return head
+    tail = sequence(updates[1:], module=module, name=name + "_")
 
-    @wp.kernel(module=module, name=name, enable_backward=False)
-    def kernel(y: wp.array(dtype=float), rate: wp.array(dtype=float), s: Particles, m: Constants, c: Control):
-        wp.static(update)(y, rate, wp.tid(), s, m, c)
+    @wp.func(module=module, name=name)
+    def both(i: int, s: Any, m: Any, c: Any):
+        wp.static(head)(i, s, m, c)
+        wp.static(tail)(i, s, m, c)
 
-    return kernel
+    return both
 
 
 def chain(funcs, *, module: str, name: str):

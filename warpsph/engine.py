@@ -9,10 +9,15 @@ module:
   quantities), each with the fields the terms declare;
 - the kernels: the density summation (n, then rho and P by the pressure term's equation of state),
   the force pass (every term's hooks in one loop over the neighbours), the stress (virial) pass,
-  the velocity Verlet kick and drift, the clock, and each term's own stages.
+  the velocity Verlet half steps, the clock, and each term's own stages. A half step is one
+  kernel of the per-particle updates that follow one another: the first, the start's stages, the
+  kick and the drift, and the density's stages up to its first neighbour pass (the continuity
+  equation's n += dt dn/dt, then rho and P); the second, the kick and the end's stages (C += dt
+  dC/dt). Each reads and writes a particle's fields once.
 
-``step_plan`` lists a step's launches in order, with the halo exchanges that several ranks need
-between them (on one device they are nothing, and the whole step is one CUDA graph).
+``warpsph.solver.Solver.plan`` lists a step's launches in order, with the halo exchanges that
+several ranks need between them (on one device they are nothing, and the whole step is one CUDA
+graph).
 """
 
 from dataclasses import dataclass
@@ -24,8 +29,8 @@ import warp as wp
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box
-from warpsph.kernels.passes import (Near, array_pass, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass,
-                                    neighbour_v, particle_pass, solid_particles, structure)
+from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
+                                    particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import pair_noise, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
 from warpsph.params import ParameterError
@@ -78,10 +83,12 @@ class Kernels:
     state_from_n: Any  # rho and P from n (the continuity equation, a restart)
     force: Any
     virial: Any
-    kick: Any
-    drift: Any
+    first_half: Any  # the start's stages, v += dt/2 a, x += dt v, the density's first per-particle stages
+    second_half: Any  # v += dt/2 a, the end's first per-particle stages
     clock: Any
-    stages: tuple  # ((term name, Stage, kernel), ...); a "core" stage's kernel is None
+    stages: tuple  # ((term name, Stage, kernel), ...) of the stages launched alone; a "core" stage's kernel is None
+    first_half_halo: tuple  # the fields of the first half's density stages refreshed on halo copies after it
+    summation: bool  # n by the density summation at every step (no density stage)
     solid_force: Any = None  # the fluid's force on each solid particle (models with solids)
 
 
@@ -278,25 +285,50 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     def particles(name, update):
         return particle_pass(module=module, name=name, types=types, update=update)
 
-    drifts = [st.hooks[0] for t in model.terms for st in t.stages(model) if st.at == "drift"]
+    core_updates = {"state_from_n": state_from_n}  # the engine's kernels that act on each particle alone
+
+    def update_of(st):
+        """The per-particle update of a stage, or None for a neighbour pass."""
+        if st.kind == "particles":
+            return st.hooks[0]
+        if st.kind == "core":
+            return core_updates.get(st.hooks[0])
+        if st.kind != "neighbours":
+            raise ValueError(f"stage {st.name!r}: unknown kind {st.kind!r}")
+        return None
+
+    term_stages = [(t.name, st) for t in model.terms for st in t.stages(model)]  # in term order
+
+    def leading(at):
+        """The stages at ``at`` up to the first neighbour pass: they join a half step's kernel."""
+        run = []
+        for _, st in term_stages:
+            if st.at == at:
+                if update_of(st) is None:
+                    return run
+                run.append(st)
+        return run
+
+    drifts = [st.hooks[0] for _, st in term_stages if st.at == "drift"]
     if len(drifts) > 1:
         raise ParameterError("two terms each replace the velocity Verlet drift; a model may have one")
+    starts, densities, ends = leading("start"), leading("density"), leading("end")
+    if len(starts) != sum(st.at == "start" for _, st in term_stages):
+        raise ValueError("a stage at the start must act on each particle alone (kind 'particles')")
+    fused = [*starts, *densities, *ends]
+    first_half = sequence([update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift]
+                          + [update_of(st) for st in densities], module=module, name="first_half")
+    second_half = sequence([integrate.kick] + [update_of(st) for st in ends], module=module, name="second_half")
     stages = []
-    for t in model.terms:
-        for st in t.stages(model):
-            if st.at == "drift":
-                continue
-            name = f"{t.name}_{st.name}"
-            kernel = None
-            if st.kind == "neighbours":
-                kernel = neighbours(name, *st.hooks, out_dtype=st.out_dtype)
-            elif st.kind == "particles":
-                kernel = particles(name, st.hooks[0])
-            elif st.kind == "euler":
-                kernel = array_pass(module=module, name=name, types=types, update=st.hooks[0])
-            elif st.kind != "core":
-                raise ValueError(f"term {t.name!r}: stage {st.name!r} has an unknown kind {st.kind!r}")
-            stages.append((t.name, st, kernel))
+    for term, st in term_stages:
+        if st.at == "drift" or any(st is f for f in fused):
+            continue
+        kernel = None
+        if st.kind == "neighbours":
+            kernel = neighbours(f"{term}_{st.name}", *st.hooks, out_dtype=st.out_dtype)
+        elif st.kind == "particles":
+            kernel = particles(f"{term}_{st.name}", st.hooks[0])
+        stages.append((term, st, kernel))
     # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
     # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8
     # more instructions of spill code
@@ -306,8 +338,9 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                    force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64),
                    virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,
                                      out_dtype=wp.vec3),
-                   kick=particles("kick", integrate.kick),
-                   drift=particles("drift", drifts[0] if drifts else integrate.drift),
+                   first_half=particles("first_half", first_half), second_half=particles("second_half", second_half),
                    clock=particles("clock", integrate.advance_clock), stages=tuple(stages),
+                   first_half_halo=tuple(name for st in densities for name in st.halo),
+                   summation=not any(st.at == "density" for _, st in term_stages),
                    solid_force=neighbours("solid_force", solid_particles, solid_force_begin, solid_force_pair,
                                           solid_force_finish) if model.has("walls") else None)

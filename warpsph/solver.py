@@ -2,7 +2,9 @@
 
 One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation, or the terms'
 density stages); the terms' stages after the density (the walls' pressure); a from the force
-pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The passes walk a Verlet list
+pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The per-particle updates before
+the first neighbour pass are one kernel, and those after the force pass another
+(warpsph.engine). The passes walk a Verlet list
 from the HashGrid (or, list-free, the particles of the cells around each particle), rebuilt when
 a particle has moved past a trigger (checked every few steps, LAMMPS ``neigh_modify check yes``).
 The force pass uses the half-step velocity. The acceleration is part of the state, so a restart
@@ -163,8 +165,8 @@ class Solver:
         """The passes' view of the neighbours (kernels.passes.NeighbourList or NeighbourCells)."""
         return self.neighbours.struct()
 
-    def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False, extra=()):
-        inputs = [*extra, self.particles, self.constants, self.control]
+    def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False):
+        inputs = [self.particles, self.constants, self.control]
         if neighbours:
             inputs = [self.neighbour_list(), *inputs, self._no_out if out is None else out]
         return wp.launch(kernel, dim=self.part.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
@@ -175,10 +177,6 @@ class Solver:
         if stage.kind == "core":
             return self._launch(getattr(self.kernels, stage.hooks[0]), neighbours=stage.hooks[0] == "density",
                                 record=record)
-        if stage.kind == "euler":
-            _, y, rate = stage.hooks
-            return self._launch(kernel, neighbours=False, record=record,
-                                extra=(getattr(self.state, y), getattr(self.state, rate)))
         return self._launch(kernel, neighbours=stage.kind == "neighbours", record=record, out=out)
 
     def stages(self, at: str) -> list:
@@ -194,18 +192,14 @@ class Solver:
         def halo(which):
             return Exchange(tuple(f.name for f in self.model.fields if f.halo == which))
 
-        plan = [self._stage(st, kernel, record=True) for st, kernel in self.stages("start")]
-        plan += [self._launch(k.kick, neighbours=False, record=True), self._launch(k.drift, neighbours=False, record=True),
-                 halo("drift")]
-        density = self.stages("density")
-        if density:
-            for st, kernel in density:
-                plan += [self._stage(st, kernel, record=True), Exchange(st.halo)]
-        else:
+        plan = [self._launch(k.first_half, neighbours=False, record=True),
+                Exchange(halo("drift").names + k.first_half_halo)]
+        if k.summation:
             plan += [self._launch(k.density, neighbours=True, record=True), halo("density")]
-        for st, kernel in self.stages("after density"):
+        for st, kernel in self.stages("density") + self.stages("after density"):
             plan += [self._stage(st, kernel, record=True), Exchange(st.halo)]
-        plan += [self._launch(k.force, neighbours=True, record=True), self._launch(k.kick, neighbours=False, record=True)]
+        plan += [self._launch(k.force, neighbours=True, record=True),
+                 self._launch(k.second_half, neighbours=False, record=True)]
         plan += [self._stage(st, kernel, record=True) for st, kernel in self.stages("end")]
         plan.append(self._launch(k.clock, neighbours=False, dim=1, record=True))
         assert all(n in names for item in plan if isinstance(item, Exchange) for n in item.names)
@@ -266,7 +260,7 @@ class Solver:
     def derive_state(self):
         """rho and P (and, by summation, n) from the current state: on a restart, n comes from the
         checkpoint when a density stage (the continuity equation) carries it."""
-        if self.stages("density"):
+        if not self.kernels.summation:
             self._launch(self.kernels.state_from_n, neighbours=False)
             self.part.exchange(self, ("n", "rho", "p"))
         else:

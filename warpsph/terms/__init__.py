@@ -76,9 +76,11 @@ class Stage:
     "build" (after each list build) or "calibrate" (when the term measures the initial lattice,
     ``Term.measure``). ``kind``: "neighbours" (``hooks`` = select, begin, pair, finish, as
     kernels.passes.neighbour_pass; ``out_dtype`` the element of its result array), "particles"
-    (``hooks`` = (update,)), "euler" (``hooks`` = (update, y, rate): an update of the state array y
-    by the array rate) or "core" (``hooks`` = (name,): one of the engine's kernels). ``halo``: the
-    fields refreshed on halo copies after it."""
+    (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core" (``hooks`` = (name,):
+    one of the engine's kernels). ``halo``: the fields refreshed on halo copies after it. The
+    per-particle stages at the start, and the density's and the end's up to their first neighbour
+    pass, join the step's two particle kernels, kick and drift and the second kick
+    (warpsph.engine)."""
 
     at: str
     name: str

@@ -8,7 +8,7 @@ from typing import Any
 
 import warp as wp
 
-from warpsph.kernels.integrate import fluid_euler
+from warpsph.kernels.integrate import euler
 from warpsph.terms import Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, shift_begin
 
@@ -29,6 +29,13 @@ def shifted_continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
     # dn_i/dt = sum_j (v_i + du_i - v_j - du_j) . grad W_ij (du_j = 0 for a solid)
     o.dn += wp.dot(p.v_ij, p.grad_w) + wp.dot(o.du_i, p.grad_w) - wp.dot(s.shift_velocity[p.j], p.grad_w)
     return o
+
+
+@wp.func
+def continuity_euler(i: int, s: Any, m: Any, c: Any):
+    """n_i += dt dn_i/dt of a fluid particle, the rate of the last force pass."""
+    if m.phase_solid[s.phase[i]] == 0:
+        s.n[i] = euler(s.n[i], s.dndt[i], c.dt[0])
 
 
 @wp.func
@@ -57,6 +64,6 @@ class Continuity(Term):
 
     def stages(self, model) -> tuple:
         density = ("n", "rho", "p")
-        return (Stage("density", "euler", "euler", (fluid_euler, "n", "dndt")),
+        return (Stage("density", "euler", "particles", (continuity_euler,)),
                 Stage("density", "state", "core", ("state_from_n",), halo=density),
                 Stage("build", "summation", "core", ("density",), halo=density))

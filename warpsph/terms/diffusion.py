@@ -10,7 +10,7 @@ import math
 import warp as wp
 
 from warpsph.kernels.fluid import pair_conductance
-from warpsph.kernels.integrate import fluid_euler
+from warpsph.kernels.integrate import euler
 from warpsph.params import ParameterError
 from warpsph.terms import Field, Hooks, Stage, Term, register
 from warpsph.terms.viscosity import CFL_VISCOUS, ETA2
@@ -49,6 +49,13 @@ def diffusion_finish(o: Any, i: int, s: Any, m: Any, c: Any):
     return o
 
 
+@wp.func
+def solute_euler(i: int, s: Any, m: Any, c: Any):
+    """C_i += dt dC_i/dt of a fluid particle, after the force pass that gave the rate."""
+    if m.phase_solid[s.phase[i]] == 0:
+        s.conc[i] = euler(s.conc[i], s.dcdt[i], c.dt[0])
+
+
 @register
 @dataclass(frozen=True)
 class Diffusion(Term):
@@ -79,4 +86,4 @@ class Diffusion(Term):
                      begin=diffusion_begin, prepare=diffusion_conductance, pair=diffusion_pair, finish=diffusion_finish)
 
     def stages(self, model) -> tuple:
-        return (Stage("end", "euler", "euler", (fluid_euler, "conc", "dcdt")),)
+        return (Stage("end", "euler", "particles", (solute_euler,)),)
