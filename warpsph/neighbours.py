@@ -136,7 +136,7 @@ def verlet_list_builder(records: bool):
         in the grid's query order. K = 1: every j != i with |r_ij| < radius. ``member`` (batched
         ensembles, K = 1; empty otherwise): i's group in the grid; its list is rebuilt only where
         ``rebuild[member]`` is set. ``near``: the records whose positions x views (read only with
-        ``records``)."""
+        ``records``). ``longest``: the longest list that does not fit ``nbr`` (0 where all fit)."""
         c = wp.tid()
         first = c * cluster
         group = int(0)
@@ -164,7 +164,8 @@ def verlet_list_builder(records: bool):
                         count += 1
             x_built[m] = xm
         nbr_count[c] = count
-        wp.atomic_max(longest, 0, count)
+        if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
+            wp.atomic_max(longest, 0, count)
 
     return build_verlet_list
 
@@ -332,7 +333,7 @@ class VerletList(Builds):
                               self._no_records if near is None else near, self.box,
                               self.grid.radius, self.cluster, self._none if member is None else member, self.rebuild,
                               self.nbr, self.count, x_built, self._longest])
-            longest = int(read_back(self._longest, self._host)[0])
+            longest = int(read_back(self._longest, self._host)[0])  # 0 where every list fits
             if longest <= self.nbr.shape[0]:
                 return grown
             nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
