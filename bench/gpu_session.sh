@@ -21,8 +21,8 @@
 #   huge    the list-free search alone in its process at $HUGE particles (default 2e8), the box made on
 #           the GPU: its time per step and peak memory
 #   kernels bench.kernel_times: each kernel's time per step of continuity+graph, cells+continuity+graph
-#           and tg+shifting+continuity+graph (a build every fourth step) at 1e6 over 200 steps, list builds
-#           included: where a build's time goes
+#           and tg+shifting+continuity+graph (a build every fourth step; or $KERNELS) at 1e6 over 200 steps,
+#           list builds included: where a build's time goes; with $BASELINE set, the baseline's too
 #   profile Nsight Compute on one force pass of continuity+graph and cells+continuity+graph at 1e6:
 #           issue slots, IPC, occupancy, DRAM and L1 throughput against the GPU's peaks (CSV)
 set -u
@@ -76,9 +76,13 @@ for step in $WHAT; do
           --on-device --out $OUT/huge.json 2>&1
       } | tee $OUT/huge.txt ;;
     kernels)
-      for variant in continuity+graph cells+continuity+graph tg+shifting+continuity+graph; do
+      for variant in ${KERNELS:-continuity+graph cells+continuity+graph tg+shifting+continuity+graph}; do
         { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
           $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
+          if [ -n "${BASELINE:-}" ]; then  # the same with the baseline first on the path
+            echo "# warpsph ${BASELINE_COMMIT:-unknown} (baseline), $(date -u +%FT%TZ)"
+            PYTHONPATH=$PWD/$BASELINE:$PYTHONPATH $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
+          fi
         } | tee -a $OUT/kernel_times.txt
       done ;;
     profile)

@@ -1,7 +1,7 @@
 """The engine: a term is one module and one registration (a uniform drag, defined and registered
 here, with nothing under warpsph/, kernels/ or scenarios/ changed for it); terms a model does not
 list are not compiled; Warp's module hash covers every hook, so a changed hook never loads a stale
-kernel from the cache."""
+kernel from the cache; a step's per-particle updates are two kernels."""
 
 from dataclasses import dataclass, replace
 from typing import Any
@@ -18,6 +18,8 @@ from warpsph.run import run
 from warpsph.scenario import Scenario
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.box import setup as box_setup
+from warpsph.solver import Solver
+from warpsph.state import State
 from warpsph.terms import Hooks, Term, register
 
 
@@ -98,6 +100,19 @@ def test_a_term_not_listed_is_not_compiled():
     assert not hasattr(types.Constants(), "drag") and not hasattr(types.Constants(), "random_stress")
     assert {f.name for f in model.fields} == {"x", "v", "v_carry", "a", "mass", "phase", "pid", "x_built", "n", "rho",
                                               "p"}  # no wall, solute or continuity arrays
+
+
+def test_a_step_of_the_continuity_equation_is_the_force_pass_between_two_particle_kernels():
+    # v += dt/2 a, x += dt v, n += dt dn/dt and P(n) in one kernel; the force pass; v += dt/2 a and
+    # C += dt dC/dt in another; the clock: each particle's fields read once per half step
+    box = get_scenario("box")
+    setup = box.setup(resolve(box.params, {"dim": 2, "n_side": 8, "density": "continuity"}))
+    solver = Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
+                    domain=setup.domain, device="cpu")
+    k = solver.kernels
+    assert [cmd.kernel for cmd in solver.plan() if hasattr(cmd, "kernel")] == [k.first_half, k.force, k.second_half,
+                                                                                k.clock]
+    assert all(st.at != "density" for _, st, _ in k.stages) and not k.summation and "p" in k.first_half_halo
 
 
 @dataclass(frozen=True)
