@@ -8,7 +8,7 @@
 #           mpich wheels for the machine's Python: pip download mpi4py mpich)
 #   ab      bench.ab: this tree against $BASELINE (an earlier warpsph installed with pip --target)
 #   check   bench/gpu_check.py: final states for python -m bench.compare_devices on the CPU
-#   bench   warpsph bench at $SIZES3 of $VARIANTS
+#   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
@@ -103,7 +103,7 @@ for step in $WHAT; do
           tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1
       } | tee $OUT/regularise.txt ;;
     bench)
-      $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps 50 \
+      $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps ${STEPS:-50} \
           --variants ${VARIANTS:-plain,reorder,reorder+graph,noise+graph} 2>&1 | tee $OUT/bench3d.txt ;;
   esac
 done
