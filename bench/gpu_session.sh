@@ -103,7 +103,9 @@ for step in $WHAT; do
           tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1
       } | tee $OUT/regularise.txt ;;
     bench)
-      $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps ${STEPS:-50} \
-          --variants ${VARIANTS:-plain,reorder,reorder+graph,noise+graph} 2>&1 | tee $OUT/bench3d.txt ;;
+      { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
+        $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps ${STEPS:-50} \
+          --variants ${VARIANTS:-plain,reorder,reorder+graph,noise+graph} --out $OUT/bench3d.json 2>&1
+      } | tee $OUT/bench3d.txt ;;
   esac
 done
