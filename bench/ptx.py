@@ -12,7 +12,8 @@ instructions of every loop body are counted (a backward branch closes a loop): P
 ``nvdisasm`` (on PATH, or from the pip package ``nvidia-cuda-nvdisasm``). PTX counts a division
 or a square root as one instruction; SASS counts the ten to fifteen it takes. The smallest body
 is the one per neighbour-list entry, or per candidate of the cell pass; a body the compiler
-unrolled twice counts two entries.
+unrolled twice counts two entries. With ``--sass`` every kernel's static totals too: instructions,
+global loads and stores (of a per-particle kernel, what it reads and writes once per particle).
 """
 
 import argparse
@@ -93,6 +94,23 @@ def variant_code(name: str, arch: int, sass: bool) -> dict:
     return code
 
 
+def kernel_totals(sass: str) -> dict:
+    """{kernel: [static SASS instructions, global loads, global stores]} of every kernel of a
+    module's SASS, its name without Warp's hash: what a per-particle kernel reads and writes."""
+    entry, _, _, instruction = FORMATS["sass"]
+    totals, name = {}, None
+    for line in sass.split("\n"):
+        m = re.match(r"^\.text\.(\w+?)(?:_[0-9a-f]{8})?_cuda_kernel_forward:", line)
+        if m:
+            name = m.group(1)
+            totals[name] = [0, 0, 0]
+        elif name and instruction.match(line):
+            totals[name][0] += 1
+            totals[name][1] += " LDG" in line
+            totals[name][2] += " STG" in line
+    return totals
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variants", default="continuity+graph,cells+continuity+graph")
@@ -114,9 +132,12 @@ def main(argv=None) -> int:
         table["variants"][name] = loops = {k: loop_bodies(code["ptx"], k) for k in KERNELS}
         if args.sass:
             loops["sass"] = {k: loop_bodies(code["sass"], k, "sass") for k in KERNELS}
+            loops["sass_kernels"] = kernel_totals(code["sass"])
         for kernel in KERNELS:
             print(f"{name:<30} {kernel:<16} PTX per loop body (smallest: per entry): {loops[kernel]}"
                   + (f"; SASS {loops['sass'][kernel]}" if args.sass else ""))
+        for kernel, (count, loads, stores) in loops.get("sass_kernels", {}).items():
+            print(f"{name:<30} {kernel:<16} SASS {count} static instructions, {loads} global loads, {stores} stores")
     if args.out:
         write_json(args.out, table)
     return 0
