@@ -291,13 +291,12 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         """The per-particle update of a stage, or None for a neighbour pass."""
         if st.kind == "particles":
             return st.hooks[0]
-        if st.kind == "core":
-            return core_updates.get(st.hooks[0])
-        if st.kind != "neighbours":
-            raise ValueError(f"stage {st.name!r}: unknown kind {st.kind!r}")
-        return None
+        return core_updates.get(st.hooks[0]) if st.kind == "core" else None
 
     term_stages = [(t.name, st) for t in model.terms for st in t.stages(model)]  # in term order
+    for term, st in term_stages:
+        if st.kind not in ("neighbours", "particles", "core"):
+            raise ValueError(f"term {term!r}: stage {st.name!r} has an unknown kind {st.kind!r}")
 
     def leading(at):
         """The stages at ``at`` up to the first neighbour pass: they join a half step's kernel."""

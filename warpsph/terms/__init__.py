@@ -78,9 +78,9 @@ class Stage:
     kernels.passes.neighbour_pass; ``out_dtype`` the element of its result array), "particles"
     (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core" (``hooks`` = (name,):
     one of the engine's kernels). ``halo``: the fields refreshed on halo copies after it. The
-    per-particle stages at the start, and the density's and the end's up to their first neighbour
-    pass, join the step's two particle kernels, kick and drift and the second kick
-    (warpsph.engine)."""
+    per-particle stages at the start, and those of the density and of the end up to the first
+    neighbour pass, join the step's two per-particle kernels: the kick and drift, and the second
+    kick (warpsph.engine)."""
 
     at: str
     name: str
