@@ -53,6 +53,9 @@ VARIANTS = {
     "tg+shifting+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "shifting": 2.0}, ()),
     "tg+transport+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "transport": 1.0}, ()),
     "tg+delta+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "delta": 0.1}, ()),
+    # the vortex rebuilds its lists every fourth step: a wider skin, longer lists and fewer builds
+    "tg+shifting+continuity+skin0.2+graph": ({**GRAPH, "skin": 0.2}, "taylor_green",
+                                             {"density": "continuity", "shifting": 2.0}, ()),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, ()),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, (RandomStress(kT=4.11e-21),)),
