@@ -97,7 +97,7 @@ def variant_code(name: str, arch: int, sass: bool) -> dict:
 def kernel_totals(sass: str) -> dict:
     """{kernel: [static SASS instructions, global loads, global stores]} of every kernel of a
     module's SASS, its name without Warp's hash: what a per-particle kernel reads and writes."""
-    entry, _, _, instruction = FORMATS["sass"]
+    instruction = FORMATS["sass"][3]
     totals, name = {}, None
     for line in sass.split("\n"):
         m = re.match(r"^\.text\.(\w+?)(?:_[0-9a-f]{8})?_cuda_kernel_forward:", line)
