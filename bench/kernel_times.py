@@ -36,7 +36,9 @@ def main(argv=None) -> int:
         totals[name] += r.elapsed
         counts[name] += 1
     steps = args.steps + 3  # warm-up calls of _time included
-    print(f"{args.variant}, {int(args.size)} particles, ms per step (kernel, launches)")
+    device = wp.get_device("cuda")
+    print(f"{args.variant}, {int(args.size)} particles, {args.steps} steps on {device} ({device.name}), "
+          "ms per step (kernel, launches)")
     for name in sorted(totals, key=totals.get, reverse=True):
         print(f"{totals[name] / steps:9.4f}  {counts[name]:5d}  {name}")
     return 0
