@@ -37,7 +37,7 @@ def main(argv=None) -> int:
         counts[name] += 1
     steps = args.steps + 3  # warm-up calls of _time included
     device = wp.get_device("cuda")
-    print(f"{args.variant}, {int(args.size)} particles, {args.steps} steps on {device} ({device.name}), "
+    print(f"{args.variant}, {int(args.size)} particles, {steps} steps on {device} ({device.name}), "
           "ms per step (kernel, launches)")
     for name in sorted(totals, key=totals.get, reverse=True):
         print(f"{totals[name] / steps:9.4f}  {counts[name]:5d}  {name}")
