@@ -81,7 +81,7 @@ for step in $WHAT; do
           $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
           if [ -n "${BASELINE:-}" ]; then  # the same with the baseline first on the path
             echo "# warpsph ${BASELINE_COMMIT:-unknown} (baseline), $(date -u +%FT%TZ)"
-            PYTHONPATH=$PWD/$BASELINE:$PYTHONPATH $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
+            PYTHONPATH=$(realpath $BASELINE):$PYTHONPATH $py -m bench.kernel_times $variant --size 1e6 --steps 200 2>&1
           fi
         } | tee -a $OUT/kernel_times.txt
       done ;;
