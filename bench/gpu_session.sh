@@ -23,8 +23,10 @@
 #   kernels bench.kernel_times: each kernel's time per step of continuity+graph, cells+continuity+graph
 #           and tg+shifting+continuity+graph (a build every fourth step; or $KERNELS) at 1e6 over 200 steps,
 #           list builds included: where a build's time goes; with $BASELINE set, the baseline's too
-#   profile Nsight Compute on one force pass of continuity+graph and cells+continuity+graph at 1e6:
-#           issue slots, IPC, occupancy, DRAM and L1 throughput against the GPU's peaks (CSV)
+#   profile Nsight Compute on one launch of $PROFILE_KERNEL (a kernel name's start; default force) of
+#           $PROFILE_VARIANTS (default continuity+graph cells+continuity+graph) at 1e6, the first
+#           $PROFILE_SKIP (default 3) skipped: issue slots, IPC, occupancy, DRAM and L1 throughput
+#           against the GPU's peaks, and the warps' stall reasons (CSV)
 set -u
 export PYTHONUNBUFFERED=1
 py="python3 -P"
@@ -86,11 +88,12 @@ for step in $WHAT; do
         } | tee -a $OUT/kernel_times.txt
       done ;;
     profile)
-      for variant in continuity+graph cells+continuity+graph; do
-        ncu --kernel-name regex:'^force' --launch-skip 3 --launch-count 1 --csv --page raw \
+      kernel=${PROFILE_KERNEL:-force}
+      for variant in ${PROFILE_VARIANTS:-continuity+graph cells+continuity+graph}; do
+        ncu --kernel-name regex:"^$kernel" --launch-skip ${PROFILE_SKIP:-3} --launch-count 1 --csv --page raw \
             --section SpeedOfLight --section ComputeWorkloadAnalysis --section MemoryWorkloadAnalysis \
-            --section Occupancy --section LaunchStats \
-            $py -m bench.kernel_times $variant --size 1e6 --steps 5 > $OUT/ncu_force_${variant//+/_}.csv \
+            --section Occupancy --section LaunchStats --section InstructionStats --section WarpStateStats \
+            $py -m bench.kernel_times $variant --size 1e6 --steps 5 > $OUT/ncu_${kernel}_${variant//+/_}.csv \
             2> $OUT/ncu_${variant//+/_}.err  # no '+' in the names of files that come back
         tail -2 $OUT/ncu_${variant//+/_}.err
       done ;;
