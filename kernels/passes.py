@@ -83,6 +83,18 @@ def velocity_and_pressure(near: wp.array(dtype=Near), j: int) -> wp.vec4:
     """(v, P) of record j in one load."""
 
 
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+const float4 q = *reinterpret_cast<const float4*>(&a.data[k]);  // Warp's arrays start 256-byte aligned
+return wp::vec4(q.x, q.y, q.z, q.w);
+#else
+return a.data[k];
+#endif
+""")
+def load_vec4(a: wp.array(dtype=wp.vec4), k: int) -> wp.vec4:
+    """a[k] in one 16-byte load on a GPU (Warp's vec4 is 4-byte aligned: four loads otherwise)."""
+
+
 @wp.func
 def neighbour_x(s: Any, j: int) -> wp.vec3:
     """Neighbour j's position [m]."""
@@ -139,12 +151,19 @@ def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, dy: in
     cz = home[2] - g.reach[2] + dz
     gap_y = wp.max(0.0, wp.max(float(cy) - q[1], q[1] - float(cy + 1))) * g.width[1]
     gap_z = wp.max(0.0, wp.max(float(cz) - q[2], q[2] - float(cz + 1))) * g.width[2]
+    # an axis of fewer cells than a search spans holds each cell once, at its nearer image or not:
+    # no gap along it, and the whole row along x
+    gap_y = wp.where(g.span[1] < 2 * g.reach[1] + 1, 0.0, gap_y)
+    gap_z = wp.where(g.span[2] < 2 * g.reach[2] + 1, 0.0, gap_z)
     free2 = g.radius * g.radius - gap_y * gap_y - gap_z * gap_z
     if free2 <= 0.0:
         return wp.vec4i(0, 0, 0, 0)
     half = wp.sqrt(free2) * g.inv_width[0]  # the radius left along x, in cells
-    x_lo = wp.max(int(wp.floor(q[0] - half)), home[0] - g.reach[0])
-    x_hi = wp.min(int(wp.floor(q[0] + half)), home[0] - g.reach[0] + g.span[0] - 1)
+    x_lo = home[0] - g.reach[0]
+    x_hi = x_lo + g.span[0] - 1
+    if g.span[0] == 2 * g.reach[0] + 1:
+        x_lo = wp.max(int(wp.floor(q[0] - half)), x_lo)
+        x_hi = wp.min(int(wp.floor(q[0] + half)), x_hi)
     row = first + cell_index(wp.vec3i(0, wrap_cell(cy, g.dims[1]), wrap_cell(cz, g.dims[2])), g)
     a0 = wrap_cell(x_lo, g.dims[0])
     b0 = wp.min(a0 + x_hi - x_lo + 1, g.dims[0])

@@ -1,4 +1,4 @@
-"""HashGrid neighbour sets equal a brute-force O(N^2) search, with and without periodic axes; the
+"""Verlet lists from the sorted cells equal a brute-force O(N^2) search, with and without periodic axes; the
 Verlet list is rebuilt when, and only when, a particle has moved past the trigger; the list-free
 pass over sorted cells gives the numbers of the lists bit for bit."""
 
@@ -6,28 +6,12 @@ import numpy as np
 import pytest
 import warp as wp
 
-from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError, resolve
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
-
-MAX_NEIGHBOURS = 256
-
-
-@wp.kernel
-def list_neighbours(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float, x: wp.array(dtype=wp.vec3),
-                    box: Box, radius: float, out: wp.array2d(dtype=wp.int32), count: wp.array(dtype=wp.int32)):
-    i = wp.tid()
-    c = int(0)
-    for j in wp.hash_grid_query(grid, q[i], query_radius):
-        if j != i and wp.length(minimum_image(x[i] - x[j], box)) < radius:
-            if c < MAX_NEIGHBOURS:
-                out[i, c] = j
-            c += 1
-    count[i] = c
 
 
 def brute_force(x, lo, hi, periodic, radius):
@@ -43,7 +27,7 @@ def brute_force(x, lo, hi, periodic, radius):
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True), (True, True, True)])
 @pytest.mark.parametrize("length_x", [1.3, 0.48])  # 0.48: 2.09 radii, the fewest cells a query spans
-def test_hash_grid_matches_brute_force(dim, periodic, length_x, device):
+def test_verlet_lists_match_brute_force(dim, periodic, length_x, device):
     rng = np.random.default_rng(7)
     lo, hi = (0.0, -0.5, 0.25), (length_x, 0.6, 1.0)  # unequal lengths, not multiples of the radius
     hi = hi if dim == 3 else (hi[0], hi[1], lo[2])
@@ -58,26 +42,16 @@ def test_hash_grid_matches_brute_force(dim, periodic, length_x, device):
     per = tuple(p and a < dim for a, p in enumerate(periodic))
     grid = NeighbourGrid(lo=lo, hi=hi, periodic=per, radius=radius, count=n, dim=dim, device=device)
     xw = wp.array(x, dtype=wp.vec3, device=device)
-    grid.build(xw)
-    out = wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.int32, device=device)
-    count = wp.zeros(n, dtype=wp.int32, device=device)
-    wp.launch(list_neighbours, dim=n, device=device,
-              inputs=[grid.grid.id, grid.points, grid.query_radius, xw, make_box(lo, hi, per), radius, out, count])
-    out, count = out.numpy(), count.numpy()
-    assert count.max() < MAX_NEIGHBOURS
     expected = brute_force(x.astype(np.float64), lo, hi, per, radius)
-    for i in range(n):
-        found = out[i, :count[i]].tolist()
-        assert len(found) == len(set(found)), f"particle {i} listed a neighbour twice"
-        assert set(found) == expected[i], f"particle {i}"
     if any(per):
         assert sum(len(e) for e in expected[:40]) > 0  # the face particles do have wrapped neighbours
-    # the Verlet list built from the grid holds the same sets
     nl = VerletList(grid, make_box(lo, hi, per), n, capacity=4)  # too small: it must grow
     assert nl.build(xw, wp.zeros_like(xw))
     nbr, cnt = nl.nbr.numpy(), nl.count.numpy()
     for i in range(n):
-        assert set(nbr[:cnt[i], i].tolist()) == expected[i], f"particle {i} (Verlet list)"
+        found = nbr[:cnt[i], i].tolist()
+        assert len(found) == len(set(found)), f"particle {i} listed a neighbour twice"
+        assert set(found) == expected[i], f"particle {i}"
     # one list per cluster of 8: every neighbour of every member, once
     nl = VerletList(grid, make_box(lo, hi, per), n, cluster=8)
     nl.build(xw, wp.zeros_like(xw))

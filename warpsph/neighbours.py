@@ -38,7 +38,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, minimum_image
-from warpsph.kernels.passes import Near, NeighbourCells, NeighbourList, position_and_density
+from warpsph.kernels.passes import NeighbourCells, NeighbourList, load_vec4, row_of_cells
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -74,18 +74,27 @@ def keep_built(x: wp.array(dtype=wp.vec3), member: wp.array(dtype=wp.int32), reb
         x_built[i] = x[i]
 
 
+@wp.func
+def place(places: wp.array(dtype=wp.int32), k: int) -> int:
+    """places[k], or k where ``places`` is empty."""
+    if places.shape[0] > 0:
+        return places[k]
+    return k
+
+
 @wp.kernel
-def cell_starts(x_built: wp.array(dtype=wp.vec3), member: wp.array(dtype=wp.int32), cells: Cells,
-                start: wp.array(dtype=wp.int32)):
-    """start[c] = the first place whose key (``cell_key`` of x_built) is c or more, for places k
-    sorted by key (start[C] = the particle count, C the cells of all members)."""
+def cell_starts(x: wp.array(dtype=wp.vec3), places: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
+                cells: Cells, start: wp.array(dtype=wp.int32)):
+    """start[c] = the first k whose place (``places[k]``; k itself where ``places`` is empty) has
+    a key (``cell_key`` of x) of c or more, for places sorted by key (start[C] = the particle
+    count, C the cells of all members)."""
     k = wp.tid()
     here = start.shape[0] - 1
-    if k < x_built.shape[0]:
-        here = cell_key(x_built[k], k, member, cells)
+    if k < x.shape[0]:
+        here = cell_key(x[place(places, k)], place(places, k), member, cells)
     before = int(-1)
     if k > 0:
-        before = cell_key(x_built[k - 1], k - 1, member, cells)
+        before = cell_key(x[place(places, k - 1)], place(places, k - 1), member, cells)
     for c in range(before + 1, here + 1):
         start[c] = k
 
@@ -107,70 +116,78 @@ def keep_members(sorted_ids: wp.array(dtype=wp.int32), member: wp.array(dtype=wp
 
 
 @wp.kernel
-def cell_coordinates(x: wp.array(dtype=wp.vec3), lo: wp.vec3, inv_width: wp.vec3, q: wp.array(dtype=wp.vec3)):
-    """q_i = (x_i - lo) / w, per axis."""
+def place_keys(x: wp.array(dtype=wp.vec3), member: wp.array(dtype=wp.int32), cells: Cells,
+               keys: wp.array(dtype=wp.int32), places: wp.array(dtype=wp.int32)):
+    """The key of place i, ``cell_key`` of x_i, and the place itself: a stable sort of the places
+    by key orders them by (member, cell), each cell's places ascending."""
     i = wp.tid()
-    q[i] = wp.cw_mul(x[i] - lo, inv_width)
+    keys[i] = cell_key(x[i], i, member, cells)
+    places[i] = i
 
 
-def verlet_list_builder(records: bool):
-    """The kernel that builds the Verlet lists, reading a candidate's position from its record
-    (``records``: one 16-byte load on a GPU, kernels.passes.Near) or from the array x (a build at
-    the positions of the last build, or a state without records)."""
-
-    @wp.func
-    def candidate_position(x: wp.array(dtype=wp.vec3), near: wp.array(dtype=Near), j: int) -> wp.vec3:
-        if wp.static(records):
-            q = position_and_density(near, j)
-            return wp.vec3(q[0], q[1], q[2])
-        return x[j]
-
-    @wp.kernel(name=f"build_verlet_list_{'records' if records else 'positions'}")
-    def build_verlet_list(grid: wp.uint64, q: wp.array(dtype=wp.vec3), query_radius: float,
-                          x: wp.array(dtype=wp.vec3), near: wp.array(dtype=Near), box: Box, radius: float,
-                          cluster: int, member: wp.array(dtype=wp.int32), rebuild: wp.array(dtype=wp.int32),
-                          nbr: wp.array2d(dtype=wp.int32), nbr_count: wp.array(dtype=wp.int32),
-                          x_built: wp.array(dtype=wp.vec3), longest: wp.array(dtype=wp.int32)):
-        """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
-        ``radius`` (minimum image) of a member other than j, once, added by the first such member
-        in the grid's query order. K = 1: every j != i with |r_ij| < radius. ``member`` (batched
-        ensembles, K = 1; empty otherwise): i's group in the grid; its list is rebuilt only where
-        ``rebuild[member]`` is set. ``near``: the records whose positions x views (read only with
-        ``records``). ``longest``: the longest list that does not fit ``nbr`` (0 where all fit)."""
-        c = wp.tid()
-        first = c * cluster
-        group = int(0)
-        if member.shape[0] > 0:
-            group = member[first]
-            if rebuild[group] == 0:
-                return
-        last = wp.min(first + cluster, x.shape[0])
-        capacity = nbr.shape[0]
-        radius2 = radius * radius  # squared distances: no root per candidate
-        count = int(0)
-        for m in range(first, last):
-            xm = x[m]
-            for candidate in wp.hash_grid_query(grid, q[m], query_radius, group):  # all points without groups
-                j = candidate & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
-                xj = candidate_position(x, near, j)
-                if j != m and wp.length_sq(minimum_image(xm - xj, box)) < radius2:
-                    listed = bool(False)  # already added by an earlier member
-                    for e in range(first, m):
-                        if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
-                            listed = True
-                    if not listed:
-                        if count < capacity:
-                            nbr[count, c] = j
-                        count += 1
-            x_built[m] = xm
-        nbr_count[c] = count
-        if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
-            wp.atomic_max(longest, 0, count)
-
-    return build_verlet_list
+@wp.kernel
+def sorted_positions(x: wp.array(dtype=wp.vec3), places: wp.array(dtype=wp.int32), x_sorted: wp.array(dtype=wp.vec4)):
+    """x_sorted[k] = (x of place k, 0) (``place``): the candidates' positions in cell order, one
+    16-byte load each."""
+    k = wp.tid()
+    xk = x[place(places, k)]
+    x_sorted[k] = wp.vec4(xk[0], xk[1], xk[2], 0.0)
 
 
-BUILD_VERLET_LIST = {records: verlet_list_builder(records) for records in (True, False)}
+@wp.kernel
+def build_verlet_list(start: wp.array(dtype=wp.int32), places: wp.array(dtype=wp.int32),
+                      x_sorted: wp.array(dtype=wp.vec4), cells: Cells, x: wp.array(dtype=wp.vec3), box: Box,
+                      radius: float, cluster: int, member: wp.array(dtype=wp.int32),
+                      rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
+                      nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
+                      longest: wp.array(dtype=wp.int32)):
+    """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
+    ``radius`` (minimum image) of a member other than j, once, added by the first such member in
+    the cells' order: rows of cells z, y, then x (``row_of_cells``), each cell's particles by
+    place. K = 1: every j != i with |r_ij| < radius. ``places``: the places sorted by (member,
+    cell) (empty: the particles are sorted), ``start`` each cell's first among them, ``x_sorted``
+    their positions. ``member``
+    (batched ensembles, K = 1; empty otherwise): i's member, whose cells alone its rows visit; its
+    list is rebuilt only where ``rebuild[member]`` is set. ``longest``: the longest list that does
+    not fit ``nbr`` (0 where all fit)."""
+    c = wp.tid()
+    first = c * cluster
+    first_cell = int(0)
+    if member.shape[0] > 0:
+        group = member[first]
+        if rebuild[group] == 0:
+            return
+        first_cell = group * cells.dims[0] * cells.dims[1] * cells.dims[2]
+    last = wp.min(first + cluster, x.shape[0])
+    capacity = nbr.shape[0]
+    radius2 = radius * radius  # squared distances: no root per candidate
+    count = int(0)
+    for m in range(first, last):
+        xm = x[m]
+        q = wp.cw_mul(xm - cells.lo, cells.inv_width)  # m's place in cell units
+        for dz in range(cells.span[2]):
+            for dy in range(cells.span[1]):
+                row = row_of_cells(start, first_cell, q, dy, dz, cells)
+                for part in range(2):  # the row's two ranges of places (it wraps at most once)
+                    k0 = wp.where(part == 0, row[0], row[2])
+                    for k in range(k0, k0 + wp.where(part == 0, row[1], row[3])):
+                        p = load_vec4(x_sorted, k)
+                        xj = wp.vec3(p[0], p[1], p[2])
+                        if wp.length_sq(minimum_image(xm - xj, box)) < radius2:
+                            j = place(places, k)
+                            if j != m:
+                                listed = bool(False)  # already added by an earlier member
+                                for e in range(first, m):
+                                    if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
+                                        listed = True
+                                if not listed:
+                                    if count < capacity:
+                                        nbr[count, c] = j
+                                    count += 1
+        x_built[m] = xm
+    nbr_count[c] = count
+    if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
+        wp.atomic_max(longest, 0, count)
 
 
 @wp.kernel
@@ -221,7 +238,6 @@ class NeighbourGrid:
                 width[a] = cell
                 dims[a] = int(math.ceil(length[a] / cell)) + 2 * CELLS_PER_RADIUS + 1
         self.radius = float(radius)
-        self.query_radius = float(radius / width[:dim].min())
         self.dims = tuple(int(d) for d in dims)
         self.cells = Cells()
         self.cells.lo = wp.vec3(*lo)
@@ -233,20 +249,22 @@ class NeighbourGrid:
         self.cells.reach = wp.vec3i(*np.where(active, CELLS_PER_RADIUS, 0))
         self.cells.span = wp.vec3i(*np.where(active, np.minimum(2 * CELLS_PER_RADIUS + 1, dims), 1))
         self.count, self.device = count, device
-        self.grid = None  # the HashGrid and its points, made at the first ``build``
+        self._places = None  # the places sorted by cell and their keys, made at the first ``sort_places``
         self._order = None  # a batched ensemble's new order, made at its first sort
         self._none = wp.empty(0, dtype=wp.int32, device=device)
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
-    def build(self, x: wp.array, member: wp.array | None = None):
-        """Rebuild the HashGrid from positions x [m]; ``member``: each particle's group (batched ensembles)."""
-        if self.grid is None:
-            self.grid = wp.HashGrid(*self.dims, device=self.device)
-            self.grid.reserve(self.count)
-            self.points = wp.empty(self.count, dtype=wp.vec3, device=self.device)
-        wp.launch(cell_coordinates, dim=x.shape[0], inputs=[x, self.cells.lo, self.cells.inv_width, self.points],
-                  device=self.device)
-        self.grid.build(self.points, 1.0, groups=member)
+    def sort_places(self, x: wp.array, member: wp.array | None = None, groups: int = 1) -> wp.array:
+        """The places 0 ... count - 1 sorted by (member, cell of x [m]), each cell's ascending
+        (``member``: each particle's of ``groups`` members of a batched ensemble; member 0 without)."""
+        n = self.count
+        if self._places is None:
+            self._keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+            self._places = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+        wp.launch(place_keys, dim=n, inputs=[x, self._none if member is None else member, self.cells, self._keys,
+                                             self._places], device=self.device)
+        wp.utils.radix_sort_pairs(self._keys, self._places, n, end_bit=max(1, (groups * math.prod(self.dims) - 1).bit_length()))
+        return self._places[:n]
 
     def sort_by_cell(self, arrays, x: wp.array, pid: wp.array, member: wp.array | None = None,
                      rebuild: wp.array | None = None):
@@ -317,22 +335,25 @@ class VerletList(Builds):
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
-        self._no_records = wp.empty(0, dtype=Near, device=self.device)
+        self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
+        self._x_sorted = wp.empty(count, dtype=wp.vec4, device=self.device)
 
-    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, near: wp.array | None = None) -> bool:
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, in_order: bool = False) -> bool:
         """Rebuild from positions x [m], copied to ``x_built`` (the lists of the members set in
-        ``rebuild`` where ``member`` gives each particle's; ``near``: the records that x views, read
-        in one load per candidate); True when the list was reallocated (launches that hold it must
-        be recorded again)."""
-        self.grid.build(x, member)
+        ``rebuild`` where ``member`` gives each particle's; ``in_order``: the particles were just
+        sorted into cell order at x, ``NeighbourGrid.sort_by_cell``); True when the list was
+        reallocated (launches that hold it must be recorded again)."""
+        member = self._none if member is None else member
+        places = self._none if in_order else self.grid.sort_places(x, member, self.rebuild.shape[0])
+        wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x, places, member, self.grid.cells, self.start],
+                  device=self.device)
+        wp.launch(sorted_positions, dim=x.shape[0], inputs=[x, places, self._x_sorted], device=self.device)
         grown = False
         while True:
             self._longest.zero_()
-            wp.launch(BUILD_VERLET_LIST[near is not None], dim=self.count.shape[0], device=self.device,
-                      inputs=[self.grid.grid.id, self.grid.points, self.grid.query_radius, x,
-                              self._no_records if near is None else near, self.box,
-                              self.grid.radius, self.cluster, self._none if member is None else member, self.rebuild,
-                              self.nbr, self.count, x_built, self._longest])
+            wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
+                      inputs=[self.start, places, self._x_sorted, self.grid.cells, x, self.box, self.grid.radius,
+                              self.cluster, member, self.rebuild, self.nbr, self.count, x_built, self._longest])
             longest = int(read_back(self._longest, self._host)[0])  # 0 where every list fits
             if longest <= self.nbr.shape[0]:
                 return grown
@@ -361,13 +382,13 @@ class CellList(Builds):
         self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
         self._member = self._none
 
-    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, near: wp.array | None = None) -> bool:
-        """After the sort by cell of x [m] (``NeighbourGrid.sort_by_cell``): x_built = x for the
-        members set in ``rebuild`` (where ``member`` gives each particle's), and the cells' first
-        places at x_built; False (nothing is reallocated; ``near`` unused: no candidate is read)."""
+    def build(self, x: wp.array, x_built: wp.array, member: wp.array | None = None, in_order: bool = True) -> bool:
+        """After the sort by cell of x [m] (``NeighbourGrid.sort_by_cell``: ``in_order``, always):
+        x_built = x for the members set in ``rebuild`` (where ``member`` gives each particle's),
+        and the cells' first places at x_built; False (nothing is reallocated)."""
         self._member = self._none if member is None else member
         wp.launch(keep_built, dim=x.shape[0], inputs=[x, self._member, self.rebuild, x_built], device=self.device)
-        wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x_built, self._member, self.grid.cells, self.start],
+        wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x_built, self._none, self._member, self.grid.cells, self.start],
                   device=self.device)
         return False
 

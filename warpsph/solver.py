@@ -292,7 +292,7 @@ class Solver:
         if sort:  # every field, the views into the records among them (no 32-B scratch for the records)
             self.grid.sort_by_cell(list(s.arrays.values()), s.x_built if from_built else s.x, s.pid, self.member,
                                    self.neighbours.rebuild)
-        if self.neighbours.build(s.x_built if from_built else s.x, s.x_built, self.member, None if from_built else s.near):
+        if self.neighbours.build(s.x_built if from_built else s.x, s.x_built, self.member, in_order=sort):
             self._segments = None
         self.builds += 1
 
