@@ -99,7 +99,7 @@ def _peak(device) -> int:
 def held_bytes(*holders) -> int:
     """Bytes of the distinct Warp arrays that ``holders`` (objects, or dicts of arrays) keep as
     attributes or values, one level deep: what a solver's state, grid and neighbours hold on any
-    device (not a HashGrid's own buffers, nor the temporaries of a sort)."""
+    device (not the temporaries of a sort)."""
     arrays = {}
     for h in holders:
         for v in (h.values() if isinstance(h, dict) else vars(h).values()):

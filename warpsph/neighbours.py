@@ -1,34 +1,40 @@
 """Neighbour search: cells with periodic axes, the sort of the particles into them, and Verlet
-lists built from a ``wp.HashGrid`` over them, or (list-free) the cells themselves.
+lists built from the sorted cells, or (list-free) the cells themselves.
 
-The grid is built on positions in *cell units*, ``q_a = (x_a - lo_a) / w_a``, with one cell
-width ``w_a >= r / 2`` (r the search radius) per axis chosen so that every periodic length is a
-whole number of cells, ``L_a = dims_a * w_a``. HashGrid wraps cell indices modulo its
-dimensions, so a query near one periodic face visits the cells at the opposite face; the pair
-distance is then taken as the minimum image (``kernels.geometry.minimum_image``). Non-periodic
-axes get ``w_a = r / 2`` and enough cells that the wrap never aliases a real neighbour. Queries
-use the radius ``r / min_a w_a`` (at most two cells), so they visit at most 5 cells per axis:
-in 3D a cube of (5/2 r)^3 instead of (3 r)^3 with cells of width r, 0.58 of the candidates.
+The cells are those of a ``wp.HashGrid`` of unit cells over positions in *cell units*,
+``q_a = (x_a - lo_a) / w_a``: cell floor(q) wrapped modulo ``dims`` per axis, numbered z slowest
+and x fastest. One cell width ``w_a >= r / 2`` (r the search radius) per axis is chosen so that
+every periodic length is a whole number of cells, ``L_a = dims_a * w_a``; the wrap makes a
+search near one periodic face visit the cells at the opposite face, and the pair distance is
+the minimum image (``kernels.geometry.minimum_image``). Non-periodic axes get ``w_a = r / 2`` and
+enough cells that the wrap never aliases a real neighbour. A search spans at most 5 cells per
+axis: in 3D a cube of (5/2 r)^3 instead of (3 r)^3 with cells of width r, 0.58 of the candidates.
 
-The SPH passes do not query the grid: they walk a Verlet list of every particle within
-``r_c + skin``, built from the grid, with particles sorted into cell order at each build. The
-list is valid while no particle has moved more than skin / 2 since the build (checked in the
-drift); the solver rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger.
-Lists are stored column-major, ``nbr[k, c]`` for particle (or cluster of particles) c, so that
-the threads of a warp read their k-th neighbours from one cache line. The sort orders the
-particles by (cell, id): the order is a function of the positions at the build and the ids, and
-a restart that sorts by the positions of the last build continues the run bit for bit.
+The places are sorted by cell (``NeighbourGrid.sort_places``; the particles themselves where
+they were just sorted into cell order), and a search visits them a row of cells at a time
+(``kernels.passes.row_of_cells``): the cells along x of one (y, z) that come within the radius,
+one or two ranges of places, where a HashGrid query steps through all 125 cells of its cube,
+hashing each. The order is the query's: rows z, y, x, each cell's particles by place.
+
+The SPH passes do not search the cells: they walk a Verlet list of every particle within
+``r_c + skin``, with particles sorted into cell order at each build. The list is valid while no
+particle has moved more than skin / 2 since the build (checked in the drift); the solver
+rebuilds it when ``moved_beyond`` finds a particle past a shorter trigger. Lists are stored
+column-major, ``nbr[k, c]`` for particle (or cluster of particles) c, so that the threads of a
+warp read their k-th neighbours from one cache line. The sort orders the particles by (cell,
+id): the order is a function of the positions at the build and the ids, and a restart that
+sorts by the positions of the last build continues the run bit for bit.
 
 Without lists (``CellList``), a pass visits the particles of the cells within ``r_c + skin`` of
-a particle's position at the last build, row by row in place order: the order of the grid's
-query, so that every sum over neighbours is the one a list gives, bit for bit.
+a particle's position at the last build, row by row in place order: the order of the list's
+build, so that every sum over neighbours is the one a list gives, bit for bit.
 
-A batched ensemble (several members, each a run of its own seed, in one state) builds the grid
-with the members as Warp's point groups: a query visits only its own member's points, each
-member wraps on its own periodic box, and the members may overlap in space. Each member keeps
-the list builds and the particle order of its run alone: the lists, and the sort into cells, are
-redone only for the members whose particles moved past the trigger (``rebuild``), and each
-member's particles keep their own range of the state.
+A batched ensemble (several members, each a run of its own seed, in one state) numbers each
+member's cells apart (``cell_key``: member C + cell, C the cells of one member): a search visits
+only its own member's particles, each member wraps on its own periodic box, and the members may
+overlap in space. Each member keeps the list builds and the particle order of its run alone:
+the lists, and the sort into cells, are redone only for the members whose particles moved past
+the trigger (``rebuild``), and each member's particles keep their own range of the state.
 """
 
 import math
@@ -215,7 +221,8 @@ def read_back(a: wp.array, host: wp.array) -> np.ndarray:
 
 class NeighbourGrid:
     """The cells of the neighbour search over a box with periodic axes (``radius``: the search
-    radius [m]), the sort of the particles into them, and (for Verlet lists) a HashGrid over them."""
+    radius [m]), and the sorts of the particles (``sort_by_cell``) or of their places
+    (``sort_places``) into them."""
 
     def __init__(self, *, lo, hi, periodic, radius: float, count: int, dim: int, device):
         lo = np.asarray(lo, dtype=np.float64)

@@ -4,7 +4,7 @@ One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation
 density stages); the terms' stages after the density (the walls' pressure); a from the force
 pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The per-particle updates before
 the first neighbour pass are one kernel, and those after the force pass another
-(warpsph.engine). The passes walk a Verlet list from the HashGrid (or, list-free, the particles
+(warpsph.engine). The passes walk a Verlet list built from the sorted cells (or, list-free, the particles
 of the cells around each particle), rebuilt when a particle has moved past a trigger (checked
 every few steps, LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity.
 The acceleration is part of the state, so a restart continues bit for bit.
