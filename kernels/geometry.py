@@ -49,8 +49,8 @@ class Cells:
     """The cells of the neighbour search: cell (cx, cy, cz) = floor((x - lo) / w) per axis, wrapped
     modulo ``dims`` (HashGrid's convention); ``reach`` and ``span``: a search from cell c looks
     within the cells c - reach ... c - reach + span - 1 along each axis (2 and 5 where a cell is
-    half the search radius; fewer where an axis has fewer cells, and 0 and 1 on an axis 2D leaves
-    out)."""
+    half the search radius; 0 and 1 on an axis 2D leaves out); along an axis of fewer cells than
+    2 reach + 1, at each of its ``span`` = dims cells once (kernels.passes.search_start)."""
 
     lo: wp.vec3
     width: wp.vec3  # w per axis [m]
@@ -59,6 +59,7 @@ class Cells:
     reach: wp.vec3i
     span: wp.vec3i
     radius: float  # the search radius [m]
+    query: float  # the search radius in cells of the narrowest axis (a HashGrid query's, in cell units)
 
 
 @wp.func

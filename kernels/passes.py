@@ -140,15 +140,29 @@ SEARCHES = {"lists": NeighbourList, "cells": NeighbourCells}  # search -> the st
 
 
 @wp.func
+def search_start(q: wp.vec3, g: Cells) -> wp.vec3i:
+    """The first cell (unwrapped) of a search around position q (in cell units) along each axis:
+    reach cells below q's own, or, along an axis of fewer cells than a search spans, the cell of
+    q less the query radius (``g.query``), where a HashGrid query starts its single pass over them."""
+    low = wp.vec3i(0)
+    for a in range(3):
+        if g.span[a] < 2 * g.reach[a] + 1:
+            low[a] = int(wp.floor(q[a] - g.query))
+        else:
+            low[a] = int(wp.floor(q[a])) - g.reach[a]
+    return low
+
+
+@wp.func
 def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, dy: int, dz: int, g: Cells) -> wp.vec4i:
     """The places of the candidates in one row (along x) of the cells around position q (in cell
     units): the row at offsets dy, dz from q's cell, over the cells that come within the search
     radius of q, as two ranges of places (j0, n0 places from j0; j1, n1 from j1: the row wraps at
     most once); no places where the row lies beyond the radius. ``first``: the member's first
     cell."""
-    home = wp.vec3i(int(wp.floor(q[0])), int(wp.floor(q[1])), int(wp.floor(q[2])))
-    cy = home[1] - g.reach[1] + dy
-    cz = home[2] - g.reach[2] + dz
+    low = search_start(q, g)
+    cy = low[1] + dy
+    cz = low[2] + dz
     gap_y = wp.max(0.0, wp.max(float(cy) - q[1], q[1] - float(cy + 1))) * g.width[1]
     gap_z = wp.max(0.0, wp.max(float(cz) - q[2], q[2] - float(cz + 1))) * g.width[2]
     # an axis of fewer cells than a search spans holds each cell once, at its nearer image or not:
@@ -159,7 +173,7 @@ def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, dy: in
     if free2 <= 0.0:
         return wp.vec4i(0, 0, 0, 0)
     half = wp.sqrt(free2) * g.inv_width[0]  # the radius left along x, in cells
-    x_lo = home[0] - g.reach[0]
+    x_lo = low[0]
     x_hi = x_lo + g.span[0] - 1
     if g.span[0] == 2 * g.reach[0] + 1:
         x_lo = wp.max(int(wp.floor(q[0] - half)), x_lo)

@@ -6,12 +6,46 @@ import numpy as np
 import pytest
 import warp as wp
 
+from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError, resolve
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
+
+
+MAX_NEIGHBOURS = 256
+
+
+@wp.kernel
+def hash_grid_neighbours(grid: wp.uint64, lo: wp.vec3, inv_width: wp.vec3, query: float,
+                         x: wp.array(dtype=wp.vec3), box: Box, radius: float, out: wp.array2d(dtype=wp.int32),
+                         count: wp.array(dtype=wp.int32)):
+    """Every j != i within radius of x_i in the order of a HashGrid query over the cells."""
+    i = wp.tid()
+    c = int(0)
+    for j in wp.hash_grid_query(grid, wp.cw_mul(x[i] - lo, inv_width), query):
+        if j != i and wp.length_sq(minimum_image(x[i] - x[j], box)) < radius * radius:
+            if c < MAX_NEIGHBOURS:
+                out[c, i] = j
+            c += 1
+    count[i] = c
+
+
+def hash_grid_lists(grid: NeighbourGrid, x: wp.array, box: Box) -> tuple:
+    """(nbr, count) of a HashGrid of the grid's cells, built and queried as the lists were before
+    they were built by rows: the order every sum over neighbours keeps."""
+    c = grid.cells
+    q = (x.numpy() - np.array(c.lo, dtype=np.float32)) * np.array(c.inv_width, dtype=np.float32)  # float32 as cw_mul
+    q = wp.array(q, dtype=wp.vec3, device=x.device)
+    hash_grid = wp.HashGrid(*grid.dims, device=x.device)
+    hash_grid.build(q, 1.0)
+    out = wp.zeros((MAX_NEIGHBOURS, x.shape[0]), dtype=wp.int32, device=x.device)
+    count = wp.zeros(x.shape[0], dtype=wp.int32, device=x.device)
+    wp.launch(hash_grid_neighbours, dim=x.shape[0], device=x.device,
+              inputs=[hash_grid.id, c.lo, c.inv_width, c.query, x, box, grid.radius, out, count])
+    return out.numpy(), count.numpy()
 
 
 def brute_force(x, lo, hi, periodic, radius):
@@ -48,10 +82,12 @@ def test_verlet_lists_match_brute_force(dim, periodic, length_x, device):
     nl = VerletList(grid, make_box(lo, hi, per), n, capacity=4)  # too small: it must grow
     assert nl.build(xw, wp.zeros_like(xw))
     nbr, cnt = nl.nbr.numpy(), nl.count.numpy()
+    hash_nbr, hash_cnt = hash_grid_lists(grid, xw, make_box(lo, hi, per))
     for i in range(n):
         found = nbr[:cnt[i], i].tolist()
         assert len(found) == len(set(found)), f"particle {i} listed a neighbour twice"
         assert set(found) == expected[i], f"particle {i}"
+        assert found == hash_nbr[:hash_cnt[i], i].tolist(), f"particle {i}: not in the HashGrid query's order"
     # one list per cluster of 8: every neighbour of every member, once
     nl = VerletList(grid, make_box(lo, hi, per), n, cluster=8)
     nl.build(xw, wp.zeros_like(xw))

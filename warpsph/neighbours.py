@@ -251,6 +251,7 @@ class NeighbourGrid:
         self.cells.width = wp.vec3(*width)
         self.cells.inv_width = wp.vec3(*(1.0 / width))
         self.cells.radius = float(radius) * (1 + 1e-5)  # a margin over float32 rounding of the cells' distances
+        self.cells.query = float(radius / width[:dim].min())
         self.cells.dims = wp.vec3i(*self.dims)
         active = np.arange(3) < dim
         self.cells.reach = wp.vec3i(*np.where(active, CELLS_PER_RADIUS, 0))
