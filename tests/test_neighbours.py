@@ -1,6 +1,7 @@
-"""Verlet lists from the sorted cells equal a brute-force O(N^2) search, with and without periodic axes; the
-Verlet list is rebuilt when, and only when, a particle has moved past the trigger; the list-free
-pass over sorted cells gives the numbers of the lists bit for bit."""
+"""Verlet lists from the sorted cells equal a brute-force O(N^2) search, with and without periodic
+axes, in the order of a HashGrid query; the Verlet list is rebuilt when, and only when, a
+particle has moved past the trigger; the list-free pass over sorted cells gives the numbers of
+the lists bit for bit."""
 
 import numpy as np
 import pytest
@@ -13,7 +14,6 @@ from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 from warpsph.solver import Solver
 from warpsph.state import State
-
 
 MAX_NEIGHBOURS = 256
 
@@ -34,8 +34,8 @@ def hash_grid_neighbours(grid: wp.uint64, lo: wp.vec3, inv_width: wp.vec3, query
 
 
 def hash_grid_lists(grid: NeighbourGrid, x: wp.array, box: Box) -> tuple:
-    """(nbr, count) of a HashGrid of the grid's cells, built and queried as the lists were before
-    they were built by rows: the order every sum over neighbours keeps."""
+    """(nbr, count) of a HashGrid query over the grid's cells, ``nbr`` column-major as the lists':
+    the order of every sum over neighbours."""
     c = grid.cells
     q = (x.numpy() - np.array(c.lo, dtype=np.float32)) * np.array(c.inv_width, dtype=np.float32)  # float32 as cw_mul
     q = wp.array(q, dtype=wp.vec3, device=x.device)

@@ -265,13 +265,14 @@ class NeighbourGrid:
     def sort_places(self, x: wp.array, member: wp.array | None = None, groups: int = 1) -> wp.array:
         """The places 0 ... count - 1 sorted by (member, cell of x [m]), each cell's ascending
         (``member``: each particle's of ``groups`` members of a batched ensemble; member 0 without)."""
-        n = self.count
         if self._places is None:
-            self._keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
-            self._places = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+            self._keys = wp.empty(2 * self.count, dtype=wp.int32, device=self.device)
+            self._places = wp.empty(2 * self.count, dtype=wp.int32, device=self.device)
+        n = x.shape[0]
         wp.launch(place_keys, dim=n, inputs=[x, self._none if member is None else member, self.cells, self._keys,
                                              self._places], device=self.device)
-        wp.utils.radix_sort_pairs(self._keys, self._places, n, end_bit=max(1, (groups * math.prod(self.dims) - 1).bit_length()))
+        key_bits = max(1, (groups * math.prod(self.dims) - 1).bit_length())
+        wp.utils.radix_sort_pairs(self._keys, self._places, n, end_bit=key_bits)
         return self._places[:n]
 
     def sort_by_cell(self, arrays, x: wp.array, pid: wp.array, member: wp.array | None = None,
@@ -396,8 +397,8 @@ class CellList(Builds):
         and the cells' first places at x_built; False (nothing is reallocated)."""
         self._member = self._none if member is None else member
         wp.launch(keep_built, dim=x.shape[0], inputs=[x, self._member, self.rebuild, x_built], device=self.device)
-        wp.launch(cell_starts, dim=x.shape[0] + 1, inputs=[x_built, self._none, self._member, self.grid.cells, self.start],
-                  device=self.device)
+        wp.launch(cell_starts, dim=x.shape[0] + 1, device=self.device,
+                  inputs=[x_built, self._none, self._member, self.grid.cells, self.start])
         return False
 
     def struct(self) -> NeighbourCells:
