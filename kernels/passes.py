@@ -154,13 +154,13 @@ def search_start(q: wp.vec3, g: Cells) -> wp.vec3i:
 
 
 @wp.func
-def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, dy: int, dz: int, g: Cells) -> wp.vec4i:
+def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, low: wp.vec3i, dy: int, dz: int,
+                 g: Cells) -> wp.vec4i:
     """The places of the candidates in one row (along x) of the cells around position q (in cell
     units): the row at offsets dy, dz from q's cell, over the cells that come within the search
     radius of q, as two ranges of places (j0, n0 places from j0; j1, n1 from j1: the row wraps at
     most once); no places where the row lies beyond the radius. ``first``: the member's first
-    cell."""
-    low = search_start(q, g)
+    cell; ``low``: the search's first cells, ``search_start(q, g)``."""
     cy = low[1] + dy
     cz = low[2] + dz
     gap_y = wp.max(0.0, wp.max(float(cy) - q[1], q[1] - float(cy + 1))) * g.width[1]
@@ -235,12 +235,13 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
             else:
                 g = nl.cells
                 q = wp.cw_mul(s.x_built[i] - g.lo, g.inv_width)  # i's place at the build, in cells
+                low = search_start(q, g)
                 first = int(0)  # the member's first cell
                 if nl.member.shape[0] > 0:
                     first = nl.member[i] * g.dims[0] * g.dims[1] * g.dims[2]
                 for dz in range(g.span[2]):
                     for dy in range(g.span[1]):
-                        places = row_of_cells(nl.start, first, q, dy, dz, g)
+                        places = row_of_cells(nl.start, first, q, low, dy, dz, g)
                         for part in range(2):  # the row's two ranges of places (it wraps at most once)
                             j0 = wp.where(part == 0, places[0], places[2])
                             # the candidate test of the lists' loop, written out again: a @wp.func for

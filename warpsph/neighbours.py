@@ -44,7 +44,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, minimum_image
-from warpsph.kernels.passes import NeighbourCells, NeighbourList, load_vec4, row_of_cells
+from warpsph.kernels.passes import NeighbourCells, NeighbourList, load_vec4, row_of_cells, search_start
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -171,9 +171,10 @@ def build_verlet_list(start: wp.array(dtype=wp.int32), places: wp.array(dtype=wp
     for m in range(first, last):
         xm = x[m]
         q = wp.cw_mul(xm - cells.lo, cells.inv_width)  # m's place in cell units
+        low = search_start(q, cells)
         for dz in range(cells.span[2]):
             for dy in range(cells.span[1]):
-                row = row_of_cells(start, first_cell, q, dy, dz, cells)
+                row = row_of_cells(start, first_cell, q, low, dy, dz, cells)
                 for part in range(2):  # the row's two ranges of places (it wraps at most once)
                     k0 = wp.where(part == 0, row[0], row[2])
                     for k in range(k0, k0 + wp.where(part == 0, row[1], row[3])):
