@@ -264,12 +264,12 @@ class NeighbourGrid:
         self._scratch = {}  # element type -> an array of count, for sort_by_cell
 
     def sort_places(self, x: wp.array, member: wp.array | None = None, groups: int = 1) -> wp.array:
-        """The places 0 ... count - 1 sorted by (member, cell of x [m]), each cell's ascending
+        """The places 0 ... len(x) - 1 sorted by (member, cell of x [m]), each cell's ascending
         (``member``: each particle's of ``groups`` members of a batched ensemble; member 0 without)."""
-        if self._places is None:
-            self._keys = wp.empty(2 * self.count, dtype=wp.int32, device=self.device)
-            self._places = wp.empty(2 * self.count, dtype=wp.int32, device=self.device)
         n = x.shape[0]
+        if self._places is None or self._places.shape[0] < 2 * n:  # the radix sort's scratch: twice the keys
+            self._keys = wp.empty(2 * n, dtype=wp.int32, device=self.device)
+            self._places = wp.empty(2 * n, dtype=wp.int32, device=self.device)
         wp.launch(place_keys, dim=n, inputs=[x, self._none if member is None else member, self.cells, self._keys,
                                              self._places], device=self.device)
         key_bits = max(1, (groups * math.prod(self.dims) - 1).bit_length())
