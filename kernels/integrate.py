@@ -72,3 +72,12 @@ def euler(y: float, rate: float, dt: float) -> float:
 def advance_clock(i: int, s: Any, m: Any, c: Any):
     """The step counter (the noise's counter) moves on by one (a launch of one thread)."""
     c.step[0] = c.step[0] + 1
+
+
+@wp.func
+def next_step(i: int, s: Any, m: Any, c: Any):
+    """The end of a step (a launch of one thread per ensemble member g = i): the step counter moves
+    on, and member g's flag of a particle past the list's trigger (``flag_moved``) is cleared."""
+    if i == 0:
+        advance_clock(i, s, m, c)
+    c.moved[i] = 0

@@ -127,6 +127,27 @@ def test_list_rebuilt_only_when_particles_moved(v_rms, rebuilt):
     assert (solver.builds > 1) == rebuilt  # the first build is the calibration's
 
 
+def test_the_drifts_flags_make_the_checks_that_moved_beyond_makes():
+    # the check of each step's start read from the drift of the step before (one call of 300 steps),
+    # against moved_beyond at every check (a call per step, its look-ahead dropped): the same builds
+    runs = []
+    for look_ahead in (True, False):
+        solver, _, setup = solver_for("box", {"dim": 2, "n_side": 16, "v_rms": 3e-3})
+        dt = min(setup.model.dt_limits().values())
+        solver.initialise(dt)
+        if look_ahead:
+            solver.advance(dt, 0, 300)
+        else:
+            for step in range(300):
+                solver._ahead = None
+                solver.advance(dt, step, 1)
+        solver.check()
+        runs.append((solver.builds, solver.state.x.numpy()[np.argsort(solver.state.pid.numpy())]))
+    (builds, x), (builds_now, x_now) = runs
+    assert builds > 3 and builds == builds_now
+    assert np.array_equal(x, x_now)
+
+
 @pytest.mark.parametrize("name,overrides", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}),
                                             ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24})])
 def test_cluster_lists_give_the_same_forces(name, overrides):

@@ -4,8 +4,8 @@ For each model signature (kernel, fields, terms and their options) this makes, o
 module:
 
 - the struct types: ``Particles`` (one array per field), ``Constants`` (the core constants and
-  each term's ``Constants`` under its name), ``Control`` (the step's dt and index, and the fault
-  record), and the force pass's ``Sums`` (particle i's running sums) and ``Pair`` (one pair's
+  each term's ``Constants`` under its name), ``Control`` (the step's dt and index, the fault
+  record, the list's trigger and the drift's flags of a particle past it), and the force pass's ``Sums`` (particle i's running sums) and ``Pair`` (one pair's
   quantities), each with the fields the terms declare;
 - the kernels: the density summation (n, then rho and P by the pressure term's equation of state),
   the force pass (every term's hooks in one loop over the neighbours), the stress (virial) pass,
@@ -16,8 +16,8 @@ module:
   dC/dt). Each reads and writes a particle's fields once.
 
 ``warpsph.solver.Solver.plan`` lists a step's launches in order, with the halo exchanges that
-several ranks need between them (on one device they are nothing, and the whole step is one CUDA
-graph).
+several ranks need between them (on one device they are nothing, and a step is two CUDA graphs:
+the first half, whose drift flags a particle past the list's trigger, and the rest).
 """
 
 from dataclasses import dataclass
@@ -28,7 +28,7 @@ import warp as wp
 
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
-from warpsph.kernels.geometry import Box
+from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
                                     particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import pair_noise, vec2u
@@ -62,7 +62,9 @@ CORE_PAIR = {"j": wp.int32,
              "sign": float}  # +1 for the pair's lower id, -1 for the higher: xi_ji = -xi_ij
 CONTROL = {"dt": wp.array(dtype=float),  # time step [s], element 0
            "step": wp.array(dtype=wp.int32),  # index of the step, element 0
-           "fault": wp.array(dtype=wp.int32)}  # first fault: flag, step, particle id, criterion
+           "fault": wp.array(dtype=wp.int32),  # first fault: flag, step, particle id, criterion
+           "trigger": wp.array(dtype=float),  # displacement since the list build that asks for a rebuild [m], element 0
+           "moved": wp.array(dtype=wp.int32)}  # per member: 1 when the drift took a particle past the trigger
 
 
 @dataclass(frozen=True)
@@ -163,6 +165,16 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
             p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.key)
         p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
         return p
+
+    @wp.func(module=module, name="flag_moved")
+    def flag_moved(i: int, s: Any, m: Any, c: Any):
+        """After the drift: flag i's member when |x_i - x_built_i| (minimum image) exceeds the
+        trigger, the list check of the next step's start (neighbours.moved_beyond's test)."""
+        if wp.length_sq(minimum_image(s.x[i] - s.x_built[i], m.box)) > c.trigger[0] * c.trigger[0]:
+            if wp.static(batched):
+                c.moved[s.member[i]] = 1
+            else:
+                c.moved[0] = 1
 
     @wp.func(module=module, name="density_select")
     def density_select(i: int, s: Any, m: Any):
@@ -315,7 +327,8 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     if len(starts) != sum(st.at == "start" for _, st in term_stages):
         raise ValueError("a stage at the start must act on each particle alone (kind 'particles')")
     fused = [*starts, *densities, *ends]
-    first_half = sequence([update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift]
+    first_half = sequence([update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift,
+                                                              flag_moved]
                           + [update_of(st) for st in densities], module=module, name="first_half")
     second_half = sequence([integrate.kick] + [update_of(st) for st in ends], module=module, name="second_half")
     stages = []
@@ -338,7 +351,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                    virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,
                                      out_dtype=wp.vec3),
                    first_half=particles("first_half", first_half), second_half=particles("second_half", second_half),
-                   clock=particles("clock", integrate.advance_clock), stages=tuple(stages),
+                   clock=particles("clock", integrate.next_step), stages=tuple(stages),
                    first_half_halo=tuple(name for st in densities for name in st.halo),
                    summation=not any(st.at == "density" for _, st in term_stages),
                    solid_force=neighbours("solid_force", solid_particles, solid_force_begin, solid_force_pair,

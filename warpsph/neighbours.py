@@ -305,28 +305,45 @@ class NeighbourGrid:
 
 
 class Builds:
-    """What a list build redoes (``rebuild``: 1 for each member to rebuild) and the check that
-    asks for one (``moved``)."""
+    """What a list build redoes (``rebuild``: 1 for each member to rebuild) and the checks that
+    ask for one: ``moved`` at once, or ``start_read`` and ``finish_read`` of the flags that the
+    drift sets (``flags``, per member: the step's ``Control.moved``) while the rest of the step runs."""
 
     def __init__(self, box: Box, device, members: int):
         self.box, self.device = box, device
-        self._moved = wp.zeros(members, dtype=wp.int32, device=device)  # set by ``moved_beyond``
+        self.flags = wp.zeros(members, dtype=wp.int32, device=device)  # set by ``moved_beyond`` or the drift
         self.rebuild = wp.ones(members, dtype=wp.int32, device=device)
-        self._host = wp.zeros(members, dtype=wp.int32, device="cpu", pinned=wp.get_device(device).is_cuda)
+        cuda = wp.get_device(device).is_cuda
+        self._flags_host = wp.zeros(members, dtype=wp.int32, device="cpu", pinned=cuda)
+        self._read = wp.Event(device) if cuda else None
         self._none = wp.empty(0, dtype=wp.int32, device=device)
 
     def moved(self, x: wp.array, x_built: wp.array, length: float, count: int,
               member: wp.array | None = None) -> np.ndarray:
         """Per member (one, without ``member``): 1 when one of its particles among the first
         ``count`` is more than ``length`` [m] (minimum image) from its position at the build,
-        x_built (one int per member read back to the host)."""
+        x_built (one int per member read back to the host, waiting for the device)."""
         wp.launch(moved_beyond, dim=count, inputs=[x, x_built, self.box, length,
-                                                   self._none if member is None else member, self._moved],
+                                                   self._none if member is None else member, self.flags],
                   device=self.device)
-        flags = read_back(self._moved, self._host)
+        self.start_read()
+        flags = self.finish_read()
         if flags.any():
-            self._moved.zero_()
+            self.flags.zero_()
         return flags
+
+    def start_read(self):
+        """Copy the flags to the host behind the work queued so far (on the current stream)."""
+        wp.copy(self._flags_host, self.flags)
+        if self._read is not None:
+            wp.record_event(self._read)
+
+    def finish_read(self) -> np.ndarray:
+        """The flags as ``start_read`` found them, once the stream has reached that point (work
+        queued after it may still run)."""
+        if self._read is not None:
+            wp.synchronize_event(self._read)
+        return self._flags_host.numpy().copy()
 
 
 class VerletList(Builds):
@@ -344,6 +361,7 @@ class VerletList(Builds):
         clusters = -(-count // self.cluster)
         self.count = wp.zeros(clusters, dtype=wp.int32, device=self.device)
         self._longest = wp.zeros(1, dtype=wp.int32, device=self.device)
+        self._longest_host = wp.zeros(1, dtype=wp.int32, device="cpu", pinned=wp.get_device(self.device).is_cuda)
         self.nbr = wp.zeros((capacity, clusters), dtype=wp.int32, device=self.device)
         self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
         self._x_sorted = wp.empty(count, dtype=wp.vec4, device=self.device)
@@ -364,7 +382,7 @@ class VerletList(Builds):
             wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
                       inputs=[self.start, places, self._x_sorted, self.grid.cells, x, self.box, self.grid.radius,
                               self.cluster, member, self.rebuild, self.nbr, self.count, x_built, self._longest])
-            longest = int(read_back(self._longest, self._host)[0])  # 0 where every list fits
+            longest = int(read_back(self._longest, self._longest_host)[0])  # 0 where every list fits
             if longest <= self.nbr.shape[0]:
                 return grown
             nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)

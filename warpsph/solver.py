@@ -12,7 +12,9 @@ The acceleration is part of the state, so a restart continues bit for bit.
 The same plan runs on one device (``WholeDomain``) and on one MPI rank's slab with its halo
 (warpsph.parallel.halo.SlabHalo): there the halo exchanges between the passes refresh the halo
 copies, and each stretch between two exchanges is one CUDA graph; on one device the exchanges are
-nothing and the whole step is one graph.
+nothing and a step is two graphs: the first half alone, then the rest. The drift in the first half
+flags a particle past the list's trigger, so that the host reads the next step's check while the
+rest of this step runs, not after the step with the device idle.
 """
 
 from dataclasses import dataclass
@@ -105,6 +107,8 @@ class Solver:
     The lists have radius r_c (1 + skin). At check points, every ``list_schedule(dt)[0]`` steps,
     they are rebuilt if a particle has moved more than the trigger since the last build; the
     decision reads only x, x_built, dt and the step index, so a restart makes the same ones. The
+    check at the start of step k + 1 is the flags of step k's drift, read during step k; at a
+    solver's first step, and after a build from outside ``advance``, it is ``moved_beyond``'s. The
     time step and the step counter live in device arrays (``control``), so a captured graph stays
     valid while they change.
     """
@@ -138,6 +142,7 @@ class Solver:
         self.control.dt = wp.zeros(1, dtype=float, device=self.device)  # dt of the step [s]
         self.control.step = wp.zeros(1, dtype=wp.int32, device=self.device)  # index of the step
         self.control.fault = wp.zeros(5, dtype=wp.int32, device=self.device)
+        self.control.trigger = wp.zeros(1, dtype=float, device=self.device)  # the list's trigger [m] at this dt
         self._clock = (None, None)  # host copy of (dt, step)
         self._no_out = wp.empty(0, dtype=float, device=self.device)
         self.builds = 0  # list builds so far
@@ -156,7 +161,9 @@ class Solver:
             self.neighbours = VerletList(self.grid, self.box, state.count, cluster=self.cluster,
                                          members=self.model.members)
         self.member = state.member if self.model.batched else None
+        self.control.moved = self.neighbours.flags
         self._segments = None  # the recorded step, made at the first step (after calibration)
+        self._ahead = None  # ((dt, step), flags): the list check of the step's start, read during the step before
 
     # --- launches -----------------------------------------------------------------------------
 
@@ -200,14 +207,15 @@ class Solver:
         plan += [self._launch(k.force, neighbours=True, record=True),
                  self._launch(k.second_half, neighbours=False, record=True)]
         plan += [self._stage(st, kernel, record=True) for st, kernel in self.stages("end")]
-        plan.append(self._launch(k.clock, neighbours=False, dim=1, record=True))
+        plan.append(self._launch(k.clock, neighbours=False, dim=self.model.members, record=True))
         assert all(n in names for item in plan if isinstance(item, Exchange) for n in item.names)
         return plan
 
     def _record(self):
         """The step as segments between halo exchanges; on CUDA each segment captured as a graph."""
-        segments, current = [], []
-        for item in self.plan():
+        plan = self.plan()
+        segments, current = [plan[:1]], []  # the first half alone: its drift flags the list check
+        for item in plan[1:]:
             if isinstance(item, Exchange):
                 if item.names and self.part.exchanges:
                     segments += [current, item]
@@ -216,7 +224,7 @@ class Solver:
                 current.append(item)
         segments.append(current)
         self._segments = []
-        for seg in segments:
+        for seg in filter(None, segments):
             if isinstance(seg, Exchange) or not self.graph:
                 self._segments.append(seg)
                 continue
@@ -225,8 +233,12 @@ class Solver:
                     cmd.launch()
             self._segments.append(capture.graph)
 
-    def _run_step(self):
-        for seg in self._segments:
+    def _run_step(self, read_flags: bool = False):
+        """One step's segments; ``read_flags``: the drift's list flags copied to the host after the
+        first half (``Builds.start_read``), before the rest runs."""
+        for index, seg in enumerate(self._segments):
+            if index == 1 and read_flags:
+                self.neighbours.start_read()
             if isinstance(seg, Exchange):
                 self.part.exchange(self, seg.names)
             elif isinstance(seg, list):
@@ -300,6 +312,7 @@ class Solver:
         """The list build of a step: particles migrate between ranks (several ranks), are sorted,
         the list is rebuilt, and the terms' build stages run (the continuity equation re-sums n);
         ``members``: those of a batched ensemble to rebuild (build_neighbours)."""
+        self._ahead = None
         if self.part.redistribute(self):
             self._segments = None
         self.build_neighbours(sort=self.reorder, members=members)
@@ -351,8 +364,10 @@ class Solver:
         self._segments = None  # the constants are packed into the recorded launches
 
     def set_clock(self, dt: float, step: int):
-        """dt [s] and index of the next step, in the device clock."""
+        """dt [s] and index of the next step, in the device clock (with the list's trigger at dt)."""
         if self._clock != (dt, step):
+            if self._clock[0] != dt:
+                self.control.trigger.fill_(self.list_schedule(dt)[1])
             self.control.dt.fill_(dt)
             self.control.step.fill_(step)
             self._clock = (dt, step)
@@ -375,7 +390,7 @@ class Solver:
         """Take ``count`` steps of dt [s], numbered from ``first_step``; ``time`` [s] is the time at
         its start, which a model with bodies moving in time needs (their velocities are set before
         each step)."""
-        s, (every, trigger) = self.state, self.list_schedule(dt)
+        every, trigger = self.list_schedule(dt)
         walls = self.model.term("walls")
         moving = walls is not None and walls.moving()
         if moving and time is None:
@@ -383,16 +398,23 @@ class Solver:
         self.set_clock(dt, first_step)
         for k, step in enumerate(range(first_step, first_step + count)):
             if step % every == 0:
-                moved = self.neighbours.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
+                ahead, self._ahead = self._ahead, None
+                if ahead is not None and ahead[0] == (dt, step):
+                    moved = ahead[1]  # read while the step before ran
+                else:
+                    s = self.state
+                    moved = self.neighbours.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
                 if self.part.any(bool(moved.any())):
                     self.check()  # a broken step must not migrate
                     self.rebuild(moved if self.member is not None else None)
-                    s = self.state
             if self._segments is None:
                 self._record()
             if moving:
                 walls.set_motion(self.constants.walls, time + k * dt, dt)
-            self._run_step()
+            look = (step + 1) % every == 0  # the next step checks the list: read the drift's flags of this one
+            self._run_step(read_flags=look)
+            if look:
+                self._ahead = ((dt, step + 1), self.neighbours.finish_read())
         self._clock = (dt, first_step + count)
 
     def step(self, dt: float, step: int):
