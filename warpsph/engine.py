@@ -5,8 +5,9 @@ module:
 
 - the struct types: ``Particles`` (one array per field), ``Constants`` (the core constants and
   each term's ``Constants`` under its name), ``Control`` (the step's dt and index, the fault
-  record, the list's trigger and the drift's flags of a particle past it), and the force pass's ``Sums`` (particle i's running sums) and ``Pair`` (one pair's
-  quantities), each with the fields the terms declare;
+  record, the list's trigger and the drift's flags of a particle past it), and the force pass's
+  ``Sums`` (particle i's running sums) and ``Pair`` (one pair's quantities), each with the fields
+  the terms declare;
 - the kernels: the density summation (n, then rho and P by the pressure term's equation of state),
   the force pass (every term's hooks in one loop over the neighbours), the stress (virial) pass,
   the velocity Verlet half steps, the clock, and each term's own stages. A half step is one

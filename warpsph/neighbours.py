@@ -50,6 +50,10 @@ wp.set_module_options({"enable_backward": False})  # no adjoints: faster compila
 
 CELLS_PER_RADIUS = 2  # grid cells per search radius along each axis
 PID_BITS = 31  # ids are int32 >= 0
+# a list that outgrows its capacity gets this much room over the longest: a run's first build, on a
+# lattice, finds about 0.9 of the longest list its disordered flow will need (1.1 regrew within 20
+# steps of the 3D box, a second build and a new CUDA graph of the step)
+LIST_HEADROOM = 1.25
 
 
 @wp.func
@@ -140,61 +144,73 @@ def sorted_positions(x: wp.array(dtype=wp.vec3), places: wp.array(dtype=wp.int32
     x_sorted[k] = wp.vec4(xk[0], xk[1], xk[2], 0.0)
 
 
-@wp.kernel
-def build_verlet_list(start: wp.array(dtype=wp.int32), places: wp.array(dtype=wp.int32),
-                      x_sorted: wp.array(dtype=wp.vec4), cells: Cells, x: wp.array(dtype=wp.vec3), box: Box,
-                      radius: float, cluster: int, member: wp.array(dtype=wp.int32),
-                      rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
-                      nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
-                      longest: wp.array(dtype=wp.int32)):
-    """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
-    ``radius`` (minimum image) of a member other than j, once, added by the first such member in
-    the cells' order: rows of cells z, y, then x (``row_of_cells``), each cell's particles by
-    place. K = 1: every j != i with |r_ij| < radius. ``places``: the places sorted by (member,
-    cell) (empty: the particles are sorted), ``start`` each cell's first among them, ``x_sorted``
-    their positions. ``member``
-    (batched ensembles, K = 1; empty otherwise): i's member, whose cells alone its rows visit; its
-    list is rebuilt only where ``rebuild[member]`` is set. ``longest``: the longest list that does
-    not fit ``nbr`` (0 where all fit)."""
-    c = wp.tid()
-    first = c * cluster
-    first_cell = int(0)
-    if member.shape[0] > 0:
-        group = member[first]
-        if rebuild[group] == 0:
-            return
-        first_cell = group * cells.dims[0] * cells.dims[1] * cells.dims[2]
-    last = wp.min(first + cluster, x.shape[0])
-    capacity = nbr.shape[0]
-    radius2 = radius * radius  # squared distances: no root per candidate
-    count = int(0)
-    for m in range(first, last):
-        xm = x[m]
-        q = wp.cw_mul(xm - cells.lo, cells.inv_width)  # m's place in cell units
-        low = search_start(q, cells)
-        for dz in range(cells.span[2]):
-            for dy in range(cells.span[1]):
-                row = row_of_cells(start, first_cell, q, low, dy, dz, cells)
-                for part in range(2):  # the row's two ranges of places (it wraps at most once)
-                    k0 = wp.where(part == 0, row[0], row[2])
-                    for k in range(k0, k0 + wp.where(part == 0, row[1], row[3])):
-                        p = load_vec4(x_sorted, k)
-                        xj = wp.vec3(p[0], p[1], p[2])
-                        if wp.length_sq(minimum_image(xm - xj, box)) < radius2:
-                            j = place(places, k)
-                            if j != m:
-                                listed = bool(False)  # already added by an earlier member
-                                for e in range(first, m):
-                                    if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
-                                        listed = True
-                                if not listed:
-                                    if count < capacity:
-                                        nbr[count, c] = j
-                                    count += 1
-        x_built[m] = xm
-    nbr_count[c] = count
-    if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
-        wp.atomic_max(longest, 0, count)
+def verlet_list_kernel(clustered: bool):
+    """The list build's kernel: for lists of clusters of particles (``clustered``), or compiled for
+    one particle per list (K = 1: no loop over a cluster's members, none over those before)."""
+
+    @wp.kernel(name="build_verlet_list_of_clusters" if clustered else "build_verlet_list")
+    def build_verlet_list(start: wp.array(dtype=wp.int32), places: wp.array(dtype=wp.int32),
+                          x_sorted: wp.array(dtype=wp.vec4), cells: Cells, x: wp.array(dtype=wp.vec3), box: Box,
+                          radius: float, cluster: int, member: wp.array(dtype=wp.int32),
+                          rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
+                          nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
+                          longest: wp.array(dtype=wp.int32)):
+        """The list of cluster c (particles c K ... c K + K - 1, K = ``cluster``): every j within
+        ``radius`` (minimum image) of a member other than j, once, added by the first such member
+        in the cells' order: rows of cells z, y, then x (``row_of_cells``), each cell's particles
+        by place. K = 1: every j != i with |r_ij| < radius. ``places``: the places sorted by
+        (member, cell) (empty: the particles are sorted), ``start`` each cell's first among them,
+        ``x_sorted`` their positions. ``member`` (batched ensembles, K = 1; empty otherwise): i's
+        member, whose cells alone its rows visit; its list is rebuilt only where
+        ``rebuild[member]`` is set. ``longest``: the longest list that does not fit ``nbr`` (0
+        where all fit)."""
+        c = wp.tid()
+        first = c * cluster
+        first_cell = int(0)
+        if member.shape[0] > 0:
+            group = member[first]
+            if rebuild[group] == 0:
+                return
+            first_cell = group * cells.dims[0] * cells.dims[1] * cells.dims[2]
+        last = first + 1
+        if wp.static(clustered):
+            last = wp.min(first + cluster, x.shape[0])
+        capacity = nbr.shape[0]
+        radius2 = radius * radius  # squared distances: no root per candidate
+        count = int(0)
+        for m in range(first, last):
+            xm = x[m]
+            q = wp.cw_mul(xm - cells.lo, cells.inv_width)  # m's place in cell units
+            low = search_start(q, cells)
+            for dz in range(cells.span[2]):
+                for dy in range(cells.span[1]):
+                    row = row_of_cells(start, first_cell, q, low, dy, dz, cells)
+                    for part in range(2):  # the row's two ranges of places (it wraps at most once)
+                        k0 = wp.where(part == 0, row[0], row[2])
+                        for k in range(k0, k0 + wp.where(part == 0, row[1], row[3])):
+                            p = load_vec4(x_sorted, k)
+                            xj = wp.vec3(p[0], p[1], p[2])
+                            if wp.length_sq(minimum_image(xm - xj, box)) < radius2:
+                                j = place(places, k)
+                                if j != m:
+                                    listed = bool(False)  # already added by an earlier member
+                                    if wp.static(clustered):
+                                        for e in range(first, m):
+                                            if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
+                                                listed = True
+                                    if not listed:
+                                        if count < capacity:
+                                            nbr[count, c] = j
+                                        count += 1
+            x_built[m] = xm
+        nbr_count[c] = count
+        if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
+            wp.atomic_max(longest, 0, count)
+
+    return build_verlet_list
+
+
+BUILD_VERLET_LIST = {clustered: verlet_list_kernel(clustered) for clustered in (False, True)}
 
 
 @wp.kernel
@@ -352,7 +368,7 @@ class VerletList(Builds):
     particles sorted into cells the K threads of a cluster share their index and position
     loads; in a 3D box a list of K = 8 (16) holds 2.3 (2.8) times the entries of one particle's
     and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
-    a memory option. The capacity grows to fit the longest list."""
+    a memory option. A list that does not fit grows to ``LIST_HEADROOM`` times the longest."""
 
     def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1,
                  members: int = 1):
@@ -379,13 +395,14 @@ class VerletList(Builds):
         grown = False
         while True:
             self._longest.zero_()
-            wp.launch(build_verlet_list, dim=self.count.shape[0], device=self.device,
+            wp.launch(BUILD_VERLET_LIST[self.cluster > 1], dim=self.count.shape[0], device=self.device,
                       inputs=[self.start, places, self._x_sorted, self.grid.cells, x, self.box, self.grid.radius,
                               self.cluster, member, self.rebuild, self.nbr, self.count, x_built, self._longest])
             longest = int(read_back(self._longest, self._longest_host)[0])  # 0 where every list fits
             if longest <= self.nbr.shape[0]:
                 return grown
-            nbr = wp.zeros((int(longest * 1.1) + 1, self.count.shape[0]), dtype=wp.int32, device=self.device)
+            rows = int(longest * LIST_HEADROOM) + 1
+            nbr = wp.zeros((rows, self.count.shape[0]), dtype=wp.int32, device=self.device)
             wp.copy(nbr[:self.nbr.shape[0]], self.nbr)  # the lists of members not rebuilt stay
             self.nbr, grown = nbr, True
 
