@@ -2,7 +2,7 @@
 alternating processes, each process timing Warp's own example beside its variants.
 
     python -m bench.ab --baseline DIR --baseline-commit 39c024c --variants continuity+graph,reorder+graph \\
-        [--sizes 1e6] [--repeats 3] [--device cuda] [--out results.json]
+        [--size 1e6] [--repeats 3] [--device cuda] [--out results.json]
 
 ``DIR`` holds the earlier warpsph installed with ``pip install --no-deps --target DIR``; this tree
 is the warpsph that ``python -P -m warpsph.cli`` imports here. Rows are the median over the
@@ -32,7 +32,7 @@ def bench(path: str | None, args) -> tuple:
     if path is not None:
         env["PYTHONPATH"] = os.pathsep.join([os.path.abspath(path)] + env.get("PYTHONPATH", "").split(os.pathsep))
     cmd = [sys.executable, "-P", "-m", "warpsph.cli", "bench", "--device", args.device, "--dim", "3", "--sizes",
-           args.sizes, "--steps", str(args.steps), "--variants", args.variants]
+           args.size, "--steps", str(args.steps), "--variants", args.variants]
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd="/tmp")
     if proc.returncode != 0:
         raise RuntimeError(proc.stdout + proc.stderr)
@@ -56,12 +56,16 @@ def main(argv=None) -> int:
     parser.add_argument("--baseline", required=True, help="folder of the earlier warpsph (pip --target)")
     parser.add_argument("--baseline-commit", required=True)
     parser.add_argument("--variants", required=True)
-    parser.add_argument("--sizes", default="1e6")
+    parser.add_argument("--size", default="1e6", help="particles of the box: one size (rows are keyed by variant)")
     parser.add_argument("--steps", type=int, default=50)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--device", default="cuda")
     parser.add_argument("--out", default="ab.json")
     args = parser.parse_args(argv)
+    try:
+        float(args.size)
+    except ValueError:
+        parser.error(f"--size {args.size!r}: one number of particles, e.g. 1e6 (an A/B times one size)")
     runs = {"this": [], "baseline": []}
     device = ""
     for k in range(args.repeats):
@@ -72,7 +76,7 @@ def main(argv=None) -> int:
                                                           for v, r in rows.items() if v != "warp example"), flush=True)
     table = {"device": device, "this": commit(), "baseline": args.baseline_commit,
              "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-             "sizes": args.sizes, "steps": args.steps, "repeats": args.repeats, "runs": runs, "median": {}}
+             "size": args.size, "steps": args.steps, "repeats": args.repeats, "runs": runs, "median": {}}
     print(device)
     print(f"{'variant':<26} {'this ns':>9} {'base ns':>9} {'this/base':>9} {'this x':>7} {'base x':>7}")
     for variant in runs["this"][0]:

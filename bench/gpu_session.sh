@@ -6,7 +6,8 @@
 #
 #   tests   the tests that take a device, on CUDA (MPI ones too where .gpu/mpi holds the mpi4py and
 #           mpich wheels for the machine's Python: pip download mpi4py mpich)
-#   ab      bench.ab: this tree against $BASELINE (an earlier warpsph installed with pip --target)
+#   ab      bench.ab: this tree against $BASELINE (an earlier warpsph installed with pip --target), at
+#           $AB_SIZE particles (default 1e6)
 #   check   bench/gpu_check.py: final states for python -m bench.compare_devices on the CPU
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
@@ -45,7 +46,7 @@ for step in $WHAT; do
     ab)
       $py -m bench.ab --baseline ${BASELINE:-.gpu/base} --baseline-commit ${BASELINE_COMMIT:-unknown} \
           --variants ${VARIANTS:-continuity+graph,reorder+graph,noise+graph,noise+two-phase+graph} \
-          --sizes ${SIZES3:-1e6} --repeats ${REPEATS:-3} --out $OUT/ab.json 2>&1 | tee $OUT/ab.txt ;;
+          --size ${AB_SIZE:-1e6} --repeats ${REPEATS:-3} --out $OUT/ab.json 2>&1 | tee $OUT/ab.txt ;;
     check)
       $py bench/gpu_check.py $OUT 2>&1 | tail -3 ;;
     solids)

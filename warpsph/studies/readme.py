@@ -119,7 +119,8 @@ def speed(root: str) -> str:
             if variant == "warp example":
                 continue
             this, base = med["this"], med["baseline"]
-            rows.append((f"`{variant}`, 3D box of {float(t['sizes']):.0e}",
+            particles = t["runs"]["this"][0][variant]["particles"]  # the size measured
+            rows.append((f"`{variant}`, 3D box of {particles:.0e}",
                          f"{this['ns_per_particle_step']:.2f} ns ({this['speedup']:.2f}x Warp's example, {example:.2f} ns)",
                          f"{this['ns_per_particle_step'] / base['ns_per_particle_step']:.3f}",
                          f"`python -m bench.ab` ({device}, {t['this']} against {t['baseline']}, {t['date'][:10]}, "
