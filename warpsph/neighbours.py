@@ -349,10 +349,10 @@ class Builds:
         return flags
 
     def start_read(self):
-        """Copy the flags to the host behind the work queued so far (on the current stream)."""
+        """Copy the flags to the host behind the work queued so far on the device's stream."""
         wp.copy(self._flags_host, self.flags)
         if self._read is not None:
-            wp.record_event(self._read)
+            wp.get_stream(self.device).record_event(self._read)
 
     def finish_read(self) -> np.ndarray:
         """The flags as ``start_read`` found them, once the stream has reached that point (work
