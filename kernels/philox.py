@@ -10,11 +10,13 @@ import warp as wp
 
 vec4u = wp.types.vector(length=4, dtype=wp.uint32)
 vec2u = wp.types.vector(length=2, dtype=wp.uint32)
+RoundKeys = wp.types.vector(length=20, dtype=wp.uint32)  # the ten round keys of a key, two words each
 
 PHILOX_M0 = wp.constant(wp.uint64(0xD2511F53))
 PHILOX_M1 = wp.constant(wp.uint64(0xCD9E8D57))
-PHILOX_W0 = wp.constant(wp.uint32(0x9E3779B9))  # golden ratio
-PHILOX_W1 = wp.constant(wp.uint32(0xBB67AE85))  # sqrt(3) - 1
+GOLDEN, SQRT3_1 = 0x9E3779B9, 0xBB67AE85  # the Weyl increments of the key: golden ratio, sqrt(3) - 1
+PHILOX_W0 = wp.constant(wp.uint32(GOLDEN))
+PHILOX_W1 = wp.constant(wp.uint32(SQRT3_1))
 LOW32 = wp.constant(wp.uint64(0xFFFFFFFF))
 
 
@@ -31,14 +33,30 @@ def philox_round(c: vec4u, k: vec2u) -> vec4u:
 
 
 @wp.func
+def round_keys(key: vec2u) -> RoundKeys:
+    """Philox's key schedule: round r's key is key + r (W0, W1), r = 0 ... 9."""
+    keys = RoundKeys()
+    k = key
+    for r in range(10):
+        keys[2 * r] = k[0]
+        keys[2 * r + 1] = k[1]
+        k = vec2u(k[0] + PHILOX_W0, k[1] + PHILOX_W1)
+    return keys
+
+
+@wp.func
+def philox_rounds(counter: vec4u, keys: RoundKeys) -> vec4u:
+    """Philox4x32-10 of ``counter`` under the round keys of its key (``round_keys``)."""
+    c = counter
+    for r in range(10):
+        c = philox_round(c, vec2u(keys[2 * r], keys[2 * r + 1]))
+    return c
+
+
+@wp.func
 def philox4x32_10(counter: vec4u, key: vec2u) -> vec4u:
     """Philox4x32 with 10 rounds: four uniformly distributed 32-bit words."""
-    c = counter
-    k = key
-    for r in range(9):
-        c = philox_round(c, k)
-        k = vec2u(k[0] + PHILOX_W0, k[1] + PHILOX_W1)
-    return philox_round(c, k)
+    return philox_rounds(counter, round_keys(key))
 
 
 @wp.func
@@ -55,7 +73,7 @@ def unit_uniform4(bits: vec4u) -> wp.vec4:
 
 
 @wp.func
-def pair_noise(id_i: int, id_j: int, step: int, stream: int, key: vec2u) -> wp.vec4:
+def pair_noise(id_i: int, id_j: int, step: int, stream: int, keys: RoundKeys) -> wp.vec4:
     """Four zero-mean unit-variance random numbers shared by the pair (i, j) at ``step``: the same
     for (j, i). Uniform, not gaussian (as in DPD, Groot and Warren 1997): fluctuation-dissipation
     needs only the variance, the weak error of the time step is the same once the third moment
@@ -63,10 +81,20 @@ def pair_noise(id_i: int, id_j: int, step: int, stream: int, key: vec2u) -> wp.v
     logarithms, roots and sines of Box-Muller cost as much as the rest of the pair."""
     lo = wp.min(id_i, id_j)
     hi = wp.max(id_i, id_j)
-    return unit_uniform4(philox4x32_10(vec4u(wp.uint32(lo), wp.uint32(hi), wp.uint32(step), wp.uint32(stream)), key))
+    return unit_uniform4(philox_rounds(vec4u(wp.uint32(lo), wp.uint32(hi), wp.uint32(step), wp.uint32(stream)), keys))
 
 
 def seed_key(seed: int) -> vec2u:
     """The Philox key of a 64-bit run seed."""
     seed = int(seed) & 0xFFFFFFFFFFFFFFFF
     return vec2u(seed & 0xFFFFFFFF, seed >> 32)
+
+
+def seed_round_keys(seed: int) -> RoundKeys:
+    """The round keys of a run seed's key (``round_keys`` on the host): a pass whose key is the same
+    for every particle reads them from its constants, where each pair would add them up again."""
+    k0, k1 = (int(word) for word in seed_key(seed))
+    words = []
+    for r in range(10):
+        words += [(k0 + r * GOLDEN) & 0xFFFFFFFF, (k1 + r * SQRT3_1) & 0xFFFFFFFF]
+    return RoundKeys(*words)

@@ -5,7 +5,8 @@ noise the solver draws is shared by a pair and independent between pairs, stream
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.philox import pair_noise, philox4x32_10, uniform_open, unit_uniform4, vec2u, vec4u
+from warpsph.kernels.philox import (RoundKeys, pair_noise, philox4x32_10, round_keys, seed_key, seed_round_keys,
+                                    uniform_open, unit_uniform4, vec2u, vec4u)
 
 KAT = [  # Random123 kat_vectors: counter, key -> output
     ((0, 0, 0, 0), (0, 0), (0x6627E8D5, 0xE169C58D, 0xBC57AC4C, 0x9B00DBD8)),
@@ -39,6 +40,22 @@ def test_known_answer_vectors(device):
     assert out.numpy().tolist() == [list(o) for _, _, o in KAT]
 
 
+@wp.kernel
+def schedule(key: wp.array(dtype=vec2u), out: wp.array(dtype=RoundKeys)):
+    i = wp.tid()
+    out[i] = round_keys(key[i])
+
+
+def test_the_hosts_round_keys_are_the_devices(device):
+    # a pass with one key for every particle reads its round keys from the constants, made on the
+    # host (seed_round_keys); a batched ensemble's pass makes each member's on the device
+    seeds = [0, 1, 2024, 2**32 - 1, 2**32 + 5, 2**64 - 1]
+    keys = wp.array(np.array([tuple(seed_key(s)) for s in seeds], dtype=np.uint32), dtype=vec2u, device=device)
+    out = wp.zeros(len(seeds), dtype=RoundKeys, device=device)
+    wp.launch(schedule, dim=len(seeds), inputs=[keys, out], device=device)
+    assert out.numpy().tolist() == [list(seed_round_keys(s)) for s in seeds]
+
+
 def test_uniform_and_noise_statistics(device):
     n = 1_000_000
     u = wp.zeros(n, dtype=float, device=device)
@@ -66,9 +83,10 @@ def pair_noise_samples(device, n=200_000, step=7):
                ac: wp.array(dtype=wp.vec4)):
         k = wp.tid()
         a = 3 * k + 1
-        ab[k] = pair_noise(a, a + 1, step, 0, key)
-        ba[k] = pair_noise(a + 1, a, step, 0, key)
-        ac[k] = pair_noise(a, a + 2, step, 0, key)
+        keys = round_keys(key)
+        ab[k] = pair_noise(a, a + 1, step, 0, keys)
+        ba[k] = pair_noise(a + 1, a, step, 0, keys)
+        ac[k] = pair_noise(a, a + 2, step, 0, keys)
 
     out = [wp.zeros(n, dtype=wp.vec4, device=device) for _ in range(3)]
     wp.launch(sample, dim=n, inputs=[vec2u(2024, 7), step, *out], device=device)

@@ -32,7 +32,7 @@ from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box, minimum_image
 from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
                                     particle_pass, sequence, solid_particles, structure)
-from warpsph.kernels.philox import pair_noise, vec2u
+from warpsph.kernels.philox import RoundKeys, pair_noise, round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
 from warpsph.params import ParameterError
 
@@ -129,7 +129,7 @@ def make_types(model, hooks) -> Types:
     constants = {"kernel": get_kernel(model.fluid.kernel).Constants, "box": Box,
                  "half_skin": float,  # half the Verlet skin [m]: the drift's limit
                  "axes": wp.vec3,  # 1 on the dim active axes, 0 on the others (2D: z)
-                 "key": vec2u,  # Philox key of the run seed
+                 "round_keys": RoundKeys,  # Philox round keys of the run seed's key
                  "keys": wp.array(dtype=vec2u),  # per member of a batched ensemble: Philox key of its seed
                  "member_built": wp.array(dtype=wp.int32),  # per member: 1 when a build-stage pass acts on it
                  "phase_solid": wp.array(dtype=wp.int32),  # per phase: 1 for a solid
@@ -161,9 +161,9 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         i; a solid neighbour's pair draws it too (the fluid-solid friction's random partner)."""
         pid_j = s.pid[p.j]
         if wp.static(batched):
-            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, o.key)
+            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, round_keys(o.key))
         else:
-            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.key)
+            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.round_keys)
         p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
         return p
 

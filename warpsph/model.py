@@ -14,7 +14,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels.geometry import Box
-from warpsph.kernels.philox import seed_key, vec2u
+from warpsph.kernels.philox import seed_key, seed_round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
 from warpsph.terms import Field, ordered
@@ -174,7 +174,7 @@ class Model:
         m.box = box
         m.half_skin = half_skin
         m.axes = wp.vec3(1.0, 1.0, 1.0 if f.dim == 3 else 0.0)
-        m.key = seed_key(self.seeds[0])
+        m.round_keys = seed_round_keys(self.seeds[0])
         m.keys = wp.array(np.array([tuple(seed_key(seed)) for seed in self.seeds], dtype=np.uint32), dtype=vec2u,
                           device=device)
         m.member_built = wp.ones(self.members, dtype=wp.int32, device=device)
