@@ -116,6 +116,14 @@ def gather(src: wp.array(dtype=Any), order: wp.array(dtype=wp.int32), dst: wp.ar
 
 
 @wp.kernel
+def assign(src: wp.array(dtype=Any), dst: wp.array(dtype=Any)):
+    """dst[k] = src[k], as the gather's kernel does it: ``wp.copy`` into a strided view (the
+    records' x, n, v and P) runs Warp's generic strided copy, the sort's largest part on a GPU."""
+    k = wp.tid()
+    dst[k] = src[k]
+
+
+@wp.kernel
 def keep_members(sorted_ids: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
                  rebuild: wp.array(dtype=wp.int32), order: wp.array(dtype=wp.int32)):
     """order[k]: the particle at place k, in cell order for a member being rebuilt, k itself for
@@ -317,7 +325,7 @@ class NeighbourGrid:
             if scratch is None:
                 scratch = self._scratch[a.dtype] = wp.empty(n, dtype=a.dtype, device=self.device)
             wp.launch(gather, dim=n, inputs=[a, order, scratch], device=self.device)
-            wp.copy(a, scratch)
+            wp.launch(assign, dim=n, inputs=[scratch, a], device=self.device)
 
 
 class Builds:
