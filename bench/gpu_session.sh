@@ -24,6 +24,9 @@
 #   kernels bench.kernel_times: each kernel's time per step of continuity+graph, cells+continuity+graph
 #           and tg+shifting+continuity+graph (a build every fourth step; or $KERNELS) at 1e6 over 200 steps,
 #           list builds included: where a build's time goes; with $BASELINE set, the baseline's too
+#   experiments  warpsph bench at $SIZES3 of $VARIANTS ($STEPS steps) for each tree under $EXPERIMENTS
+#           (default /tmp/experiments): a directory per tree, warpsph installed there with pip --target
+#           from this commit with one of bench/experiments/*.patch applied, its label in LABEL
 #   profile Nsight Compute on one launch of $PROFILE_KERNEL (a kernel name's start; default force) of
 #           $PROFILE_VARIANTS (default continuity+graph cells+continuity+graph) at 1e6, the first
 #           $PROFILE_SKIP (default 3) skipped: issue slots, IPC, occupancy, DRAM and L1 throughput
@@ -106,6 +109,15 @@ for step in $WHAT; do
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes 1e6 --steps 100 --variants \
           tg+continuity+graph,tg+shifting+continuity+graph,tg+transport+continuity+graph,tg+delta+continuity+graph 2>&1
       } | tee $OUT/regularise.txt ;;
+    experiments)
+      for tree in ${EXPERIMENTS:-/tmp/experiments}/*/; do
+        label=$(cat $tree/LABEL)
+        { echo "# warpsph $label, $(date -u +%FT%TZ)"
+          WARPSPH_COMMIT=$label PYTHONPATH=$(realpath $tree):$PYTHONPATH $py -m warpsph.cli bench --device cuda --dim 3 \
+              --sizes ${SIZES3:-1e6} --steps ${STEPS:-50} --variants ${VARIANTS:-continuity+graph} \
+              --out $OUT/experiment_$(basename $tree).json 2>&1
+        } | tee $OUT/experiment_$(basename $tree).txt
+      done ;;
     bench)
       { echo "# warpsph ${WARPSPH_COMMIT:-unknown}, $(date -u +%FT%TZ)"
         $py -m warpsph.cli bench --device cuda --dim 3 --sizes ${SIZES3:-1e5,1e6} --steps ${STEPS:-50} \
