@@ -7,6 +7,8 @@ from typing import Any
 import warp as wp
 
 from warpsph.kernels.geometry import minimum_image, outside_box, wrap_periodic
+from warpsph.kernels.passes import (position_and_density, store_position_and_density, store_velocity_and_pressure,
+                                    velocity_and_pressure)
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -35,25 +37,28 @@ def kick(i: int, s: Any, m: Any, c: Any):
     summation: ``v_carry`` keeps the rounding error of float32 v, which would otherwise bias
     slow viscous transients made of many small increments."""
     if m.phase_solid[s.phase[i]] == 0:
+        vp = velocity_and_pressure(s.near, i)  # v and P of i's record, read and written in one access each
+        v = wp.vec3(vp[0], vp[1], vp[2])
         dv = 0.5 * c.dt[0] * s.a[i] - s.v_carry[i]
-        vi = s.v[i] + dv
+        vi = v + dv
         if not (wp.isfinite(vi[0]) and wp.isfinite(vi[1]) and wp.isfinite(vi[2])):
             record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_NAN)
-        s.v_carry[i] = (vi - s.v[i]) - dv
-        s.v[i] = vi
+        s.v_carry[i] = (vi - v) - dv
+        store_velocity_and_pressure(s.near, i, wp.vec4(vi[0], vi[1], vi[2], vp[3]))
 
 
 @wp.func
 def move(i: int, s: Any, m: Any, c: Any, velocity: wp.vec3):
     """x_i += dt velocity, periodic wrap; the Verlet list stays valid while no particle has moved
     half the skin since it was built."""
-    xi = s.x[i] + c.dt[0] * velocity
+    xn = position_and_density(s.near, i)  # x and n of i's record, read and written in one access each
+    xi = wp.vec3(xn[0], xn[1], xn[2]) + c.dt[0] * velocity
     if outside_box(xi, m.box):
         record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_LEFT_DOMAIN)
     xi = wrap_periodic(xi, m.box)
     if wp.length(minimum_image(xi - s.x_built[i], m.box)) > m.half_skin:
         record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_STALE_LIST)
-    s.x[i] = xi
+    store_position_and_density(s.near, i, wp.vec4(xi[0], xi[1], xi[2], xn[3]))
 
 
 @wp.func

@@ -83,6 +83,28 @@ def velocity_and_pressure(near: wp.array(dtype=Near), j: int) -> wp.vec4:
     """(v, P) of record j in one load."""
 
 
+# half of record i set to q, on a GPU in one 16-byte store: a field's 4-byte stores each spread a
+# warp over 32 sectors, which bounds the per-particle kernels by the L2
+_STORE_RECORD_HALF = """
+float* f = reinterpret_cast<float*>(&near.data[i]) + {first};
+#if defined(__CUDA_ARCH__)
+*reinterpret_cast<float4*>(f) = make_float4(q[0], q[1], q[2], q[3]);
+#else
+f[0] = q[0]; f[1] = q[1]; f[2] = q[2]; f[3] = q[3];
+#endif
+"""
+
+
+@wp.func_native(_STORE_RECORD_HALF.format(first=0))
+def store_position_and_density(near: wp.array(dtype=Near), i: int, q: wp.vec4):
+    """(x, n) of record i set to q in one store."""
+
+
+@wp.func_native(_STORE_RECORD_HALF.format(first=4))
+def store_velocity_and_pressure(near: wp.array(dtype=Near), i: int, q: wp.vec4):
+    """(v, P) of record i set to q in one store."""
+
+
 @wp.func_native("""
 #if defined(__CUDA_ARCH__)
 const float4 q = *reinterpret_cast<const float4*>(&a.data[k]);  // Warp's arrays start 256-byte aligned
