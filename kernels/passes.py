@@ -83,8 +83,8 @@ def velocity_and_pressure(near: wp.array(dtype=Near), j: int) -> wp.vec4:
     """(v, P) of record j in one load."""
 
 
-# half of record i set to q, on a GPU in one 16-byte store: a field's 4-byte stores each spread a
-# warp over 32 sectors, which bounds the per-particle kernels by the L2
+# half of record i set to q, on a GPU in one 16-byte store, where a field's 4-byte stores each spread
+# a warp over 32 sectors (the per-particle kernels were bound by the L2: bench/NOTES.md, f5e5f70)
 _STORE_RECORD_HALF = """
 float* f = reinterpret_cast<float*>(&near.data[i]) + {first};
 #if defined(__CUDA_ARCH__)
