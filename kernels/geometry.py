@@ -24,6 +24,12 @@ def minimum_image(d: wp.vec3, box: Box) -> wp.vec3:
 
 
 @wp.func
+def farther_than(x: wp.vec3, x_ref: wp.vec3, length: float, box: Box) -> bool:
+    """|x - x_ref| (minimum image) > length [m]: a particle past the Verlet list's trigger."""
+    return wp.length_sq(minimum_image(x - x_ref, box)) > length * length
+
+
+@wp.func
 def wrap_periodic(x: wp.vec3, box: Box) -> wp.vec3:
     """Map x back into [lo, hi) along the periodic axes."""
     s = x - box.lo

@@ -29,7 +29,7 @@ import warp as wp
 
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
-from warpsph.kernels.geometry import Box, minimum_image
+from warpsph.kernels.geometry import Box, farther_than
 from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
                                     particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import RoundKeys, pair_noise, round_keys, vec2u
@@ -170,8 +170,8 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     @wp.func(module=module, name="flag_moved")
     def flag_moved(i: int, s: Any, m: Any, c: Any):
         """After the drift: flag i's member when |x_i - x_built_i| (minimum image) exceeds the
-        trigger, the list check of the next step's start (neighbours.moved_beyond's test)."""
-        if wp.length_sq(minimum_image(s.x[i] - s.x_built[i], m.box)) > c.trigger[0] * c.trigger[0]:
+        trigger (``farther_than``, as neighbours.moved_beyond), the list check of the next step's start."""
+        if farther_than(s.x[i], s.x_built[i], c.trigger[0], m.box):
             if wp.static(batched):
                 c.moved[s.member[i]] = 1
             else:

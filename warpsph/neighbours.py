@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, minimum_image
+from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, farther_than, minimum_image
 from warpsph.kernels.passes import NeighbourCells, NeighbourList, load_vec4, row_of_cells, search_start
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
@@ -227,7 +227,7 @@ def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), b
     """flag[g] = 1 when |x_i - x_built_i| (minimum image) > length [m], g the member of i (0 where
     ``member`` is empty; a plain store: all writers store 1)."""
     i = wp.tid()
-    if wp.length_sq(minimum_image(x[i] - x_built[i], box)) > length * length:
+    if farther_than(x[i], x_built[i], length, box):
         if member.shape[0] > 0:
             flag[member[i]] = 1
         else:
