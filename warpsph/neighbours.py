@@ -152,6 +152,33 @@ def sorted_positions(x: wp.array(dtype=wp.vec3), places: wp.array(dtype=wp.int32
     x_sorted[k] = wp.vec4(xk[0], xk[1], xk[2], 0.0)
 
 
+@wp.func
+def listed_before(x: wp.array(dtype=wp.vec3), first: int, m: int, xj: wp.vec3, j: int, radius2: float,
+                  box: Box) -> bool:
+    """True where a member of the cluster before m (first .. m - 1) other than j has j within the
+    radius (radius2: its square): that member's list entry is j's."""
+    for e in range(first, m):
+        if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
+            return True
+    return False
+
+
+@wp.func
+def list_candidate(p: wp.vec4, k: int, xm: wp.vec3, m: int, first: int, c: int, radius2: float, box: Box,
+                   places: wp.array(dtype=wp.int32), x: wp.array(dtype=wp.vec3), nbr: wp.array2d(dtype=wp.int32),
+                   count: int) -> int:
+    """The count of list c after candidate place k (position p): one more where it is within the
+    radius (minimum image) of member m, not m itself, and not listed by a member before m
+    (``listed_before``; none where first = m), stored while the list has room."""
+    if wp.length_sq(minimum_image(xm - wp.vec3(p[0], p[1], p[2]), box)) < radius2:
+        j = place(places, k)
+        if j != m and not listed_before(x, first, m, wp.vec3(p[0], p[1], p[2]), j, radius2, box):
+            if count < nbr.shape[0]:
+                nbr[count, c] = j
+            return count + 1
+    return count
+
+
 def verlet_list_kernel(clustered: bool):
     """The list build's kernel: for lists of clusters of particles (``clustered``), or compiled for
     one particle per list (K = 1: no loop over a cluster's members, none over those before)."""
@@ -171,7 +198,10 @@ def verlet_list_kernel(clustered: bool):
         ``x_sorted`` their positions. ``member`` (batched ensembles, K = 1; empty otherwise): i's
         member, whose cells alone its rows visit; its list is rebuilt only where
         ``rebuild[member]`` is set. ``longest``: the longest list that does not fit ``nbr`` (0
-        where all fit)."""
+        where all fit). The candidates' positions are loaded four at a time, before any of the
+        four is tested: a store into the list may alias them for the compiler, which therefore
+        issues no load of a later candidate before an earlier one's store, and a build is bound
+        by its loads' latency (bench/NOTES.md, 4fcb795)."""
         c = wp.tid()
         first = c * cluster
         first_cell = int(0)
@@ -183,36 +213,41 @@ def verlet_list_kernel(clustered: bool):
         last = first + 1
         if wp.static(clustered):
             last = wp.min(first + cluster, x.shape[0])
-        capacity = nbr.shape[0]
         radius2 = radius * radius  # squared distances: no root per candidate
         count = int(0)
         for m in range(first, last):
             xm = x[m]
+            earliest = m  # the members before m whose lists come first: none for K = 1
+            if wp.static(clustered):
+                earliest = first
             q = wp.cw_mul(xm - cells.lo, cells.inv_width)  # m's place in cell units
             low = search_start(q, cells)
             for dz in range(cells.span[2]):
                 for dy in range(cells.span[1]):
                     row = row_of_cells(start, first_cell, q, low, dy, dz, cells)
                     for part in range(2):  # the row's two ranges of places (it wraps at most once)
-                        k0 = wp.where(part == 0, row[0], row[2])
-                        for k in range(k0, k0 + wp.where(part == 0, row[1], row[3])):
-                            p = load_vec4(x_sorted, k)
-                            xj = wp.vec3(p[0], p[1], p[2])
-                            if wp.length_sq(minimum_image(xm - xj, box)) < radius2:
-                                j = place(places, k)
-                                if j != m:
-                                    listed = bool(False)  # already added by an earlier member
-                                    if wp.static(clustered):
-                                        for e in range(first, m):
-                                            if e != j and wp.length_sq(minimum_image(x[e] - xj, box)) < radius2:
-                                                listed = True
-                                    if not listed:
-                                        if count < capacity:
-                                            nbr[count, c] = j
-                                        count += 1
+                        k = wp.where(part == 0, row[0], row[2])
+                        end = k + wp.where(part == 0, row[1], row[3])
+                        while k < end:
+                            final = end - 1
+                            p0 = load_vec4(x_sorted, k)
+                            p1 = load_vec4(x_sorted, wp.min(k + 1, final))
+                            p2 = load_vec4(x_sorted, wp.min(k + 2, final))
+                            p3 = load_vec4(x_sorted, wp.min(k + 3, final))
+                            count = list_candidate(p0, k, xm, m, earliest, c, radius2, box, places, x, nbr, count)
+                            if k + 1 < end:
+                                count = list_candidate(p1, k + 1, xm, m, earliest, c, radius2, box, places, x, nbr,
+                                                       count)
+                            if k + 2 < end:
+                                count = list_candidate(p2, k + 2, xm, m, earliest, c, radius2, box, places, x, nbr,
+                                                       count)
+                            if k + 3 < end:
+                                count = list_candidate(p3, k + 3, xm, m, earliest, c, radius2, box, places, x, nbr,
+                                                       count)
+                            k += 4
             x_built[m] = xm
         nbr_count[c] = count
-        if count > capacity:  # an atomic only for a list that does not fit: one address for all is slow
+        if count > nbr.shape[0]:  # an atomic only for a list that does not fit: one address for all is slow
             wp.atomic_max(longest, 0, count)
 
     return build_verlet_list
