@@ -152,6 +152,22 @@ def sorted_positions(x: wp.array(dtype=wp.vec3), places: wp.array(dtype=wp.int32
     x_sorted[k] = wp.vec4(xk[0], xk[1], xk[2], 0.0)
 
 
+AHEAD = 8  # candidates of a list build whose positions are loaded before any of them is tested
+AheadPositions = wp.types.matrix(shape=(AHEAD, 4), dtype=float)
+
+
+@wp.func
+def candidate_positions(x_sorted: wp.array(dtype=wp.vec4), k: int, end: int) -> AheadPositions:
+    """The positions of places k < end .. k + AHEAD - 1, those from ``end`` on repeating end - 1's, each
+    in one 16-byte load and all issued before any is used."""
+    p = AheadPositions()
+    p[0] = load_vec4(x_sorted, k)
+    final = end - 1
+    for u in range(1, wp.static(AHEAD)):
+        p[u] = load_vec4(x_sorted, wp.min(k + u, final))
+    return p
+
+
 @wp.func
 def listed_before(x: wp.array(dtype=wp.vec3), first: int, m: int, xj: wp.vec3, j: int, radius2: float,
                   box: Box) -> bool:
@@ -198,10 +214,10 @@ def verlet_list_kernel(clustered: bool):
         ``x_sorted`` their positions. ``member`` (batched ensembles, K = 1; empty otherwise): i's
         member, whose cells alone its rows visit; its list is rebuilt only where
         ``rebuild[member]`` is set. ``longest``: the longest list that does not fit ``nbr`` (0
-        where all fit). The candidates' positions are loaded four at a time, before any of the
-        four is tested: a store into the list may alias them for the compiler, which therefore
-        issues no load of a later candidate before an earlier one's store, and a build is bound
-        by its loads' latency (bench/NOTES.md, 4fcb795)."""
+        where all fit). The candidates' positions are loaded ``AHEAD`` at a time, before any of
+        them is tested (``candidate_positions``): a store into the list may alias them for the
+        compiler, which issues no load of a later candidate before an earlier one's store, and a
+        build is bound by its loads' latency (bench/NOTES.md, 4fcb795)."""
         c = wp.tid()
         first = c * cluster
         first_cell = int(0)
@@ -229,22 +245,13 @@ def verlet_list_kernel(clustered: bool):
                         k = wp.where(part == 0, row[0], row[2])
                         end = k + wp.where(part == 0, row[1], row[3])
                         while k < end:
-                            final = end - 1
-                            p0 = load_vec4(x_sorted, k)
-                            p1 = load_vec4(x_sorted, wp.min(k + 1, final))
-                            p2 = load_vec4(x_sorted, wp.min(k + 2, final))
-                            p3 = load_vec4(x_sorted, wp.min(k + 3, final))
-                            count = list_candidate(p0, k, xm, m, earliest, c, radius2, box, places, x, nbr, count)
-                            if k + 1 < end:
-                                count = list_candidate(p1, k + 1, xm, m, earliest, c, radius2, box, places, x, nbr,
-                                                       count)
-                            if k + 2 < end:
-                                count = list_candidate(p2, k + 2, xm, m, earliest, c, radius2, box, places, x, nbr,
-                                                       count)
-                            if k + 3 < end:
-                                count = list_candidate(p3, k + 3, xm, m, earliest, c, radius2, box, places, x, nbr,
-                                                       count)
-                            k += 4
+                            p = candidate_positions(x_sorted, k, end)
+                            count = list_candidate(p[0], k, xm, m, earliest, c, radius2, box, places, x, nbr, count)
+                            for u in range(1, wp.static(AHEAD)):
+                                if k + u < end:
+                                    count = list_candidate(p[u], k + u, xm, m, earliest, c, radius2, box, places, x,
+                                                           nbr, count)
+                            k += AHEAD
             x_built[m] = xm
         nbr_count[c] = count
         if count > nbr.shape[0]:  # an atomic only for a list that does not fit: one address for all is slow
