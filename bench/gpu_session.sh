@@ -112,6 +112,9 @@ for step in $WHAT; do
     experiments)
       for tree in ${EXPERIMENTS:-/tmp/experiments}/*/; do
         label=$(cat $tree/LABEL)
+        # a copy outside any git repository, so that its provenance is $WARPSPH_COMMIT, the label
+        run=/tmp/experiment_trees/$(basename $tree)
+        rm -rf $run && mkdir -p /tmp/experiment_trees && cp -r $tree $run && tree=$run
         { echo "# warpsph $label, $(date -u +%FT%TZ)"
           WARPSPH_COMMIT=$label PYTHONPATH=$(realpath $tree):$PYTHONPATH $py -m warpsph.cli bench --device cuda --dim 3 \
               --sizes ${SIZES3:-1e6} --steps ${STEPS:-50} --variants ${VARIANTS:-continuity+graph} \
