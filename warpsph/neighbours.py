@@ -158,8 +158,8 @@ AheadPositions = wp.types.matrix(shape=(AHEAD, 4), dtype=float)
 
 @wp.func
 def candidate_positions(x_sorted: wp.array(dtype=wp.vec4), k: int, end: int) -> AheadPositions:
-    """The positions of places k < end .. k + AHEAD - 1, those from ``end`` on repeating end - 1's, each
-    in one 16-byte load and all issued before any is used."""
+    """The positions of places k .. k + AHEAD - 1 (k < end; those from ``end`` on repeat end - 1's),
+    each in one 16-byte load, all issued before any is used."""
     p = AheadPositions()
     p[0] = load_vec4(x_sorted, k)
     final = end - 1
@@ -216,8 +216,8 @@ def verlet_list_kernel(clustered: bool):
         ``rebuild[member]`` is set. ``longest``: the longest list that does not fit ``nbr`` (0
         where all fit). The candidates' positions are loaded ``AHEAD`` at a time, before any of
         them is tested (``candidate_positions``): a store into the list may alias them for the
-        compiler, which issues no load of a later candidate before an earlier one's store, and a
-        build is bound by its loads' latency (bench/NOTES.md, 4fcb795)."""
+        compiler, which issues no load of a later candidate before an earlier one's store, and the
+        build waited on each load (bench/NOTES.md: 4% off a build at 1e6, 8% at 1e7, 69a105f)."""
         c = wp.tid()
         first = c * cluster
         first_cell = int(0)
