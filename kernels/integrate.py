@@ -6,7 +6,7 @@ from typing import Any
 
 import warp as wp
 
-from warpsph.kernels.geometry import minimum_image, outside_box, wrap_periodic
+from warpsph.kernels.geometry import farther_than, outside_box, wrap_periodic
 from warpsph.kernels.passes import (position_and_density, store_position_and_density, store_velocity_and_pressure,
                                     velocity_and_pressure)
 
@@ -56,7 +56,7 @@ def move(i: int, s: Any, m: Any, c: Any, velocity: wp.vec3):
     if outside_box(xi, m.box):
         record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_LEFT_DOMAIN)
     xi = wrap_periodic(xi, m.box)
-    if wp.length(minimum_image(xi - s.x_built[i], m.box)) > m.half_skin:
+    if farther_than(xi, s.x_built[i], m.half_skin, m.box):
         record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_STALE_LIST)
     store_position_and_density(s.near, i, wp.vec4(xi[0], xi[1], xi[2], xn[3]))
 
