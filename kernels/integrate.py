@@ -32,19 +32,31 @@ def record_fault(fault: wp.array(dtype=wp.int32), step: int, index: int, particl
 
 
 @wp.func
-def kick(i: int, s: Any, m: Any, c: Any):
-    """Velocity Verlet half kick v += dt/2 a of a fluid particle, with compensated (Kahan)
-    summation: ``v_carry`` keeps the rounding error of float32 v, which would otherwise bias
-    slow viscous transients made of many small increments."""
+def half_kick(i: int, s: Any, m: Any, c: Any, step: int):
+    """Velocity Verlet half kick v += dt/2 a of a fluid particle in step ``step``, with compensated
+    (Kahan) summation: ``v_carry`` keeps the rounding error of float32 v, which would otherwise
+    bias slow viscous transients made of many small increments."""
     if m.phase_solid[s.phase[i]] == 0:
         vp = velocity_and_pressure(s.near, i)  # v and P of i's record, read and written in one access each
         v = wp.vec3(vp[0], vp[1], vp[2])
         dv = 0.5 * c.dt[0] * s.a[i] - s.v_carry[i]
         vi = v + dv
         if not (wp.isfinite(vi[0]) and wp.isfinite(vi[1]) and wp.isfinite(vi[2])):
-            record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_NAN)
+            record_fault(c.fault, step, i, s.pid[i], FAULT_NAN)
         s.v_carry[i] = (vi - v) - dv
         store_velocity_and_pressure(s.near, i, wp.vec4(vi[0], vi[1], vi[2], vp[3]))
+
+
+@wp.func
+def kick(i: int, s: Any, m: Any, c: Any):
+    """The first half kick of the step."""
+    half_kick(i, s, m, c, c.step[0])
+
+
+@wp.func
+def closing_kick(i: int, s: Any, m: Any, c: Any):
+    """The second half kick, which runs after the clock has moved on: its faults name the step before."""
+    half_kick(i, s, m, c, c.step[0] - 1)
 
 
 @wp.func

@@ -103,15 +103,20 @@ def test_a_term_not_listed_is_not_compiled():
 
 
 def test_a_step_of_the_continuity_equation_is_the_force_pass_between_two_particle_kernels():
-    # v += dt/2 a, x += dt v, n += dt dn/dt and P(n) in one kernel; the force pass; v += dt/2 a and
-    # C += dt dC/dt in another; the clock: each particle's fields read once per half step
+    # v += dt/2 a, x += dt v, n += dt dn/dt and P(n) in one kernel; the force pass; the clock; v +=
+    # dt/2 a and C += dt dC/dt in another, or in the next step's first: each particle's fields read
+    # once per half step, or once for two
     box = get_scenario("box")
     setup = box.setup(resolve(box.params, {"dim": 2, "n_side": 8, "density": "continuity"}))
     solver = Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
                     domain=setup.domain, device="cpu")
     k = solver.kernels
-    assert [cmd.kernel for cmd in solver.plan() if hasattr(cmd, "kernel")] == [k.first_half, k.force, k.second_half,
-                                                                                k.clock]
+
+    def kernels(plan):
+        return [cmd.kernel for cmd in plan if hasattr(cmd, "kernel")]
+
+    assert kernels(solver.plan()) == [k.first_half, k.force, k.clock] and kernels(solver.closing()) == [k.second_half]
+    assert kernels(solver.plan(joined=True)) == [k.joined_halves, k.force, k.clock]
     assert all(st.at != "density" for _, st, _ in k.stages) and not k.summation and "p" in k.first_half_halo
 
 

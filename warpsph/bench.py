@@ -72,16 +72,15 @@ def mean_neighbours(setup: Setup) -> float:
     return float(np.count_nonzero((r < rc * (1 - 1e-9)) & (r > 0)))
 
 
-def _time(step, steps: int, device, builds=lambda: 0) -> tuple:
-    """(seconds per step, list builds per 100 steps) over ``steps`` calls of ``step`` after three
-    warm-up calls; ``builds()`` counts the builds so far."""
-    for _ in range(3):  # warm-up: compilation, graph capture
-        step()
+def _time(advance, steps: int, device, builds=lambda: 0) -> tuple:
+    """(seconds per step, list builds per 100 steps) of ``advance(steps)`` after ``advance(3)`` to
+    warm up (``advance(count)`` takes count steps, as a run does between two outputs);
+    ``builds()`` counts the builds so far."""
+    advance(3)  # warm-up: compilation, graph capture
     wp.synchronize_device(device)
     built = builds()
     t0 = time.perf_counter()
-    for _ in range(steps):
-        step()
+    advance(steps)
     wp.synchronize_device(device)
     return (time.perf_counter() - t0) / steps, 100 * (builds() - built) / steps
 
@@ -167,11 +166,15 @@ def time_state(model, state: State, domain, density, *, device, steps: int, opti
     solver.calibrate(solver.lattice_calibration(), density)
     dt = min(model.dt_limits().values())
     solver.initialise(dt)
-    counter = iter(range(10**9))
-    elapsed, builds = _time(lambda: solver.advance(dt, next(counter), 1, time=0.0), steps, device,
-                            lambda: solver.builds)
+    taken = [0]
+
+    def advance(count):
+        solver.advance(dt, taken[0], count, time=0.0)
+        taken[0] += count
+
+    elapsed, builds = _time(advance, steps, device, lambda: solver.builds)
     solver.check()
-    build_s, _ = _time(solver.rebuild, 3, device)
+    build_s, _ = _time(lambda count: [solver.rebuild() for _ in range(count)], 3, device)
     return {"particles": state.count, "neighbours": neighbours, "s_per_step": elapsed,
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count,
@@ -210,7 +213,7 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
         wp.launch(ex.kick, dim=n, inputs=[v, a, dt], device=device)
         wp.launch(ex.drift, dim=n, inputs=[x, v, dt], device=device)
 
-    elapsed, _ = _time(step, steps, device)
+    elapsed, _ = _time(lambda count: [step() for _ in range(count)], steps, device)
     r = np.linalg.norm(np.array(np.meshgrid(*[np.arange(-4, 5)] * 3, indexing="ij")).reshape(3, -1).T / 3, axis=1)
     return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
             "builds_per_100_steps": 100.0, "s_per_build": np.nan,  # its grid, at every step, inside the step

@@ -14,7 +14,8 @@ module:
   kernel of the per-particle updates that follow one another: the first, the start's stages, the
   kick and the drift, and the density's stages up to its first neighbour pass (the continuity
   equation's n += dt dn/dt, then rho and P); the second, the kick and the end's stages (C += dt
-  dC/dt). Each reads and writes a particle's fields once.
+  dC/dt); and the two joined, the second half of one step then the first of the next, for the
+  steps between two ends of ``Solver.advance``. Each reads and writes a particle's fields once.
 
 ``warpsph.solver.Solver.plan`` lists a step's launches in order, with the halo exchanges that
 several ranks need between them (on one device they are nothing, and a step is two CUDA graphs:
@@ -87,7 +88,8 @@ class Kernels:
     force: Any
     virial: Any
     first_half: Any  # the start's stages, v += dt/2 a, x += dt v, the density's first per-particle stages
-    second_half: Any  # v += dt/2 a, the end's first per-particle stages
+    second_half: Any  # v += dt/2 a, the end's stages (after the clock)
+    joined_halves: Any  # the second half of the step before, then the first half of this one
     clock: Any
     stages: tuple  # ((term name, Stage, kernel), ...) of the stages launched alone; a "core" stage's kernel is None
     first_half_halo: tuple  # the fields of the first half's density stages refreshed on halo copies after it
@@ -325,13 +327,13 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     if len(drifts) > 1:
         raise ParameterError("two terms each replace the velocity Verlet drift; a model may have one")
     starts, densities, ends = leading("start"), leading("density"), leading("end")
-    if len(starts) != sum(st.at == "start" for _, st in term_stages):
-        raise ValueError("a stage at the start must act on each particle alone (kind 'particles')")
+    for at, run in (("start", starts), ("end", ends)):
+        if len(run) != sum(st.at == at for _, st in term_stages):
+            raise ValueError(f"a stage at the {at} must act on each particle alone (kind 'particles')")
     fused = [*starts, *densities, *ends]
-    first_half = sequence([update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift,
-                                                              flag_moved]
-                          + [update_of(st) for st in densities], module=module, name="first_half")
-    second_half = sequence([integrate.kick] + [update_of(st) for st in ends], module=module, name="second_half")
+    first = [update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift, flag_moved] \
+        + [update_of(st) for st in densities]
+    second = [integrate.closing_kick] + [update_of(st) for st in ends]
     stages = []
     for term, st in term_stages:
         if st.at == "drift" or any(st is f for f in fused):
@@ -351,7 +353,10 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                    force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64),
                    virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,
                                      out_dtype=wp.vec3),
-                   first_half=particles("first_half", first_half), second_half=particles("second_half", second_half),
+                   first_half=particles("first_half", sequence(first, module=module, name="first_half")),
+                   second_half=particles("second_half", sequence(second, module=module, name="second_half")),
+                   joined_halves=particles("joined_halves", sequence(second + first, module=module,
+                                                                     name="joined_halves")),
                    clock=particles("clock", integrate.next_step), stages=tuple(stages),
                    first_half_halo=tuple(name for st in densities for name in st.halo),
                    summation=not any(st.at == "density" for _, st in term_stages),

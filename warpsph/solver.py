@@ -4,7 +4,10 @@ One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation
 density stages); the terms' stages after the density (the walls' pressure); a from the force
 pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The per-particle updates before
 the first neighbour pass are one kernel, and those after the force pass another
-(warpsph.engine). The passes walk a Verlet list built from the sorted cells (or, list-free, the particles
+(warpsph.engine); between two steps of one ``advance`` that has no list build between them, the
+second half of the first and the first half of the next are one kernel (the same operations on
+each particle, in the same order: the same numbers bit for bit, one kernel's reads and writes
+fewer), so that the state is whole at every build and when ``advance`` returns. The passes walk a Verlet list built from the sorted cells (or, list-free, the particles
 of the cells around each particle), rebuilt when a particle has moved past a trigger (checked
 every few steps, LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity.
 The acceleration is part of the state, so a restart continues bit for bit.
@@ -189,32 +192,38 @@ class Solver:
         """(stage, kernel) of the terms' stages at ``at`` (warpsph.terms.Stage)."""
         return [(st, k) for _, st, k in self.kernels.stages if st.at == at]
 
-    def plan(self) -> list:
+    def plan(self, joined: bool = False) -> list:
         """The launches of one step, recorded (arguments packed once; on the CPU packing costs more
-        than a small system's kernels), with the halo exchanges between them."""
+        than a small system's kernels), with the halo exchanges between them: the first half (with
+        ``joined``, the second half of the step before and then the first half, in one kernel), the
+        passes, the clock. The step's second half is ``closing``, or the next step's first kernel."""
         k = self.kernels
         names = {f.name for f in self.model.fields}
 
         def halo(which):
             return Exchange(tuple(f.name for f in self.model.fields if f.halo == which))
 
-        plan = [self._launch(k.first_half, neighbours=False, record=True),
+        plan = [self._launch(k.joined_halves if joined else k.first_half, neighbours=False, record=True),
                 Exchange(halo("drift").names + k.first_half_halo)]
         if k.summation:
             plan += [self._launch(k.density, neighbours=True, record=True), halo("density")]
         for st, kernel in self.stages("density") + self.stages("after density"):
             plan += [self._stage(st, kernel, record=True), Exchange(st.halo)]
         plan += [self._launch(k.force, neighbours=True, record=True),
-                 self._launch(k.second_half, neighbours=False, record=True)]
-        plan += [self._stage(st, kernel, record=True) for st, kernel in self.stages("end")]
-        plan.append(self._launch(k.clock, neighbours=False, dim=self.model.members, record=True))
+                 self._launch(k.clock, neighbours=False, dim=self.model.members, record=True)]
         assert all(n in names for item in plan if isinstance(item, Exchange) for n in item.names)
         return plan
 
+    def closing(self) -> list:
+        """The launch of a step's second half alone (v += dt/2 a, the end's stages), recorded."""
+        return [self._launch(self.kernels.second_half, neighbours=False, record=True)]
+
     def _record(self):
-        """The step as segments between halo exchanges; on CUDA each segment captured as a graph."""
+        """The step as segments between halo exchanges, its first half alone in two forms (on its
+        own, and joined to the step before: its drift flags the list check), and the closing
+        second half; on CUDA each segment captured as a graph."""
         plan = self.plan()
-        segments, current = [plan[:1]], []  # the first half alone: its drift flags the list check
+        segments, current = [], []
         for item in plan[1:]:
             if isinstance(item, Exchange):
                 if item.names and self.part.exchanges:
@@ -223,37 +232,51 @@ class Solver:
             else:
                 current.append(item)
         segments.append(current)
-        self._segments = []
-        for seg in filter(None, segments):
-            if isinstance(seg, Exchange) or not self.graph:
-                self._segments.append(seg)
-                continue
-            with wp.ScopedCapture(device=self.device) as capture:
-                for cmd in seg:
-                    cmd.launch()
-            self._segments.append(capture.graph)
+        self._segments = {"first": self._captured(plan[:1]), "joined": self._captured(self.plan(joined=True)[:1]),
+                          "rest": [self._captured(seg) for seg in filter(None, segments)],
+                          "close": self._captured(self.closing())}
 
-    def _run_step(self, read_flags: bool = False):
-        """One step's segments; ``read_flags``: the drift's list flags copied to the host after the
-        first half (``Builds.start_read``), before the rest runs."""
-        for index, seg in enumerate(self._segments):
+    def _captured(self, seg):
+        """A segment of launches as a CUDA graph (``graph``), or as it is (an exchange, the CPU)."""
+        if isinstance(seg, Exchange) or not self.graph:
+            return seg
+        with wp.ScopedCapture(device=self.device) as capture:
+            for cmd in seg:
+                cmd.launch()
+        return capture.graph
+
+    def _run_step(self, read_flags: bool = False, joined: bool = False):
+        """One step's segments, its first half alone or ``joined`` to the second half of the step
+        before; ``read_flags``: the drift's list flags copied to the host after the first half
+        (``Builds.start_read``), before the rest runs."""
+        for index, seg in enumerate([self._segments["joined" if joined else "first"], *self._segments["rest"]]):
             if index == 1 and read_flags:
                 self.neighbours.start_read()
             if isinstance(seg, Exchange):
                 self.part.exchange(self, seg.names)
-            elif isinstance(seg, list):
-                for cmd in seg:
-                    cmd.launch()
             else:
-                wp.capture_launch(seg)
+                self._launch_segment(seg)
+
+    def _close(self):
+        """The second half of the step before (v += dt/2 a, the end's stages): the state whole."""
+        self._launch_segment(self._segments["close"])
+
+    @staticmethod
+    def _launch_segment(seg):
+        if isinstance(seg, list):
+            for cmd in seg:
+                cmd.launch()
+        else:
+            wp.capture_launch(seg)
 
     @property
     def launches_per_step(self) -> int:
-        """Kernel launches of one step (a captured CUDA graph counts one)."""
+        """Kernel launches of one step of many (its first half joined to the second half of the step
+        before; a captured CUDA graph counts one)."""
         if self._segments is None:
             self._record()
         return sum(1 if not isinstance(seg, (list, Exchange)) else len(seg) if isinstance(seg, list) else 0
-                   for seg in self._segments)
+                   for seg in [self._segments["joined"], *self._segments["rest"]])
 
     # --- passes ---------------------------------------------------------------------------------
 
@@ -396,6 +419,7 @@ class Solver:
         if moving and time is None:
             raise ValueError("Solver.advance: bodies move in time, so the time of the first step is needed")
         self.set_clock(dt, first_step)
+        joined = False  # the step before left its second half to this step's first kernel
         for k, step in enumerate(range(first_step, first_step + count)):
             if step % every == 0:
                 ahead, self._ahead = self._ahead, None
@@ -405,6 +429,9 @@ class Solver:
                     s = self.state
                     moved = self.neighbours.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
                 if self.part.any(bool(moved.any())):
+                    if joined:
+                        self._close()
+                        joined = False
                     self.check()  # a broken step must not migrate
                     self.rebuild(moved if self.member is not None else None)
             if self._segments is None:
@@ -412,9 +439,12 @@ class Solver:
             if moving:
                 walls.set_motion(self.constants.walls, time + k * dt, dt)
             look = (step + 1) % every == 0  # the next step checks the list: read the drift's flags of this one
-            self._run_step(read_flags=look)
+            self._run_step(read_flags=look, joined=joined)
+            joined = True
             if look:
                 self._ahead = ((dt, step + 1), self.neighbours.finish_read())
+        if joined:
+            self._close()
         self._clock = (dt, first_step + count)
 
     def step(self, dt: float, step: int):

@@ -70,17 +70,17 @@ class Hooks:
 class Stage:
     """A kernel of a term's own in the step plan (kernels.passes makes it).
 
-    ``at``: where it runs: "start" (before the first kick: a moving body's velocity), "drift" (it
-    replaces the drift, ``kind`` "particles": the transport velocity), "density" (instead of the density summation: the continuity equation),
-    "after density" (the walls' pressure), "end" (after the second kick: the solute's Euler step),
+    ``at``: where it runs: "start" (before the first kick, ``kind`` "particles": a moving body's
+    velocity), "drift" (it replaces the drift, ``kind`` "particles": the transport velocity),
+    "density" (instead of the density summation: the continuity equation), "after density" (the
+    walls' pressure), "end" (after the second kick, ``kind`` "particles": the solute's Euler step),
     "build" (after each list build) or "calibrate" (when the term measures the initial lattice,
     ``Term.measure``). ``kind``: "neighbours" (``hooks`` = select, begin, pair, finish, as
     kernels.passes.neighbour_pass; ``out_dtype`` the element of its result array), "particles"
     (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core" (``hooks`` = (name,):
     one of the engine's kernels). ``halo``: the fields refreshed on halo copies after it. The
-    per-particle stages at the start, and those of the density and of the end up to the first
-    neighbour pass, join the step's two per-particle kernels: the kick and drift, and the second
-    kick (warpsph.engine)."""
+    stages at the start and at the end, and those of the density up to its first neighbour pass,
+    join the step's per-particle kernels: the kick and drift, and the second kick (warpsph.engine)."""
 
     at: str
     name: str
