@@ -1,7 +1,8 @@
 """The engine: a term is one module and one registration (a uniform drag, defined and registered
 here, with nothing under warpsph/, kernels/ or scenarios/ changed for it); terms a model does not
 list are not compiled; Warp's module hash covers every hook, so a changed hook never loads a stale
-kernel from the cache; a step's per-particle updates are two kernels."""
+kernel from the cache; a step's per-particle updates are two kernels, and in one advance the
+second joins the next step's first with the same numbers bit for bit."""
 
 from dataclasses import dataclass, replace
 from typing import Any
@@ -118,6 +119,33 @@ def test_a_step_of_the_continuity_equation_is_the_force_pass_between_two_particl
     assert kernels(solver.plan()) == [k.first_half, k.force, k.clock] and kernels(solver.closing()) == [k.second_half]
     assert kernels(solver.plan(joined=True)) == [k.joined_halves, k.force, k.clock]
     assert all(st.at != "density" for _, st, _ in k.stages) and not k.summation and "p" in k.first_half_halo
+
+
+@pytest.mark.parametrize("scenario, over", [("box", {"dim": 2, "n_side": 12}),
+                                             ("concentration_box", {"n_side": 12, "kT": 4e-19})])
+def test_steps_taken_in_one_advance_are_those_taken_one_at_a_time_bit_for_bit(scenario, over):
+    # in one advance the second half of a step joins the next step's first half (kernels
+    # joined_halves) but at the list builds (2 in the box's 100 steps) and the end; the solute's
+    # Euler step and the random stress and flux ride in the joined kernel in the concentration box
+    sc = get_scenario(scenario)
+    setup = sc.setup(resolve(sc.params, over))
+    dt = min(setup.model.dt_limits().values())
+    finals, builds = [], []
+    for one_advance in (True, False):
+        solver = Solver(model=setup.model, state=State.from_numpy(setup.model.fields, setup.particles, "cpu"),
+                        domain=setup.domain, device="cpu")
+        solver.calibrate(solver.lattice_calibration(), setup.density)
+        solver.initialise(dt)
+        before = solver.builds
+        if one_advance:
+            solver.advance(dt, 0, 100)
+        else:
+            for step in range(100):
+                solver.step(dt, step)
+        builds.append(solver.builds - before)
+        finals.append(solver.part.gather(solver, [f.name for f in setup.model.fields]))
+    assert builds[0] == builds[1] and (builds[0] > 0 or scenario != "box")
+    assert all(np.array_equal(finals[0][name], finals[1][name]) for name in finals[0])
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,8 @@ The acceleration is part of the state, so a restart continues bit for bit.
 The same plan runs on one device (``WholeDomain``) and on one MPI rank's slab with its halo
 (warpsph.parallel.halo.SlabHalo): there the halo exchanges between the passes refresh the halo
 copies, and each stretch between two exchanges is one CUDA graph; on one device the exchanges are
-nothing and a step is two graphs: the first half alone, then the rest. The drift in the first half
+nothing and a step is two graphs: the first half alone (or joined), then the rest; an ``advance``
+ends with a third, its last step's second half. The drift in the first half
 flags a particle past the list's trigger, so that the host reads the next step's check while the
 rest of this step runs, not after the step with the device idle.
 """
