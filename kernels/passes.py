@@ -210,7 +210,7 @@ def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, low: w
 
 
 def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish, out_dtype=float,
-                   max_registers=None, search: str = "lists"):
+                   max_registers=None, search: str = "lists", index_ahead: bool = False):
     """A kernel over particles i (those ``select(i, s, m)`` accepts) that visits i's neighbours:
 
         o = begin(i, s, m, c)
@@ -224,7 +224,10 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
     query and so summed in the same order: the same numbers bit for bit. ``types`` (PassTypes)
     holds the struct types of the model; ``out`` is the pass's own result array (diagnostics),
-    element type ``out_dtype``."""
+    element type ``out_dtype``. ``index_ahead`` (lists): the next entry's index is loaded before
+    the present entry's pair work, so that its load, from a list that streams from memory, waits
+    for no pair; a pass whose pair work bounds it by instruction issue (the pair noise's Philox)
+    only pays for the load's few instructions (bench/NOTES.md)."""
     Particles, Constants, Control = types.Particles, types.Constants, types.Control
     if search not in SEARCHES:
         raise ValueError(f"neighbour search {search!r}: must be one of {tuple(SEARCHES)}")
@@ -245,8 +248,16 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
             xi = s.x[i]
             if wp.static(search == "lists"):
                 cl = i // nl.cluster
-                for k in range(nl.count[cl]):
-                    j = nl.nbr[k, cl] & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
+                entries = nl.count[cl]
+                if wp.static(index_ahead):
+                    j_ahead = nl.nbr[0, cl]
+                for k in range(entries):
+                    if wp.static(index_ahead):
+                        j = j_ahead & 0x7FFFFFFF  # j >= 0: the mask spares the negative-index wrap of j's loads
+                        if k + 1 < entries:
+                            j_ahead = nl.nbr[k + 1, cl]
+                    else:
+                        j = nl.nbr[k, cl] & 0x7FFFFFFF
                     if j == i:  # a cluster's list holds its own members
                         continue
                     r_ij = minimum_image(xi - position(s, j), m.box)

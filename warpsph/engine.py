@@ -293,9 +293,9 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         if m.phase_solid[s.phase[i]] == 0:
             wp.static(state_of_n)(i, s, m)
 
-    def neighbours(name, select, begin, pair, finish, out_dtype=float, max_registers=None):
+    def neighbours(name, select, begin, pair, finish, out_dtype=float, **options):
         return neighbour_pass(module=module, name=name, types=types, select=select, begin=begin, pair=pair,
-                              finish=finish, out_dtype=out_dtype, max_registers=max_registers, search=search)
+                              finish=finish, out_dtype=out_dtype, search=search, **options)
 
     def particles(name, update):
         return particle_pass(module=module, name=name, types=types, update=update)
@@ -346,11 +346,14 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         stages.append((term, st, kernel))
     # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
     # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8
-    # more instructions of spill code
+    # more instructions of spill code. The deterministic force pass loads its next list entry ahead
+    # (0.89 -> 0.78 ns a step between builds at 1e6 on an H100, bench/NOTES.md); the noisy one,
+    # bound by issue, lost 5% with it, and the density pass 2%
     return Kernels(types=types,
                    density=neighbours("number_density", density_select, density_begin, density_pair, density_finish),
                    state_from_n=particles("state_from_n", state_from_n),
-                   force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64),
+                   force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64,
+                                    index_ahead=not noise),
                    virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,
                                      out_dtype=wp.vec3),
                    first_half=particles("first_half", sequence(first, module=module, name="first_half")),
