@@ -85,6 +85,14 @@ def _time(advance, steps: int, device, builds=lambda: 0) -> tuple:
     return (time.perf_counter() - t0) / steps, 100 * (builds() - built) / steps
 
 
+def one_at_a_time(step):
+    """``advance(count)`` for ``_time`` from a function that takes one step."""
+    def advance(count):
+        for _ in range(count):
+            step()
+    return advance
+
+
 def _memory(device) -> int:
     return wp.get_mempool_used_mem_current(device) if device.is_cuda and wp.is_mempool_enabled(device) else 0
 
@@ -174,7 +182,7 @@ def time_state(model, state: State, domain, density, *, device, steps: int, opti
 
     elapsed, builds = _time(advance, steps, device, lambda: solver.builds)
     solver.check()
-    build_s, _ = _time(lambda count: [solver.rebuild() for _ in range(count)], 3, device)
+    build_s, _ = _time(one_at_a_time(solver.rebuild), 3, device)
     return {"particles": state.count, "neighbours": neighbours, "s_per_step": elapsed,
             "builds_per_100_steps": builds, "s_per_build": build_s, "launches": solver.launches_per_step,
             "bytes_per_particle": (_memory(device) - mem0) / state.count,
@@ -213,7 +221,7 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
         wp.launch(ex.kick, dim=n, inputs=[v, a, dt], device=device)
         wp.launch(ex.drift, dim=n, inputs=[x, v, dt], device=device)
 
-    elapsed, _ = _time(lambda count: [step() for _ in range(count)], steps, device)
+    elapsed, _ = _time(one_at_a_time(step), steps, device)
     r = np.linalg.norm(np.array(np.meshgrid(*[np.arange(-4, 5)] * 3, indexing="ij")).reshape(3, -1).T / 3, axis=1)
     return {"particles": n, "neighbours": float(np.count_nonzero((r < h) & (r > 0))), "s_per_step": elapsed,
             "builds_per_100_steps": 100.0, "s_per_build": np.nan,  # its grid, at every step, inside the step

@@ -347,7 +347,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
     # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8
     # more instructions of spill code. The deterministic force pass loads its next list entry ahead
-    # (0.89 -> 0.78 ns a step between builds at 1e6 on an H100, bench/NOTES.md); the noisy one,
+    # (0.89 -> 0.77 ns a step between builds at 1e6 on an H100, bench/NOTES.md); the noisy one,
     # bound by issue, lost 5% with it, and the density pass 2%
     return Kernels(types=types,
                    density=neighbours("number_density", density_select, density_begin, density_pair, density_finish),

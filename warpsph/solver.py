@@ -4,12 +4,13 @@ One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation
 density stages); the terms' stages after the density (the walls' pressure); a from the force
 pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The per-particle updates before
 the first neighbour pass are one kernel, and those after the force pass another
-(warpsph.engine); between two steps of one ``advance`` that has no list build between them, the
-second half of the first and the first half of the next are one kernel (the same operations on
-each particle, in the same order: the same numbers bit for bit, one kernel's reads and writes
-fewer), so that the state is whole at every build and when ``advance`` returns. The passes walk a Verlet list built from the sorted cells (or, list-free, the particles
-of the cells around each particle), rebuilt when a particle has moved past a trigger (checked
-every few steps, LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity.
+(warpsph.engine). Between two steps of one ``advance`` with no list build between them, the
+second half of the one and the first half of the next are one kernel: the same operations on
+each particle in the same order, so the same numbers bit for bit, with one kernel's reads and
+writes fewer. The state is whole (both halves done) at every build and when ``advance`` returns.
+The passes walk a Verlet list built from the sorted cells (or, list-free, the particles of the
+cells around each particle), rebuilt when a particle has moved past a trigger (checked every few
+steps, LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity.
 The acceleration is part of the state, so a restart continues bit for bit.
 
 The same plan runs on one device (``WholeDomain``) and on one MPI rank's slab with its halo
