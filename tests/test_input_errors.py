@@ -92,7 +92,6 @@ def test_non_finite_initial_state_is_rejected(tmp_path):
     assert not os.listdir(tmp_path)
 
 
-
 def test_a_particle_past_half_the_skin_is_caught(device):
     # one particle of a periodic box sent three half skins in one step, the list not rebuilt in it:
     # its neighbours may be missing from the lists, and the drift's test (farther_than) says so
@@ -109,6 +108,7 @@ def test_a_particle_past_half_the_skin_is_caught(device):
     with pytest.raises(InstabilityError, match=r"unstable at step 1: particle 7: a particle moved more than half "
                                                r"the Verlet skin between list builds"):
         solver.check()
+
 
 def test_nan_during_a_run_is_caught(device):
     solver, _, _ = solver_for("poiseuille", {"n_across": 20}, device)
