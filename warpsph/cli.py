@@ -54,7 +54,9 @@ def cmd_run(args) -> int:
             render(res.path, movie, **scenario.view)
             print(f"wrote {movie}")
         for key, value in res.results.items():
-            print(f"{key}: {value}")
+            print(f"{key}: {np.array2string(np.asarray(value), precision=5) if np.ndim(value) else value}")
+        for check in res.checks:
+            print(check.line())
     return 0
 
 

@@ -3,7 +3,10 @@
 import json
 import os
 
+import numpy as np
+
 from warpsph.render import open_run
+from warpsph.scenario import Check
 
 STATUS = {
     "complete": "complete",
@@ -59,5 +62,11 @@ def describe(path: str) -> str:
             lines.append(f"wall time:  {float(prm['wall_time']):.2f} s")
         lines.append("parameters: " + json.dumps(json.loads(prm["json"]), sort_keys=True))
         if "results" in f and len(f["results"]):
-            lines.append("results:    " + ", ".join(sorted(f["results"])))
+            lines.append("results:")
+            for key in sorted(f["results"]):
+                value = f["results"][key][()]
+                text = np.array2string(np.asarray(value), precision=5) if np.ndim(value) else str(value)
+                lines.append(f"  {key}: {text}")
+        for check in json.loads(prm.get("checks", "[]")):
+            lines.append(Check(check["quantity"], check["value"], check["bound"], check["reference"]).line())
     return "\n".join(lines)

@@ -151,14 +151,16 @@ class H5MDWriter:
         self.f["parameters"].attrs.update(attrs)
         self.f.flush()
 
-    def write_results(self, results: dict):
-        """The scenario's results (its check against the reference) under /results."""
+    def write_results(self, results: dict, checks=()):
+        """The scenario's results under /results, and its Checks of them as JSON in the
+        ``checks`` attribute of /parameters."""
         self.flush()
         group = self.f["results"]
         for key, value in results.items():
             if key in group:
                 del group[key]
             group.create_dataset(key, data=np.asarray(value))
+        self.f["parameters"].attrs["checks"] = json.dumps([c.as_dict() for c in checks])
 
     def close(self, complete: bool):
         self.set_status("complete" if complete else self.f["parameters"].attrs["status"])

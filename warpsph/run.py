@@ -123,6 +123,17 @@ class RunResult:
     steps: int
     wall_time: float  # [s]
     final: dict  # primary fields at the end, id order (rank 0)
+    checks: list = ()  # the scenario's Checks of its results (rank 0, a complete run)
+
+    @property
+    def passed(self) -> bool:
+        """Whether every check of the run passed (True where the scenario has none)."""
+        return all(c.passed for c in self.checks)
+
+
+def checks_of(scenario, params: dict, results: dict) -> list:
+    """The scenario's Checks of ``results`` (none where it has no check)."""
+    return list(scenario.check(params, results)) if scenario.check is not None else []
 
 
 def stored_fields(model, names) -> list:
@@ -202,8 +213,9 @@ def start(setup, device, *, comm=None, split_axis=None, checkpoint=None, search:
 
 def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, stop_step=None,
         checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> RunResult:
-    """Run ``scenario`` with parameter ``overrides`` (strings or values), on ``device`` or, with an
-    MPI ``comm``, over its ranks (``split_axis`` 0, 1, 2 or None for the longest axis).
+    """Run ``scenario`` (a Scenario or its name) with parameter ``overrides`` (strings or values),
+    on ``device`` or, with an MPI ``comm``, over its ranks (``split_axis`` 0, 1, 2 or None for the
+    longest axis). The result holds the scenario's Checks of its results (``RunResult.passed``).
 
     Writes ``out_dir/<name>.h5`` (H5MD) and ``out_dir/<name>.checkpoint.h5`` (rank 0). ``restart``
     continues from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a
@@ -229,6 +241,10 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                  checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> list:
     """``run`` (``seeds`` None: one run, its output in ``out_dir``) or ``run_batch`` (the members
     of ``seeds``, one device): one loop for both."""
+    if isinstance(scenario, str):
+        from warpsph.scenarios import get_scenario
+
+        scenario = get_scenario(scenario)
     rank = 0 if comm is None else comm.Get_rank()
     log = log if rank == 0 else (lambda *_: None)
     params = resolve(scenario.params, overrides)
@@ -244,7 +260,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                                  "it runs on one rank only")
         t0 = wallclock.perf_counter()
         path, results = scenario.runner(params, out_dir=out_dir, device=device, log=log)
-        return [RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {})]
+        return [RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {}, checks_of(scenario, params, results))]
     checkpoint = None
     if restart is not None:
         checkpoint, start_step, _, saved = read_checkpoint(restart)
@@ -327,8 +343,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     def results_of(hosts, complete):
         if rank != 0:
             return [RunResult(path, ckpt, {}, step, wall, {}) for path, ckpt in zip(paths, ckpts)]
-        return [RunResult(path if complete else path + ".part", ckpt, res, step, wall, host)
-                for path, ckpt, res, host in zip(paths, ckpts, results, hosts)]
+        return [RunResult(path if complete else path + ".part", ckpt, res, step, wall, host, checks)
+                for path, ckpt, res, host, checks in zip(paths, ckpts, results, hosts, verdicts)]
 
     writers = []
     if restart is None:
@@ -349,7 +365,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
 
     progress = Progress(total, count, quiet or rank != 0)
     t0 = wallclock.perf_counter()
-    step, t, results = start_step, 0.0, [{} for _ in range(members)]
+    step, t, results, verdicts = start_step, 0.0, [{} for _ in range(members)], [[] for _ in range(members)]
     try:
         for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
             if chunk is None:
@@ -392,7 +408,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
             if scenario.analyse is not None:
                 writer.flush()
                 results[k] = scenario.analyse(member_params[k], writer.f)
-                writer.write_results(results[k])
+                verdicts[k] = checks_of(scenario, member_params[k], results[k])
+                writer.write_results(results[k], verdicts[k])
             writer.close(complete=True)
     log(f"{scenario.name}: {step} steps in {wall:.2f} s ({step * count / max(wall, 1e-9):.3g} particle-steps/s)"
         + (f", {migrated} particle migrations" if comm is not None else ""))

@@ -1,5 +1,5 @@
 """What a scenario module provides: parameters, an initial set-up (particles, a model, a domain),
-and a check of its result."""
+an analysis of its frames, and the check of that analysis against the scenario's reference."""
 
 from dataclasses import dataclass, field
 from typing import Callable
@@ -31,16 +31,41 @@ class Setup:
     frame_fields: tuple | None = None  # output names of the fields each frame stores (position among them); None: all
 
 
+@dataclass(frozen=True)
+class Check:
+    """One measured quantity of a run against its reference: it passes when ``value <= bound``
+    (a NaN fails). ``quantity`` says what was measured, in its units, ``reference`` against what."""
+
+    quantity: str  # e.g. "relative L2 error of v_x at t = 1 s"
+    value: float
+    bound: float
+    reference: str  # e.g. "the start-up series of Morris et al. (1997)"
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.value <= self.bound)
+
+    def line(self) -> str:
+        return (f"check: {self.quantity}, against {self.reference}: {self.value:.3g} (bound {self.bound:.3g}) "
+                + ("PASS" if self.passed else "FAIL"))
+
+    def as_dict(self) -> dict:
+        return {"quantity": self.quantity, "value": float(self.value), "bound": float(self.bound),
+                "reference": self.reference, "passed": self.passed}
+
+
 @dataclass
 class Scenario:
-    """A named set-up: ``setup(params) -> Setup``; ``analyse(params, frames) -> dict`` of results.
-    A problem that is not a particle flow (nonlocal diffusion) brings its own ``runner``."""
+    """A named set-up: ``setup(params) -> Setup``; ``analyse(params, frames) -> dict`` of results;
+    ``check(params, results) -> [Check, ...]``, the verdict a run prints at its end. A problem that
+    is not a particle flow (nonlocal diffusion) brings its own ``runner``."""
 
     name: str
     doc: str
     params: dict  # name -> Param
     setup: Callable | None  # None for a scenario with its own runner
     analyse: Callable | None = None
+    check: Callable | None = None
     view: dict = field(default_factory=dict)  # default camera for movies
     runner: Callable | None = None  # runner(params, out_dir=, device=, log=) -> (path, results), bypassing run()
 

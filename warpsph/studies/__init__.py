@@ -135,6 +135,7 @@ def read_run(folder: str, scenario) -> dict | None:
     with h5py.File(path, "r") as f:
         attrs = f["parameters"].attrs
         out = {k: np.asarray(f["results"][k][()]).tolist() for k in f["results"]}
+        out["checks"] = json.loads(attrs.get("checks", "[]"))
         out.update(wall_s=float(attrs["wall_time"]), steps=int(attrs["checkpoint_step"]),
                    step_s=float(attrs["wall_time"]) / max(int(attrs.get("timed_steps", attrs["checkpoint_step"])), 1))
     return out
@@ -165,6 +166,7 @@ def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | 
             res = run(scenario, overrides, out_dir=folder, device=device, restart=restart, quiet=True,
                       log=lambda *_: None)
             out = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in res.results.items()}
+            out["checks"] = [c.as_dict() for c in res.checks]
             out.update(wall_s=res.wall_time, steps=res.steps, step_s=res.wall_time / max(res.steps - first, 1))
         out.update(overrides=overrides, commit=commit())
         if os.path.exists(setup):  # a particle flow's set-up names the commit that ran it
@@ -242,4 +244,4 @@ def run_study(name: str, out: str, device: str, log=print, settings=(), work: st
     return table
 
 
-from warpsph.studies import channels, diffusion, fluctuations, multiphase, porous, slip, taylor_green  # noqa: E402,F401  (they register)
+from warpsph.studies import channels, defaults, diffusion, fluctuations, multiphase, porous, slip, taylor_green  # noqa: E402,F401  (they register)
