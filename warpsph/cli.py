@@ -8,6 +8,18 @@ import numpy as np
 from warpsph.params import ParameterError, parse_assignments, read_toml
 
 
+def setup_file_scenario(path: str, name: str, header: dict):
+    """The built-in scenario a set-up file names; for a scenario of one's own, an error that says
+    where it was defined and how to run it again."""
+    from warpsph.scenarios import get_scenario
+
+    if "defined_in" not in header:
+        return get_scenario(name)
+    raise ParameterError(f"set-up file {path!r}: scenario {name!r} is not one of warpsph's; it was defined in "
+                         f"{header['defined_in']}: run it again from Python, warpsph.run.run(<that Scenario>, "
+                         f"warpsph.params.read_toml({path!r})[1])")
+
+
 def cmd_run(args) -> int:
     """``run``: on one device; over MPI ranks when started by mpirun (``--ranks N`` re-launches
     under it); ``--ensemble N``: N realisations, one batch on the device (a batch per rank under mpirun)."""
@@ -16,8 +28,8 @@ def cmd_run(args) -> int:
     from warpsph.scenarios import get_scenario
 
     if args.scenario.endswith(".toml"):  # a set-up file: the scenario and its parameters, then --set on top
-        name, overrides = read_toml(args.scenario)
-        scenario = get_scenario(name)
+        name, overrides, header = read_toml(args.scenario)
+        scenario = setup_file_scenario(args.scenario, name, header)
         overrides.update(parse_assignments(args.set))
     else:
         scenario = get_scenario(args.scenario)

@@ -118,8 +118,9 @@ def to_json(values: dict) -> str:
 
 
 def read_toml(path: str) -> tuple:
-    """(scenario name, parameter overrides) of a TOML set-up file; values keep their TOML types
-    (lists become tuples) and are checked like ``--set`` values by ``resolve``."""
+    """(scenario name, parameter overrides, its [warpsph] table: where it ran and where its
+    scenario is defined) of a TOML set-up file; values keep their TOML types (lists become tuples)
+    and are checked like ``--set`` values by ``resolve``."""
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)
@@ -135,7 +136,7 @@ def read_toml(path: str) -> tuple:
     for name, value in values.items():
         if isinstance(value, tuple):
             values[name] = tuple(float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else x for x in value)
-    return data["scenario"], values
+    return data["scenario"], values, data.get("warpsph", {})
 
 
 def toml_value(value) -> str:

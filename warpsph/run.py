@@ -3,6 +3,7 @@ device, over the MPI ranks of a communicator (one slab each), or as the members 
 ensemble on one device (``run_batch``), with the same loop."""
 
 from dataclasses import dataclass
+import inspect
 import json
 import math
 import os
@@ -159,6 +160,16 @@ def write_setup(path: str, name: str, params: dict, header: dict):
     os.replace(atomic_path(path), path)
 
 
+def defined_in(scenario) -> dict:
+    """{"defined_in": the source file of a scenario of one's own}; {} for one of warpsph's."""
+    from warpsph.scenarios import SCENARIOS
+
+    if SCENARIOS.get(scenario.name) is scenario:
+        return {}
+    function = scenario.setup or scenario.runner
+    return {"defined_in": os.path.abspath(inspect.getsourcefile(function) or function.__module__)}
+
+
 def solver_for(scenario, overrides=None, device="cpu", **options) -> tuple:
     """(solver, parameters, set-up) of ``scenario`` (a Scenario or its name) with parameter
     ``overrides`` on one device, calibrated on its initial lattice; the forces are not yet
@@ -309,7 +320,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     if rank == 0:
         for d, p in zip(dirs, member_params):
             write_setup(os.path.join(d, f"{scenario.name}.toml"), scenario.name, p,
-                        {"version": __version__, "commit": commit(), "device": meta["device_name"]})
+                        {"version": __version__, "commit": commit(), "device": meta["device_name"],
+                         **defined_in(scenario)})
     with_member = ["member"] if model.batched else []
 
     def gather(names, wrap=False):  # in id order: the ids travel whether or not a frame stores them
