@@ -8,7 +8,8 @@ alternating processes, each process timing Warp's own example beside its variant
 is the warpsph that ``python -P -m warpsph.cli`` imports here. Rows are the median over the
 repeats of ns per particle-step and of the speed-up over Warp's example (measured in the same
 process, so it does not depend on the device's clock of the moment); the JSON keeps every run,
-the device's name, both commits and the date.
+the device's name, both commits, the date and the code record of this tree's process
+(``warpsph.provenance.code``).
 """
 
 import argparse
@@ -18,6 +19,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 
 from warpsph.provenance import commit
 
@@ -26,16 +28,25 @@ COLUMNS = ("particles", "neighbours", "ms_per_step", "ns_per_particle_step", "in
 
 
 def bench(path: str | None, args) -> tuple:
-    """(device line, {variant: row}) of one ``warpsph bench`` process with ``path`` first on
-    PYTHONPATH (None: this environment's warpsph)."""
+    """(device line, {variant: row}, code record) of one ``warpsph bench`` process with ``path``
+    first on PYTHONPATH (None: this environment's warpsph, whose JSON gives the record of the
+    modules it imported; an earlier tree's: None)."""
     env = dict(os.environ)
     if path is not None:
         env["PYTHONPATH"] = os.pathsep.join([os.path.abspath(path)] + env.get("PYTHONPATH", "").split(os.pathsep))
-    cmd = [sys.executable, "-P", "-m", "warpsph.cli", "bench", "--device", args.device, "--dim", "3", "--sizes",
-           args.size, "--steps", str(args.steps), "--variants", args.variants]
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd="/tmp")
-    if proc.returncode != 0:
-        raise RuntimeError(proc.stdout + proc.stderr)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "bench.json")
+        cmd = [sys.executable, "-P", "-m", "warpsph.cli", "bench", "--device", args.device, "--dim", "3", "--sizes",
+               args.size, "--steps", str(args.steps), "--variants", args.variants]
+        if path is None:
+            cmd += ["--out", out]
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd="/tmp")
+        if proc.returncode != 0:
+            raise RuntimeError(proc.stdout + proc.stderr)
+        record = None
+        if path is None:
+            with open(out) as f:
+                record = json.load(f)["code"]
     rows, device = {}, ""
     for line in proc.stdout.splitlines():
         if line.startswith("device "):
@@ -48,7 +59,7 @@ def bench(path: str | None, args) -> tuple:
         except ValueError:
             continue
         rows[" ".join(tokens[:-10])] = dict(zip(COLUMNS, values))
-    return device, rows
+    return device, rows, record
 
 
 def main(argv=None) -> int:
@@ -67,16 +78,18 @@ def main(argv=None) -> int:
     except ValueError:
         parser.error(f"--size {args.size!r}: one number of particles, e.g. 1e6 (an A/B times one size)")
     runs = {"this": [], "baseline": []}
-    device = ""
+    device, record = "", None
     for k in range(args.repeats):
         for label, path in (("this", None), ("baseline", args.baseline)):
-            device, rows = bench(path, args)
+            device, rows, code = bench(path, args)
+            record = code or record
             runs[label].append(rows)
             print(f"repeat {k + 1} {label}: " + ", ".join(f"{v} {r['ns_per_particle_step']:.3f} ns ({r['speedup']:.2f}x)"
                                                           for v, r in rows.items() if v != "warp example"), flush=True)
     table = {"device": device, "this": commit(), "baseline": args.baseline_commit,
              "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-             "size": args.size, "steps": args.steps, "repeats": args.repeats, "runs": runs, "median": {}}
+             "size": args.size, "steps": args.steps, "repeats": args.repeats, "code": record, "runs": runs,
+             "median": {}}
     print(device)
     print(f"{'variant':<26} {'this ns':>9} {'base ns':>9} {'this/base':>9} {'this x':>7} {'base x':>7}")
     for variant in runs["this"][0]:

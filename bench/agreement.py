@@ -8,7 +8,8 @@ folder; every run goes through ``python -P -m warpsph.cli run`` of each tree on 
 comparison needs only the command line and the H5MD file, which both versions share. For each run
 the JSON holds the largest relative difference of every observable and of the final positions and
 velocities (max |a - b| / max |a|, particles in the order of their initial positions, which two
-versions may number differently), and whether they are bitwise equal.
+versions may number differently), and whether they are bitwise equal; ``code`` records every
+module of this tree's package (its runs go through other processes).
 """
 
 import argparse
@@ -23,6 +24,8 @@ import tempfile
 
 import h5py
 import numpy as np
+
+from warpsph.provenance import code, package_files
 
 # name -> (scenario, --set overrides, extra command-line arguments)
 RUNS = {
@@ -127,7 +130,7 @@ def main(argv=None) -> int:
                                 text=True).stdout.strip())
     table = {"this": here + ("+changes" if dirty else ""), "against": there,
              "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-             "device": f"cpu ({platform.processor() or platform.machine()})", "runs": {}}
+             "device": f"cpu ({platform.processor() or platform.machine()})", "code": code(package_files()), "runs": {}}
     try:
         site = install(args.against, root)
         for name in names:

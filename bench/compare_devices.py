@@ -15,7 +15,7 @@ import numpy as np
 import warp as wp
 
 from bench.gpu_check import CASES  # noqa: E402  (run from the repository root)
-from warpsph.provenance import commit, device_name
+from warpsph.provenance import code, commit, device_name
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
@@ -41,6 +41,7 @@ def main(gpu_dir: str, out: str = "bench/results"):
                                  "l2_error_gpu": gpu_run[label]["l2_error"]}
         print(f"{label}: max |v_cpu - v_gpu| / max |v| = {dv:.2e}; max |x_cpu - x_gpu| = {dx:.2e} m; "
               f"L2 error cpu {cpu.results['l2_error'][-1]:.6e}, gpu {gpu_run[label]['l2_error'][-1]:.6e}")
+    table.update(code=code(), gpu_code=gpu_run.get("code"))  # the modules of each side's process
     gpu_name = gpu_run["device"].split()[1].lower() if len(gpu_run["device"].split()) > 1 else "gpu"
     path = os.path.join(out, f"cpu_gpu_agreement_{gpu_name}_{table['gpu_commit'].replace('+', '_')}.json")
     with open(path + ".part", "w") as f:

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import warp as wp
 
-from warpsph.provenance import commit, device_name
+from warpsph.provenance import code, commit, device_name
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
@@ -26,6 +26,7 @@ def main(out: str):
         res = run(get_scenario(label.split("_")[0]), overrides, out_dir=f"{out}/{label}", device="cuda", quiet=True)
         np.savez(f"{out}/{label}_final.npz", **res.final)
         summary[label] = {"l2_error": res.results["l2_error"].tolist(), "steps": res.steps, "wall_s": res.wall_time}
+    summary["code"] = code()
     with open(f"{out}/gpu_check.json", "w") as f:
         json.dump(summary, f, indent=1)
     print(json.dumps(summary, indent=1))

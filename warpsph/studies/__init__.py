@@ -10,7 +10,8 @@ keyword arguments). A study's runs go through ``run_case``: in a temporary folde
 run again and a stopped one (a time limit, a lost machine) continues from its checkpoint, so that a
 study longer than a session or a job finishes over several. ``run_study`` writes
 ``OUT/<study>.<device>.json`` (temporary file, then rename) with the commit, the date, the device
-model and the study's parameters beside the numbers (and each run's commit), and
+model, the study's parameters and the code record (``write_json``) beside the numbers (and each
+run's commit), and
 ``OUT/<study>.png`` from every device's file found; ``--chart-only`` redraws it (a GPU machine
 without matplotlib computes, a desktop draws). The study modules register
 themselves here, one topic each.
@@ -35,7 +36,7 @@ import warp as wp
 from warpsph import __version__
 from warpsph.io import read_checkpoint
 from warpsph.params import ParameterError, resolve
-from warpsph.provenance import commit, device_name
+from warpsph.provenance import code, commit, device_name
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
@@ -180,7 +181,9 @@ def run_case(scenario_name: str, overrides: dict, device: str, log, keep: str | 
 
 
 def write_json(path: str, table: dict):
-    """``table`` as JSON at ``path`` (temporary file, then rename)."""
+    """``table`` as JSON at ``path`` (temporary file, then rename), with ``code``, the record of the
+    warpsph modules this process imported (``provenance.code``), unless it has one."""
+    table.setdefault("code", code())
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path + ".part", "w") as f:
         json.dump(table, f, indent=1, default=float)
