@@ -1,6 +1,7 @@
 """Results people can look at: rendered frames, the XDMF sidecar, `warpsph info`, the frames a
 scene stores, bad input."""
 
+import functools
 import re
 import signal
 import subprocess
@@ -15,7 +16,7 @@ from warpsph.cli import main
 from warpsph.info import describe
 from warpsph.render import RenderError, render
 from warpsph.params import ParameterError, resolve
-from warpsph.run import run, stored_fields
+from warpsph.run import Progress, run, stored_fields
 from warpsph.scenarios import get_scenario
 
 QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}
@@ -170,15 +171,56 @@ def test_a_run_set_up_from_its_own_toml_file_gives_the_same_result(tmp_path, cap
     assert not (tmp_path / "c").exists()  # refused before any work
 
 
-def test_the_first_progress_estimate_is_within_a_factor_of_two_of_the_run_time(tmp_path, capsys):
-    # a run of at least 20 s on this CPU; the estimate (elapsed + left at the first report, 10 s in)
-    # leaves out the compilation before the first chunk of steps
-    res = run(get_scenario("poiseuille"), {"n_across": "80", "t_out": "0.8"}, out_dir=str(tmp_path), device="cpu",
-              log=lambda *_: None)
-    line = next(line for line in capsys.readouterr().err.splitlines() if " s left" in line)
-    elapsed, left = (float(w) for w in re.findall(r"(\d+) s (?:elapsed|left)", line))
-    print(f"\n{res.wall_time:.1f} s run; first report: {line}")
-    assert res.wall_time >= 20 and 0.5 < (elapsed + left) / res.wall_time < 2.0
+def fake_clock(times):
+    """A wall clock that reads ``times`` [s], one per call."""
+    readings = iter(times)
+    return lambda: next(readings)
+
+
+def test_the_progress_estimate_leaves_out_the_compilation_before_the_first_chunk(capsys):
+    # 1000 steps of 300 particles on a clock that reads 0 at the start, 40 s (compilation) at the
+    # end of the first chunk (step 50), then 25 steps/s: the run ends at 40 + 950 / 25 = 78 s. Not
+    # on a terminal a line comes at most every 10 s, and one that is forced at once
+    progress = Progress(1000, 300, quiet=False, clock=fake_clock([0.0, 40.0, 42.0, 50.0, 52.0]))
+    progress(50, 0.1)  # the reference: no line
+    progress(100, 0.2)  # 2 s after it: no line
+    progress(300, 0.6)  # 250 steps in 10 s: 25 steps/s, 700 steps left
+    progress(350, 0.7, force=True)  # 300 steps in 12 s
+    progress.done()
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == ["step 300/1000  t = 0.6 s  7.5e+03 particle-steps/s  50 s elapsed, 28 s left",
+                     "step 350/1000  t = 0.7 s  7.5e+03 particle-steps/s  52 s elapsed, 26 s left"]
+    elapsed, left = (float(w) for w in re.findall(r"(\d+) s (?:elapsed|left)", lines[0]))
+    assert elapsed + left == 78.0  # the whole run, compilation included
+    quiet = Progress(1000, 300, quiet=True, clock=fake_clock([0.0, 40.0, 50.0, 60.0]))
+    quiet(50, 0.1), quiet(300, 0.6), quiet(350, 0.7, force=True)
+    quiet.done()
+    assert capsys.readouterr().err == ""
+
+
+def test_progress_on_a_terminal_rewrites_one_line_every_half_second(capsys):
+    progress = Progress(200, 10, quiet=False, clock=fake_clock([0.0, 1.0, 1.4, 1.5, 2.0]))
+    progress.tty = True  # as on a terminal (pytest captures stderr)
+    progress(20, 0.0)
+    progress(40, 0.0)  # 0.4 s later: no line
+    progress(45, 0.0)  # 25 steps in 0.5 s
+    progress(80, 0.0)  # 60 steps in 1 s, 0.5 s after the line before
+    progress.done()
+    assert capsys.readouterr().err == ("\rstep 45/200  t = 0 s  500 particle-steps/s  2 s elapsed, 3 s left"
+                                       "\rstep 80/200  t = 0 s  600 particle-steps/s  2 s elapsed, 2 s left\n")
+
+
+def test_a_run_reports_its_progress_from_its_steps_and_particles(tmp_path, capsys, monkeypatch):
+    # Poiseuille, 20 across to t = 0.02 s: 64 steps in chunks that end at steps 32 (an output), 50
+    # (a fault check) and 64; on a clock that gains 10 s per reading the lines at steps 50 and 64
+    # give 18 and 32 steps over 10 and 20 s of the run's particles
+    monkeypatch.setattr("warpsph.run.Progress", functools.partial(Progress, clock=fake_clock(range(0, 1000, 10))))
+    res = run(get_scenario("poiseuille"), {"n_across": "20", "t_out": "0.01,0.02"}, out_dir=str(tmp_path),
+              device="cpu", log=lambda *_: None)
+    n = len(res.final["x"])
+    assert res.steps == 64 and capsys.readouterr().err.splitlines() == [
+        f"step 50/64  t = 0.015625 s  {1.8 * n:.3g} particle-steps/s  20 s elapsed, 8 s left",
+        f"step 64/64  t = 0.02 s  {1.6 * n:.3g} particle-steps/s  30 s elapsed, 0 s left"]
 
 
 def test_a_scene_stores_the_frames_it_names_and_a_wrong_name_is_refused(tmp_path):

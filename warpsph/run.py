@@ -86,17 +86,18 @@ def choose_dt(setup) -> tuple:
 class Progress:
     """Step, simulated time, time elapsed and left, particle-steps per second: one line on a
     terminal. The rate is measured from the first call (the end of the first chunk of steps), so
-    that compilation and graph capture before it do not enter the estimate."""
+    that compilation and graph capture before it do not enter the estimate. ``clock`` [s] is the
+    wall clock (a test passes its own)."""
 
-    def __init__(self, total_steps: int, count: int, quiet: bool):
-        self.total, self.count, self.quiet = total_steps, count, quiet
+    def __init__(self, total_steps: int, count: int, quiet: bool, clock=wallclock.perf_counter):
+        self.total, self.count, self.quiet, self.clock = total_steps, count, quiet, clock
         self.tty = sys.stderr.isatty()
-        self.t0 = wallclock.perf_counter()
+        self.t0 = clock()
         self.reference = None  # (time, step) of the first call
         self.last = 0.0
 
     def __call__(self, step: int, t: float, force=False):
-        now = wallclock.perf_counter()
+        now = self.clock()
         if self.reference is None:
             self.reference = (now, step)
             self.last = now
