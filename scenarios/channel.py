@@ -4,9 +4,11 @@ x runs along the channel (periodic), y across it between two solid bodies, the h
 y < 0 and y > L (warpsph.geometry; no-slip by the walls term), z periodic in 3D.
 The fluid starts at rest; Poiseuille is driven by a body force F along x, Couette by the top
 wall, a body moving at v0 along x from t = 0. The result is the relative L2 error of v_x against
-the series. ``thermal_channel``: the fluid at rest between the walls with the random stress at
-kB T; its result is the kinetic temperature in each of the first three particle layers next to
-each wall and in the bulk, with its statistical error.
+the series; the check bounds it by 2% at every output and 0.75% at the steady state. The
+defaults are the Morris case, 40 across (about 10 s on one CPU core). ``thermal_channel``: the
+fluid at rest between the walls with the random stress at kB T; its result is the kinetic
+temperature in each of the first three particle layers next to each wall and in the bulk, with
+its statistical error; the check bounds each within 3% of kB T.
 """
 
 import math
@@ -20,7 +22,7 @@ from warpsph.geometry import Body, HalfSpace
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param, ParameterError
-from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.random_stress import RandomStress
@@ -98,6 +100,30 @@ def poiseuille_analyse(p, frames):
     return profile_errors(frames, lambda y, t: poiseuille_startup(y, t, force=p["force"], nu=p["nu"], width=p["width"]))
 
 
+STARTUP_BOUND, STEADY_BOUND = 0.02, 0.0075  # the issue's bounds (README, Validation: 2e-2, steady 7.5e-3)
+SLIP_STEADY_BOUND = 0.01  # README, Navier slip: the steady slip channels, 1% at 40 across
+MORRIS = "the start-up series of Morris, Fox and Zhu (1997)"
+
+
+def startup_checks(p, results, reference: str) -> list:
+    """The largest relative L2 error of v_x over the outputs (bound 2%) and, without slip where
+    the last output is at the steady state (t >= L^2 / nu: the slowest mode down by e^-pi^2), its
+    error (0.75%)."""
+    t, e = results["time"], results["l2_error"]
+    checks = [Check(f"largest relative L2 error of v_x at t = {', '.join(f'{x:g}' for x in t)} s", float(np.max(e)),
+                    STARTUP_BOUND, reference)]
+    if p["slip_length"] == 0 and t[-1] >= p["width"] ** 2 / p["nu"]:
+        checks.append(Check(f"relative L2 error of v_x at the steady state, t = {t[-1]:g} s", float(e[-1]),
+                            STEADY_BOUND, reference))
+    return checks
+
+
+def poiseuille_check(p, results):
+    if p["slip_length"] > 0:
+        return startup_checks(p, results, f"the start-up series with Navier slip l = {p['slip_length']:g} m")
+    return startup_checks(p, results, MORRIS)
+
+
 def couette_setup(p):
     return channel_setup(p, v_max=p["wall_speed"], force=0.0, wall_speed=p["wall_speed"])
 
@@ -110,6 +136,14 @@ def couette_analyse(p, frames):
                                                                        slip=p["slip_length"]))
     return profile_errors(frames, lambda y, t: couette_startup(y, t, wall_speed=p["wall_speed"], nu=p["nu"],
                                                                width=p["width"]))
+
+
+def couette_check(p, results):
+    """With slip, the last output against the steady slip profile (the run must reach it)."""
+    if p["slip_length"] > 0:
+        return [Check(f"relative L2 error of v_x at t = {results['time'][-1]:g} s", float(results["l2_error"][-1]),
+                      SLIP_STEADY_BOUND, f"the steady Couette profile with Navier slip l = {p['slip_length']:g} m")]
+    return startup_checks(p, results, MORRIS)
 
 
 THERMAL_PARAMS = {**CHANNEL,
@@ -155,9 +189,20 @@ def thermal_channel_analyse(p, frames) -> dict:
     return out
 
 
+THERMAL_BOUND = 0.03  # README, Solids: the thermal-walls rows, 3% of kB T
+
+
+def thermal_channel_check(p, results):
+    """Equipartition in every layer and component: m <v_a^2> = kB T."""
+    t = np.concatenate([np.ravel(results[f"{where}_temperature"]) for where in ("bottom", "top", "bulk")])
+    return [Check(f"largest |m <v_a^2> / kB T - 1| of the first {THERMAL_LAYERS} layers at each wall and of the bulk, "
+                  "each component", float(np.max(np.abs(t - 1))), THERMAL_BOUND, "equipartition, m <v_a^2> = kB T")]
+
+
 POISEUILLE = Scenario("poiseuille", "start-up plane Poiseuille flow (Morris et al. 1997)", POISEUILLE_PARAMS,
-                      poiseuille_setup, poiseuille_analyse)
+                      poiseuille_setup, poiseuille_analyse, poiseuille_check)
 COUETTE = Scenario("couette", "start-up plane Couette flow (Morris et al. 1997)", COUETTE_PARAMS,
-                   couette_setup, couette_analyse)
+                   couette_setup, couette_analyse, couette_check)
 THERMAL_CHANNEL = Scenario("thermal_channel", "fluid at rest between walls at kB T: the temperature next to the walls",
-                           THERMAL_PARAMS, thermal_channel_setup, thermal_channel_analyse)
+                           THERMAL_PARAMS, thermal_channel_setup, thermal_channel_analyse,
+                           thermal_channel_check)
