@@ -1,11 +1,14 @@
-"""A periodic box of fluid with random initial velocities: conservation checks and benchmarks."""
+"""A periodic box of fluid with random initial velocities: conservation checks and benchmarks.
+
+The check: the total momentum stays at its initial value to float32 rounding, 1e-6 of sum m |v|
+per 1000 steps (the issue's bound; the default runs 1056 steps, 3 s on one CPU core)."""
 
 import numpy as np
 
 from warpsph.model import Fluid, Model
 from warpsph.params import Param
 from warpsph.geometry import lattice
-from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms
+from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms
 from warpsph.solver import Domain
 
 BOX = {  # what every periodic box shares
@@ -20,8 +23,10 @@ PARAMS = {
     **BOX,
     "v_rms": Param(1e-4, "m/s", "rms of the random initial velocity per component", low=0.0),
     "seed": Param(1, "", "seed of the initial velocities", low=0),
-    "t_out": Param((0.1,), "s", "output times (the run ends at the last)", low=0.0, low_open=True),
+    "t_out": Param((20.0, 40.0, 60.0, 80.0), "s", "output times (the run ends at the last)", low=0.0,
+                   low_open=True),
 }
+DRIFT_PER_1000_STEPS = 1e-6  # float32 rounding of the per-particle sums (tests/test_conservation.py)
 
 
 def box_domain(p: dict) -> Domain:
@@ -52,11 +57,20 @@ def setup(p: dict) -> Setup:
 
 
 def analyse(p, frames) -> dict:
-    """Total momentum [kg m/s] at each stored frame."""
+    """Total momentum [kg m/s] at each stored frame, and its drift |P(t) - P(0)| / sum m |v(0)|."""
     g = frames["particles/all"]
-    mass = g["mass"][:]
-    return {"time": g["velocity/time"][:],
-            "momentum": np.einsum("i,tij->tj", mass, g["velocity/value"][:].astype(np.float64))}
+    mass = g["mass"][:].astype(np.float64)
+    v = g["velocity/value"][:].astype(np.float64)
+    momentum = np.einsum("i,tij->tj", mass, v)
+    return {"time": g["velocity/time"][:], "step": g["velocity/step"][:], "momentum": momentum,
+            "momentum_drift": np.linalg.norm(momentum - momentum[0], axis=1) / (mass @ np.linalg.norm(v[0], axis=1))}
 
 
-BOX_SCENARIO = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse)
+def check(p, results):
+    """Pair forces antisymmetric bit for bit: the momentum is conserved to float32 rounding."""
+    steps = int(results["step"][-1])
+    return [Check(f"largest |P(t) - P(0)| / sum m |v(0)| over {steps} steps", float(np.max(results["momentum_drift"])),
+                  DRIFT_PER_1000_STEPS * max(1.0, steps / 1000), "momentum conservation, 1e-6 per 1000 steps")]
+
+
+BOX_SCENARIO = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse, check)
