@@ -6,7 +6,7 @@ per 1000 steps (the issue's bound; the default runs 1056 steps, 3 s on one CPU c
 import numpy as np
 
 from warpsph.model import Fluid, Model
-from warpsph.params import Param
+from warpsph.params import Param, output_times
 from warpsph.geometry import lattice
 from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms
 from warpsph.solver import Domain
@@ -23,8 +23,7 @@ PARAMS = {
     **BOX,
     "v_rms": Param(1e-4, "m/s", "rms of the random initial velocity per component", low=0.0),
     "seed": Param(1, "", "seed of the initial velocities", low=0),
-    "t_out": Param((20.0, 40.0, 60.0, 80.0), "s", "output times (the run ends at the last)", low=0.0,
-                   low_open=True),
+    "t_out": output_times((20.0, 40.0, 60.0, 80.0)),
 }
 DRIFT_PER_1000_STEPS = 1e-6  # float32 rounding of the per-particle sums (tests/test_conservation.py)
 

@@ -21,7 +21,7 @@ from warpsph.measure import block_mean, layer_temperatures
 from warpsph.geometry import Body, HalfSpace
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.model import Fluid, Model, Phase
-from warpsph.params import Param, ParameterError
+from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
@@ -36,8 +36,7 @@ CHANNEL = {
     "width": Param(1e-3, "m", "channel width L", low=0.0, low_open=True),
     "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
     "rho0": Param(1e3, "kg/m^3", "fluid density", low=0.0, low_open=True),
-    "t_out": Param((0.0225, 0.1125, 0.225, 1.0), "s", "output times (the run ends at the last)", low=0.0,
-                   low_open=True),
+    "t_out": output_times((0.0225, 0.1125, 0.225, 1.0)),
     "slip_length": Param(0.0, "m", "Navier slip length l of both walls (0: no slip, inf: free slip)", low=0.0,
                          infinite=True),
 }

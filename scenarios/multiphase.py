@@ -18,7 +18,7 @@ import numpy as np
 
 from warpsph.multiphase import pairwise_strengths
 from warpsph.model import Fluid, Model, Phase
-from warpsph.params import Param
+from warpsph.params import Param, output_times
 from warpsph.geometry import Body, HalfSpace, lattice
 from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms, solid_and_fluid
 from warpsph.solver import Domain
@@ -47,7 +47,7 @@ PARAMS = {
     "shape": Param("cosine", "", "pairwise-force shape function", choices=("cosine", "gaussian")),
     "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing (the lattice sums of the "
                            "pairwise energy match the seed's integrals to 1% at 4.5, 21% low at 3)", low=1.0, high=9.0),
-    "t_out": Param((1e-3,), "s", "output times (the run ends at the last)", low=0.0, low_open=True),
+    "t_out": output_times((1e-3,)),
 }
 
 
@@ -201,8 +201,7 @@ LAYERS_PARAMS = {**WALLS, "n_x": Param(12, "", "particles along x (and z in 3D)"
                  # at 3e-5 m^2/s the viscous limit sets dt at 3x the acoustic one, and the layers' ringing
                  # (they start in the continuum equilibrium, not the discrete one) dies out in 3 ms
                  "nu": Param(3e-5, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
-                 "t_out": Param((0.004, 0.005, 0.006), "s", "output times (the run ends at the last)", low=0.0,
-                                low_open=True)}
+                 "t_out": output_times((0.004, 0.005, 0.006))}
 SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup)
 DROP = Scenario("drop", "a square of fluid a relaxing to a circular (2D) or spherical drop in fluid b",
                 {**PARAMS, "drop_radius": Param(1.2e-4, "m", "radius of the drop once round", low=0.0, low_open=True)},

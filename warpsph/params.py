@@ -24,6 +24,11 @@ class ParameterError(ValueError):
     """A parameter that is unknown, unparsable or out of its allowed range."""
 
 
+def number(value) -> bool:
+    """Whether ``value`` is an int or a float (a bool is not)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 @dataclass(frozen=True)
 class Param:
     """One parameter: default value, unit, meaning and allowed values."""
@@ -36,6 +41,7 @@ class Param:
     low_open: bool = False  # True: value must be > low
     choices: tuple | None = None
     infinite: bool = False  # True: +inf is allowed too (a slip length: free slip)
+    increasing: bool = False  # a tuple whose values rise strictly (output times)
 
     def allowed(self) -> str:
         if self.choices is not None:
@@ -46,7 +52,10 @@ class Param:
         if self.high is not None:
             parts.append(f"<= {self.high:g}")
         text = " and ".join(parts) if parts else "any value"
-        return text + ", or inf" if self.infinite else text
+        text = text + ", or inf" if self.infinite else text
+        if isinstance(self.default, tuple):
+            return f"one or more numbers, each {text}" + (", strictly increasing" if self.increasing else "")
+        return text
 
     def parse(self, name: str, text: str):
         """Parse ``text`` into the default's type."""
@@ -60,23 +69,34 @@ class Param:
                 return tuple(float(t) for t in text.split(",") if t.strip())
             return kind(text)
         except ValueError:
-            raise ParameterError(f"parameter {name!r}: cannot read {text!r} as {kind.__name__}") from None
+            what = "comma-separated numbers" if kind is tuple else kind.__name__
+            raise ParameterError(f"parameter {name!r}: cannot read {text!r} as {what}; allowed: {self.allowed()}") from None
 
     def check(self, name: str, value):
+        """A ParameterError naming ``name``, ``value`` and what is allowed, unless ``value`` is allowed."""
         values = value if isinstance(value, tuple) else (value,)
-        for item in values:
-            bad = False
-            if self.choices is not None:
-                bad = item not in self.choices
-            elif isinstance(item, (int, float)) and not isinstance(item, bool):
-                bad = not (math.isfinite(item) or (self.infinite and item == math.inf))
-                if self.low is not None:
-                    bad |= item <= self.low if self.low_open else item < self.low
-                if self.high is not None:
-                    bad |= item > self.high
-            if bad:
-                unit = f" [{self.unit}]" if self.unit else ""
-                raise ParameterError(f"parameter {name!r} = {value!r}{unit} is not allowed: must be {self.allowed()}")
+        numbers = [v for v in values if number(v)] if self.choices is None else []
+        infinite = any(not (math.isfinite(v) or (self.infinite and v == math.inf)) for v in numbers)
+        if self.choices is not None:
+            bad = any(v not in self.choices for v in values)
+        else:
+            bad = (infinite or isinstance(self.default, tuple) and not values
+                   or self.increasing and any(b <= a for a, b in zip(values, values[1:]))
+                   or any(self.low is not None and (v <= self.low if self.low_open else v < self.low)
+                          or self.high is not None and v > self.high for v in numbers))
+        if bad:
+            allowed = self.allowed()
+            if infinite:  # inf and NaN: the reason is that they are not finite, not the bounds
+                allowed = (f"{allowed}, all finite" if isinstance(self.default, tuple)
+                           else "a finite number" + ("" if allowed == "any value" else f" {allowed}"))
+            unit = f" [{self.unit}]" if self.unit else ""
+            raise ParameterError(f"parameter {name!r} = {value!r}{unit} is not allowed: must be {allowed}")
+
+
+def output_times(default: tuple) -> Param:
+    """The ``t_out`` parameter: output times [s], > 0 and strictly increasing; the run ends at the last."""
+    return Param(tuple(default), "s", "output times (the run ends at the last)", low=0.0, low_open=True,
+                 increasing=True)
 
 
 def resolve(spec: dict, overrides: dict | None = None) -> dict:
@@ -96,6 +116,12 @@ def resolve(spec: dict, overrides: dict | None = None) -> dict:
         elif isinstance(default, (bool, str)) and not isinstance(value, type(default)):
             raise ParameterError(f"parameter {name!r} = {value!r} is not allowed: must be a "
                                  f"{type(default).__name__}, like the default {default!r}")
+        if isinstance(default, tuple) and not (isinstance(value, tuple) and all(map(number, value))):
+            raise ParameterError(f"parameter {name!r} = {value!r} is not allowed: must be a list of numbers, "
+                                 f"like the default {list(default)!r}")
+        if number(default) and not number(value):
+            raise ParameterError(f"parameter {name!r} = {value!r} is not allowed: must be a number, like the "
+                                 f"default {default!r}")
         values[name] = value
     for name, value in values.items():
         spec[name].check(name, value)
