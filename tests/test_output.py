@@ -24,28 +24,54 @@ QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}
 
 @pytest.fixture(scope="module")
 def channel_run(tmp_path_factory):
+    # start-up Poiseuille flow, 20 across, frames at t = 0, 0.05, 0.1, 0.2 s: at rest in the first,
+    # fastest at the centre in the last
     out = tmp_path_factory.mktemp("run")
-    return run(get_scenario("couette"), {"n_across": "20", "t_out": "0.05,0.1,0.2"}, out_dir=str(out), **QUIET)
+    return run(get_scenario("poiseuille"), {"n_across": "20", "t_out": "0.05,0.1,0.2"}, out_dir=str(out), **QUIET)
 
 
-def test_render_png_frames_are_drawn_and_change(channel_run, tmp_path):
-    from PIL import Image  # installed with imageio
+def read_frames(files) -> np.ndarray:
+    """The frames of a movie, or of a list of PNG files, as RGB (frame, row, column, channel)."""
+    import imageio.v3 as iio
 
-    files = render(channel_run.path, str(tmp_path / "frames"), size=(320, 240))
-    assert len(files) == 4
-    images = [np.asarray(Image.open(f).convert("RGB"), dtype=np.int16) for f in files]
-    for img in images:
-        assert img.shape == (240, 320, 3)
-        assert img.std() > 10  # not blank
-    # the flow develops, and the time label changes: every frame differs from the one before
-    for a, b in zip(images, images[1:]):
-        assert np.abs(a - b).sum() > 1000
+    frames = np.stack([iio.imread(f) for f in files]) if len(files) > 1 else iio.imread(files[0], index=None)
+    return frames[..., :3].astype(np.int16)
 
 
-def test_render_movie_and_gif(channel_run, tmp_path):
-    for name in ("m.mp4", "m.gif"):
-        render(channel_run.path, str(tmp_path / name), size=(320, 240))
-        assert (tmp_path / name).stat().st_size > 1000
+# PNG and GIF frames keep the colours (measured within 0.8 of the colormap's at the channel's
+# centre); MP4 (H.264, 4:2:0) shifts them by up to 4.3. A value 3% of the colour range off moves
+# the colour by 7 or more in some channel of viridis (the run's 43% and 72% frames)
+@pytest.mark.parametrize("name, tolerance", [("frames", 2), ("m.gif", 2), ("m.mp4", 8)])
+def test_rendered_frames_show_the_flow_in_the_colormaps_colours(channel_run, tmp_path, name, tolerance):
+    import matplotlib
+
+    frames = read_frames(render(channel_run.path, str(tmp_path / name), size=(320, 240)))
+    assert frames.shape == (4, 240, 320, 3)  # every stored frame, at the size asked for
+    with h5py.File(channel_run.path) as f:
+        g = f["particles/all"]
+        fluid = g["species/value"][0] == 0
+        speed = np.linalg.norm(g["velocity/value"][:, fluid], axis=2)
+        y = g["position/value"][0, fluid, 1]
+    # the colour bar spans the fluid's speeds over all frames; the image's centre is the channel's
+    # (the view is centred on the particles), where the two middle rows (y = L/2 -+ dx/2) are within
+    # 0.3% of each other: their mean speed, as a fraction of the bar, gives the colour
+    lo, hi = speed.min(), speed.max()
+    centre = np.abs(y - 5e-4) < 5e-5
+    value = (speed[:, centre].mean(axis=1) - lo) / (hi - lo)
+    assert value[0] == 0.0 and value[-1] > 0.999 and 0.3 < value[1] < value[2] < 0.9  # at rest; fastest
+    viridis = matplotlib.colormaps["viridis"]
+    for k, frame in enumerate(frames):
+        expected = np.array(viridis(value[k])[:3]) * 255
+        patch = frame[112:128, 140:180]  # 16 x 40 pixels about the centre, filled by the middle rows
+        deviation = np.abs(patch - expected).max()
+        assert deviation <= tolerance, f"frame {k}: {value[k]:.3f} of the bar is {expected.round()}; " \
+                                       f"the centre's colours are up to {deviation:.1f} off"
+        # the walls at the top and bottom edges (clear of the time label) are solid: grey
+        assert np.abs(frame[0:4, 180:195] - 128).max() <= tolerance
+        assert np.abs(frame[228:240, 130:190] - 128).max() <= tolerance
+    # the time label (over the top wall, which does not move) changes from frame to frame
+    for a, b in zip(frames, frames[1:]):
+        assert np.abs(a[:30, :200] - b[:30, :200]).sum() > 1000
 
 
 def test_xdmf_opens_in_vtk_with_every_field(channel_run):
