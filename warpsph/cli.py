@@ -137,10 +137,10 @@ def cmd_validate(args) -> int:
     return 0
 
 
-def cmd_readme(args) -> int:
-    from warpsph.studies import readme
+def cmd_docs(args) -> int:
+    from warpsph import docs
 
-    return readme.main((["--check"] if args.check else []) + ["--root", args.root])
+    return docs.main((["--check"] if args.check else []) + ["--root", args.root])
 
 
 def main(argv=None) -> int:
@@ -214,11 +214,11 @@ def main(argv=None) -> int:
                         "continues the stopped ones from their checkpoints (default: temporary folders)")
     p.add_argument("--chart-only", action="store_true", help="redraw the chart from OUT/STUDY.<device>.json")
     p.set_defaults(func=cmd_validate)
-    p = sub.add_parser("readme", parents=[common], help="make the README's tables of measured numbers from the stored "
-                       "results (docs/figures, bench/results)")
-    p.add_argument("--check", action="store_true", help="only say whether README.md is up to date (exit 1 if not)")
+    p = sub.add_parser("docs", parents=[common], help="make the tables of measured numbers in README.md and docs/ "
+                       "from the stored results (docs/figures, bench/results)")
+    p.add_argument("--check", action="store_true", help="only say which pages are out of date (exit 1 if any)")
     p.add_argument("--root", default=".", help="the repository (default: here)")
-    p.set_defaults(func=cmd_readme)
+    p.set_defaults(func=cmd_docs)
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.argv = argv
