@@ -1,10 +1,14 @@
 """Fluctuating hydrodynamics in a periodic box at rest (seed slides 3-6).
 
 ``thermal_box``: random stresses at temperature kB T heat a fluid at rest to equipartition,
-m <v_a^2> = kB T; transverse velocity modes then relax as exp(-nu k^2 t).
+m <v_a^2> = kB T; transverse velocity modes then relax as exp(-nu k^2 t). The default (16 x 16,
+2000 steps, 3 s on one CPU core) checks equipartition; a run of 1000 decay times of the slowest
+mode checks nu too (the validated one, 17 s: ``--set n_side=12 --set t_end=4e-3 --set
+frames=6600 --set t_equilibrate=0.02``).
 ``concentration_box``: a uniform solute mass fraction C0 with the random diffusion flux; its
 static structure factor is flat, S_cc(k) = C0 (1 - C0) / N_m with N_m = m / m0 solute
-molecules per particle.
+molecules per particle, and the solute mass is conserved exactly (the default: 16000 steps at
+half the diffusive limit, 14 s on one CPU core).
 """
 
 import numpy as np
@@ -12,7 +16,7 @@ import numpy as np
 from warpsph.measure import (fit_decay_rate, kinetic_temperature, normality_ks, structure_factor,
                              time_correlation, transverse_velocity_modes, wavevectors)
 from warpsph.params import Param
-from warpsph.scenario import Scenario
+from warpsph.scenario import Check, Scenario
 from warpsph.scenarios.box import BOX, periodic_box
 from warpsph.terms.diffusion import Diffusion
 from warpsph.terms.random_flux import RandomFlux
@@ -30,6 +34,11 @@ THERMAL = {**BOX, **STATISTICS,
            "kT": Param(4.11e-21, "J", "thermal energy kB T", low=0.0)}
 
 CONCENTRATION = {**BOX, **STATISTICS,
+                 "t_end": Param(1e-3, "s", "simulated time", low=0.0, low_open=True),
+                 "frames": Param(1000, "", "frames stored, evenly spaced in time", low=1, high=100000),
+                 "dt_over_limit": Param(0.5, "", "time step / its smallest stability limit, where dt = 0 (explicit "
+                                        "Euler inflates S_cc(k) by 1 / (1 - D k^2 dt / 2): at the largest k +4.5% "
+                                        "at one half, +9% at the limit)", low=0.0, low_open=True, high=1.0),
                  "dx": Param(1e-6, "m", "particle spacing", low=0.0, low_open=True),
                  "kT": Param(0.0, "J", "thermal energy kB T (random stress)", low=0.0),
                  "c0": Param(0.3, "", "initial uniform solute mass fraction", low=0.0, high=1.0),
@@ -64,6 +73,7 @@ def concentration_setup(p):
     s = periodic_box(p, v_max=4 * v_th if p["kT"] > 0 else 1e-3 * p["diffusivity"] / p["dx"], t_out=output_times(p),
                      terms=terms, seed=p["seed"])
     s.particles["conc"] = np.full(len(s.particles["x"]), p["c0"])
+    s.dt = p["dt"] or p["dt_over_limit"] * min(s.model.dt_limits().values())
     return s
 
 
@@ -117,7 +127,39 @@ def concentration_analyse(p, frames) -> dict:
             "solute_mass_drift": float(np.max(np.abs(solute - solute[0])) / solute[0])}
 
 
+TEMPERATURE_BOUND = 0.03  # README, Validation: equipartition, each component within 3%
+NU_BOUND = 0.10  # README, Validation: nu fitted to the transverse modes' decay, within 10%
+MODE_DECAY_TIMES = 1000  # decay times 1 / (nu k1^2) in the statistics for a fit of nu within ~3% (tests)
+S_CC_BOUND = 0.10  # README, Validation: S_cc / its prediction in each half of k, within 10%
+SOLUTE_DRIFT_BOUND = 1e-6  # README, Validation: float32 rounding of sum m C
+
+
+def thermal_check(p, results):
+    """Equipartition; nu where the statistics hold MODE_DECAY_TIMES of the slowest mode, k1 = 2 pi / side."""
+    checks = [Check("largest |m <v_a^2> / kB T - 1| of the components", float(np.max(np.abs(
+        results["temperature_over_kT"] - 1))), TEMPERATURE_BOUND, "equipartition, m <v_a^2> = kB T")]
+    k1 = 2 * np.pi / (p["n_side"] * p["dx"])
+    if (1 - p["t_equilibrate"]) * p["t_end"] * p["nu"] * k1 ** 2 >= MODE_DECAY_TIMES:
+        checks.append(Check("largest |nu fitted / nu - 1| at |k| = k1, sqrt(2) k1",
+                            float(np.max(np.abs(results["nu_fit"] / p["nu"] - 1))), NU_BOUND,
+                            "the transverse modes' decay exp(-nu k^2 t)"))
+    return checks
+
+
+def concentration_check(p, results):
+    """S_cc flat at its prediction in each half of the wavevectors; the solute mass conserved."""
+    ratio, k = results["s_cc_over_prediction"], results["k"]
+    low = k <= np.median(k)
+    flat = "the flat S_cc(k) = C0 (1 - C0) / N_m"
+    return [Check("|mean S_cc / prediction - 1| over the lower half of k", float(abs(ratio[low].mean() - 1)),
+                  S_CC_BOUND, flat),
+            Check("|mean S_cc / prediction - 1| over the upper half of k", float(abs(ratio[~low].mean() - 1)),
+                  S_CC_BOUND, flat),
+            Check("largest |sum m C - its initial value| / the initial value", results["solute_mass_drift"],
+                  SOLUTE_DRIFT_BOUND, "exact solute conservation (antisymmetric fluxes)")]
+
+
 THERMAL_BOX = Scenario("thermal_box", "periodic fluid at rest heated by random stresses to kB T", THERMAL,
-                       thermal_setup, thermal_analyse)
+                       thermal_setup, thermal_analyse, thermal_check)
 CONCENTRATION_BOX = Scenario("concentration_box", "uniform solute with the random diffusion flux",
-                             CONCENTRATION, concentration_setup, concentration_analyse)
+                             CONCENTRATION, concentration_setup, concentration_analyse, concentration_check)
