@@ -85,7 +85,7 @@ def test_each_check_shows_one_current_result_per_device_class():
 
 def test_a_table_shows_every_result_once_its_current_rows_on_its_page_the_rest_in_the_history():
     for name, maker in docs.TABLES.items():
-        table = maker(ROOT).split()
+        table = maker(ROOT)
         shown = table.markdown().count("\n") - 2 + table.markdown(current=False).count("\n") - 2
         assert shown == sum(len(r.rows) for r in table.results), name
 

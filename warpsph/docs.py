@@ -16,7 +16,7 @@ says so, and a row of a result made before results kept that record says it cann
 ``--check`` makes every page anew and exits 1 naming each that differs.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import glob
 import json
 import os
@@ -60,29 +60,24 @@ class Result:
 @dataclass
 class Table:
     title: str
-    header: tuple  # the check's column and the measured ones; device and source follow
+    header: tuple  # the check's column and the measured ones; the device's and the source's follow
     results: list
-    order: Callable | None = None  # sort key of a check (default: the order they first appear in)
-    groups: list = field(default_factory=list)  # [(check, [(result, row) newest first] per class)], made by split
+    order: Callable | None = None  # sort key of a check (default: the order the checks first appear in)
 
-    def split(self):
-        """Each check's results on each device class, newest first (date, then file order)."""
+    def groups(self) -> list:
+        """[(check, {device class: [(result, row), ...] newest first (date, then file order)})]."""
         seen = {}
         for index, result in enumerate(self.results):
             for row in result.rows:
                 seen.setdefault(row[0], {}).setdefault(result.kind, []).append((result.date, index, result, row))
-        checks = list(seen)
-        if self.order:
-            checks.sort(key=self.order)
-        self.groups = [(check, {kind: [(r, row) for *_, r, row in sorted(seen[check][kind], key=lambda e: e[:2],
-                                                                          reverse=True)]
-                                for kind in CLASSES if kind in seen[check]}) for check in checks]
-        return self
+        checks = sorted(seen, key=self.order) if self.order else list(seen)
+        return [(check, {kind: [(r, row) for *_, r, row in sorted(seen[check][kind], key=lambda e: e[:2], reverse=True)]
+                         for kind in CLASSES if kind in seen[check]}) for check in checks]
 
     def markdown(self, current: bool = True) -> str:
         """The newest row of each check per device class (``current``), or every older one."""
         rows = [(*row, r.device_cell(), r.source(flag=current))
-                for _, by_kind in self.groups for kind in CLASSES
+                for _, by_kind in self.groups() for kind in CLASSES
                 for r, row in (by_kind.get(kind, [])[:1] if current else by_kind.get(kind, [])[1:])]
         return markdown((*self.header, "device", "result of"), rows)
 
@@ -171,7 +166,8 @@ def ab(table: dict) -> Result:
         rows.append((f"`{variant}`, 3D box of {size(particles)}",
                      f"{ns(this['ns_per_particle_step'])} ({this['speedup']:.2f}x Warp's example, {ns(example)})",
                      f"{this['ns_per_particle_step'] / base['ns_per_particle_step']:.3f}"))
-    return Result(f"python -m bench.ab --baseline-commit {table['baseline']} --size {table.get('size', table.get('sizes'))} "
+    particles = table.get("size", table.get("sizes"))  # "sizes" before bench.ab took one size
+    return Result(f"python -m bench.ab --baseline-commit {table['baseline']} --size {particles} "
                   f"--steps {table['steps']} --repeats {table['repeats']}", device, table["this"], table["date"], rows)
 
 
@@ -251,11 +247,13 @@ TABLES = {  # name: the table's maker
                                                             "taylor-green-re1000", "taylor-green-stability",
                                                             "taylor-green-3d", "pysph-taylor-green")),
     "speed-box": lambda root: Table("`warpsph bench`: the periodic box",
-                                    ("variant", "time per particle-step", "against Warp's example", "memory per particle"),
+                                    ("variant", "time per particle-step", "against Warp's example",
+                                     "memory per particle"),
                                     bench_results(root, "[!e]*.json", box), order=by_size),
     "speed-ab": lambda root: Table("This tree against an earlier one (`bench.ab`)",
                                    ("variant", "ns per particle-step", "this / the earlier"),
-                                   bench_results(root, "ab_*.json", ab) + bench_results(root, "cpu_ab_*.json", ab), order=by_size),
+                                   bench_results(root, "ab_*.json", ab) + bench_results(root, "cpu_ab_*.json", ab),
+                                   order=by_size),
     "speed-scenes": scenes,
     "engine": lambda root: Table("The engine against earlier commits", ("comparison", "result"),
                                  bench_results(root, "agreement_*_vs_*.json", agreement)),
@@ -302,7 +300,7 @@ def scenarios_markdown(table: Table) -> str:
     """The README's scenario table: name, what it shows, its reference, today's verdict per device class."""
     from warpsph.scenarios import SCENARIOS
 
-    found = dict(table.groups)
+    found = dict(table.groups())
     rows = []
     for name, scenario in SCENARIOS.items():
         by_kind = found.get(f"`{name}`", {})
@@ -330,10 +328,10 @@ def generate(root: str) -> dict:
         def fill(match, page=page):
             name = match.group("name")
             if name == "scenarios":
-                tables[name] = scenario_table(root).split()
+                tables[name] = scenario_table(root)
                 body = scenarios_markdown(tables[name])
             elif name in TABLES:
-                tables[name] = TABLES[name](root).split()
+                tables[name] = TABLES[name](root)
                 body = tables[name].markdown()
             else:
                 raise ValueError(f"{page}: results block {name!r}: no such table; known: scenarios, "
@@ -371,9 +369,10 @@ def main(argv=None) -> int:
     stale = []
     for page, text in made.items():
         path = os.path.join(args.root, page)
-        old = open(path).read() if os.path.exists(path) else None
-        if old == text:
-            continue
+        if os.path.exists(path):
+            with open(path) as f:
+                if f.read() == text:
+                    continue
         stale.append(page)
         if not args.check:
             with open(path + ".part", "w") as f:

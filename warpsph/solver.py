@@ -33,6 +33,8 @@ from warpsph.kernels.passes import SEARCHES
 from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
 
+SKIN = 0.1  # Verlet skin / support radius: the lists' radius is r_c (1 + SKIN)
+
 
 class InstabilityError(RuntimeError):
     """A run broke a stability criterion; the message names it, the step and the particle."""
@@ -119,7 +121,7 @@ class Solver:
     """
 
     def __init__(self, *, model, state, domain: Domain, device, reorder: bool = True, graph: bool = True,
-                 skin: float = 0.1, cluster: int = 1, search: str = "lists", decomposition=None):
+                 skin: float = SKIN, cluster: int = 1, search: str = "lists", decomposition=None):
         if search not in SEARCHES:
             raise ParameterError(f"parameter 'search' = {search!r} is not allowed: must be one of {', '.join(SEARCHES)}")
         if search == "cells" and not (reorder and cluster == 1 and decomposition is None):
