@@ -166,9 +166,9 @@ def ab(table: dict) -> Result:
         rows.append((f"`{variant}`, 3D box of {size(particles)}",
                      f"{ns(this['ns_per_particle_step'])} ({this['speedup']:.2f}x Warp's example, {ns(example)})",
                      f"{this['ns_per_particle_step'] / base['ns_per_particle_step']:.3f}"))
-    particles = table.get("size", table.get("sizes"))  # "sizes" before bench.ab took one size
-    return Result(f"python -m bench.ab --baseline-commit {table['baseline']} --size {particles} "
-                  f"--steps {table['steps']} --repeats {table['repeats']}", device, table["this"], table["date"], rows)
+    sizes = f"--size {table['size']}" if "size" in table else f"--sizes {table['sizes']}"  # before it took one size
+    return Result(f"python -m bench.ab --baseline-commit {table['baseline']} {sizes} --steps {table['steps']} "
+                  f"--repeats {table['repeats']}", device, table["this"], table["date"], rows)
 
 
 def box(table: dict) -> Result | None:
@@ -250,10 +250,9 @@ TABLES = {  # name: the table's maker
                                     ("variant", "time per particle-step", "against Warp's example",
                                      "memory per particle"),
                                     bench_results(root, "[!e]*.json", box), order=by_size),
-    "speed-ab": lambda root: Table("This tree against an earlier one (`bench.ab`)",
+    "speed-ab": lambda root: Table("This tree against an earlier one (`bench.ab`)",  # cpu_ab_*: a ratio only
                                    ("variant", "ns per particle-step", "this / the earlier"),
-                                   bench_results(root, "ab_*.json", ab) + bench_results(root, "cpu_ab_*.json", ab),
-                                   order=by_size),
+                                   bench_results(root, "ab_*.json", ab), order=by_size),
     "speed-scenes": scenes,
     "engine": lambda root: Table("The engine against earlier commits", ("comparison", "result"),
                                  bench_results(root, "agreement_*_vs_*.json", agreement)),
