@@ -7,7 +7,9 @@ Cases, each with its analytic solution (k the diffusion coefficient, lambda the 
   variable_k  steady, k = 1 + x, c(0) = 0, c(1) = 1: c = ln(1 + x) / ln 2 (strip)
   flux        steady, c(0) = 0, imposed dc/dn = q at x = 1: c = q x (strip)
 The strip is periodic along y (1D-like). Interior particles can be displaced by up to chi Delta
-(uniform in each axis) to measure the anisotropy error.
+(uniform in each axis) to measure the anisotropy error. The check bounds the relative L2 error by
+1.5 x the stored error of the case on the lattice (quintic, h = 1.5 dx) at the finest stored
+resolution at or below n_across (STORED_ERRORS); the default takes 2 s on one CPU core.
 """
 
 import json
@@ -22,10 +24,21 @@ from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, NEUMANN
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.diffusion import DiffusionProblem, solve
 from warpsph.params import Param, ParameterError
-from warpsph.scenario import Scenario
+from warpsph.scenario import Check, Scenario
 
 CASES = ("dirichlet", "neumann", "mixed", "variable_k", "flux")
 STRIP_ONLY = ("mixed", "variable_k", "flux")
+
+# relative L2 error of each case on the lattice, quintic h = 1.5 dx, by particles across: the
+# nonlocal-errors study (docs/figures/nonlocal-errors.cpu.json) and tests/test_nonlocal_diffusion.py
+STORED_ERRORS = {("dirichlet", "strip"): {10: 1.76e-2, 20: 4.03e-3, 40: 8.53e-4, 80: 9.43e-5},
+                 ("neumann", "strip"): {10: 1.59e-2, 20: 3.79e-3, 40: 8.25e-4, 80: 9.28e-5},
+                 ("mixed", "strip"): {10: 4.03e-3, 20: 8.53e-4, 40: 9.41e-5, 80: 5.54e-7},
+                 ("variable_k", "strip"): {20: 9.6e-5}, ("flux", "strip"): {20: 2.4e-5},
+                 ("dirichlet", "square"): {10: 3.53e-2, 20: 8.25e-3, 40: 1.87e-3},
+                 ("neumann", "square"): {10: 3.21e-2, 20: 7.78e-3, 40: 1.81e-3},
+                 ("dirichlet", "cube"): {10: 5.1e-2}}
+MARGIN = 1.5  # bound / stored error: a wrong boundary treatment (6.5e-2 on the square) fails
 
 PARAMS = {
     "case": Param("dirichlet", "", "boundary-value problem", choices=CASES),
@@ -151,5 +164,17 @@ def runner(p: dict, *, out_dir: str, device, log=print):
     return path, {"l2_error": res["l2_error"], "time": res["time"]}
 
 
+def check(p: dict, results: dict) -> list:
+    """The error against MARGIN x the stored one at the finest stored resolution at or below
+    n_across (none where the case has none)."""
+    stored = {n: e for n, e in STORED_ERRORS.get((p["case"], p["geometry"]), {}).items() if n <= p["n_across"]}
+    if not stored:
+        return []
+    n = max(stored)
+    return [Check(f"relative L2 error at t = {results['time']:.4g} s", results["l2_error"], MARGIN * stored[n],
+                  f"the analytic solution of the {p['case']} case on the {p['geometry']} (bound {MARGIN:g} x its error "
+                  f"at {n} across on the lattice, quintic h = 1.5 dx)")]
+
+
 NONLOCAL_DIFFUSION = Scenario("nonlocal_diffusion", "nonlocal diffusion with Dirichlet/Neumann volume constraints",
-                              PARAMS, setup=None, runner=runner)
+                              PARAMS, setup=None, check=check, runner=runner)
