@@ -47,8 +47,13 @@ def periodic_box(p: dict, *, v_max: float, t_out, v=None, terms=(), seed: int = 
     return Setup(particles=particles, model=model, domain=domain, t_out=tuple(t_out), dt=p["dt"])
 
 
+def lattice_count(p: dict) -> int:
+    """The particles of a box of n_side^dim."""
+    return p["n_side"] ** p["dim"]
+
+
 def setup(p: dict) -> Setup:
-    n = p["n_side"] ** p["dim"]
+    n = lattice_count(p)
     v = np.zeros((n, 3))
     v[:, :p["dim"]] = np.random.default_rng(p["seed"]).normal(0.0, p["v_rms"], (n, p["dim"]))
     v -= v.mean(axis=0)
@@ -72,4 +77,5 @@ def check(p, results):
                   DRIFT_PER_1000_STEPS * max(1.0, steps / 1000), "momentum conservation, 1e-6 per 1000 steps")]
 
 
-BOX_SCENARIO = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse, check)
+BOX_SCENARIO = Scenario("box", "periodic fluid box with random velocities", PARAMS, setup, analyse, check,
+                        count=lattice_count)

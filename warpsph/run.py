@@ -3,22 +3,28 @@ device, over the MPI ranks of a communicator (one slab each), or as the members 
 ensemble on one device (``run_batch``), with the same loop."""
 
 from dataclasses import dataclass
+import glob
 import inspect
 import json
 import math
 import os
+import shutil
+import signal
 import sys
+import threading
 import time as wallclock
 
 import numpy as np
 import warp as wp
 
-from warpsph import __version__
+from warpsph import __version__, memory
 from warpsph.io import H5MDWriter, atomic_path, read_checkpoint, write_checkpoint
+from warpsph.kernels.smoothing import get_kernel
 from warpsph.members import batch, split_members
+from warpsph.model import CORE_FIELDS
 from warpsph.params import ParameterError, resolve, to_toml
 from warpsph.provenance import commit
-from warpsph.solver import InstabilityError, Solver
+from warpsph.solver import SKIN, InstabilityError, Solver
 from warpsph.state import State
 
 CHECK_EVERY = 50  # steps between host-side checks of the fault flag
@@ -223,8 +229,95 @@ def start(setup, device, *, comm=None, split_axis=None, checkpoint=None, search:
     return solver
 
 
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by Ctrl-C (SIGINT) at the end of a chunk of steps, its checkpoint written and
+    its file closed as a stopped run's: ``results``, the RunResults of the stopped run(s)."""
+
+    def __init__(self, results: list):
+        super().__init__(f"stopped by Ctrl-C at step {results[0].steps}")
+        self.results = results
+
+
+class StopRequest:
+    """Notes Ctrl-C (SIGINT) while a run goes, so that it stops at the end of its chunk of steps
+    (``requested``); a second Ctrl-C stops it at once (KeyboardInterrupt). Python's handler is
+    back after ``restore``. Only the main thread receives signals: elsewhere it notes nothing."""
+
+    def __init__(self):
+        self.requested = False
+        main = threading.current_thread() is threading.main_thread()
+        self.previous = signal.signal(signal.SIGINT, self._note) if main else None
+
+    def _note(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def restore(self):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+            self.previous = None
+
+
+class CompileNotice:
+    """Says once, through ``log``, that Warp is compiling kernels (the first run of a model, tens
+    of seconds on a CPU), as soon as a build folder of this process appears in Warp's kernel cache;
+    ``stop`` ends the watch."""
+
+    def __init__(self, log, device):
+        self.log, self.device, self.done = log, device, threading.Event()
+        self.pattern = os.path.join(wp.config.kernel_cache_dir or "", f"*_p{os.getpid()}_t*")
+        threading.Thread(target=self._watch, daemon=True).start()
+
+    def _watch(self):
+        while not self.done.wait(0.25):
+            if glob.glob(self.pattern):
+                self.log(f"compiling Warp kernels for this model on {self.device} (once: later runs load them "
+                         f"from {wp.config.kernel_cache_dir})")
+                return
+
+    def stop(self):
+        self.done.set()
+
+
+def check_search(search: str, ranks: int):
+    """The list-free search runs on one device."""
+    if search == "cells" and ranks > 1:
+        raise ParameterError(f"--search cells runs on one device; over {ranks} MPI slabs the passes walk "
+                             "lists (--search lists)")
+
+
+def earlier_results(name: str, dirs, restart) -> list:
+    """The files in ``dirs`` of an earlier run of scenario ``name`` that a run would replace: its
+    complete result, and unless it continues it (``restart``) its stopped one and checkpoint."""
+    kinds = ("h5",) if restart else ("h5", "h5.part", "checkpoint.h5")
+    return [path for d in dirs for path in (os.path.join(d, f"{name}.{k}") for k in kinds) if os.path.exists(path)]
+
+
+def lower_estimate(scenario, params: dict, members: int, search: str) -> memory.Estimate:
+    """Less than a run of ``scenario`` needs, from its parameters alone (before its set-up is
+    built; ``Scenario.count``, with the parameters of scenario.COMMON): the core fields, x and v
+    in the set-up, two frames."""
+    count = scenario.count(params) * members
+    radius = get_kernel(params["kernel"]).support(params["h_over_dx"]) * (1 + SKIN)
+    return memory.estimate(count=count, dim=params["dim"], radius=radius, fields=CORE_FIELDS, frames=2,
+                           stored=sum(memory.field_bytes(f, params["dim"]) for f in CORE_FIELDS if f.output),
+                           setup_bytes=48 * count,
+                           search=search)
+
+
+def memory_estimate(setup, search: str) -> memory.Estimate:
+    """What a run of ``setup`` needs (warpsph.memory.estimate)."""
+    model, fluid = setup.model, setup.model.fluid
+    return memory.estimate(count=len(setup.particles["x"]), dim=fluid.dim, radius=fluid.support * (1 + SKIN) / fluid.dx,
+                           fields=model.fields, frames=len(setup.t_out) + 1,
+                           stored=sum(memory.field_bytes(f, fluid.dim) for f in stored_fields(model, setup.frame_fields)),
+                           setup_bytes=sum(np.asarray(a).nbytes for a in setup.particles.values()), search=search)
+
+
 def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, stop_step=None,
-        checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> RunResult:
+        checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists",
+        overwrite=True) -> RunResult:
     """Run ``scenario`` (a Scenario or its name) with parameter ``overrides`` (strings or values),
     on ``device`` or, with an MPI ``comm``, over its ranks (``split_axis`` 0, 1, 2 or None for the
     longest axis). The result holds the scenario's Checks of its results (``RunResult.passed``).
@@ -233,24 +326,32 @@ def run(scenario, overrides=None, *, out_dir="runs", device=None, restart=None, 
     continues from a checkpoint; ``stop_step`` stops early (the file stays ``.part``, as after a
     crash). ``search``: the neighbour search, "lists" or "cells" (warpsph.solver.Solver; the same
     numbers bit for bit). Every rank returns; only rank 0's result holds ``final`` and ``results``.
+
+    Before any work, the parameters and options are checked, and the memory the run needs against
+    its device's free memory (warpsph.memory). ``overwrite`` False: the files of an earlier run in
+    ``out_dir`` are an error (``warpsph run`` without ``--overwrite``); a ``restart`` whose
+    ``out_dir`` lacks the stopped run's file takes a copy of the one beside the checkpoint. Ctrl-C
+    stops a run on one device at the end of its chunk of steps, as ``stop_step`` would, and raises
+    Interrupted.
     """
     return advance_runs(scenario, overrides, None, out_dir=out_dir, device=device, restart=restart,
                         stop_step=stop_step, checkpoint_every=checkpoint_every, quiet=quiet, log=log, comm=comm,
-                        split_axis=split_axis, search=search)[0]
+                        split_axis=split_axis, search=search, overwrite=overwrite)[0]
 
 
 def run_batch(scenario, overrides, seeds, *, out_dir="runs", device=None, first: int = 0, quiet=False,
-              log=print, search="lists") -> list:
+              log=print, search="lists", overwrite=True) -> list:
     """The members of an ensemble, runs of ``scenario`` with ``overrides`` and each seed of
     ``seeds``, advanced together in the same launches on one device (a batched model). Member k
     writes what its run alone would, in ``out_dir/realisation_<first + k>``, with the same numbers
     bit for bit on the same device; returns their RunResults."""
     return advance_runs(scenario, overrides, list(seeds), out_dir=out_dir, device=device, first=first, quiet=quiet,
-                        log=log, search=search)
+                        log=log, search=search, overwrite=overwrite)
 
 
 def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restart=None, stop_step=None,
-                 checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists") -> list:
+                 checkpoint_every=1000, quiet=False, log=print, comm=None, split_axis=None, search="lists",
+                 overwrite=True) -> list:
     """``run`` (``seeds`` None: one run, its output in ``out_dir``) or ``run_batch`` (the members
     of ``seeds``, one device): one loop for both."""
     if isinstance(scenario, str):
@@ -260,9 +361,19 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     rank = 0 if comm is None else comm.Get_rank()
     log = log if rank == 0 else (lambda *_: None)
     params = resolve(scenario.params, overrides)
-    if search == "cells" and comm is not None and comm.Get_size() > 1:
-        raise ParameterError(f"--search cells runs on one device; over {comm.Get_size()} MPI slabs the passes walk "
-                             "lists (--search lists)")
+    check_search(search, 1 if comm is None else comm.Get_size())
+    for option, value in (("checkpoint_every", checkpoint_every), ("stop_step", stop_step)):
+        if value is not None and not (isinstance(value, int) and value >= 1):
+            raise ParameterError(f"{option} = {value!r}: allowed: an integer >= 1")
+    dirs = [out_dir] if seeds is None else [os.path.join(out_dir, f"realisation_{first + k}") for k in range(len(seeds))]
+    earlier = earlier_results(scenario.name, dirs, restart) if rank == 0 else None
+    earlier = earlier if comm is None else comm.bcast(earlier)
+    if earlier and not overwrite:
+        ckpt = os.path.join(out_dir, f"{scenario.name}.checkpoint.h5")
+        complete = earlier[0] == os.path.join(dirs[0], f"{scenario.name}.h5")
+        go_on = f", or --restart {ckpt} to continue it" if ckpt in earlier and not complete else ""
+        raise ParameterError(f"--out {out_dir}: {earlier[0]} holds an earlier run's result; allowed: --overwrite to "
+                             f"replace it, another --out{go_on}")
     if seeds is not None and scenario.runner is not None:
         raise ParameterError(f"--ensemble: scenario {scenario.name!r} is not a particle flow (it has its own runner); "
                              "ensembles are batches of particle flows: run its seeds one by one")
@@ -274,24 +385,35 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
         path, results = scenario.runner(params, out_dir=out_dir, device=device, log=log)
         return [RunResult(path, "", results, 0, wallclock.perf_counter() - t0, {}, checks_of(scenario, params, results))]
     checkpoint = None
+    stopped_elsewhere = None  # the stopped run's file beside the checkpoint, where out_dir has none
     if restart is not None:
         checkpoint, start_step, _, saved = read_checkpoint(restart)
         now = json.loads(json.dumps(params))
         if saved != now:
             changed = sorted(k for k in now if saved.get(k) != now[k])
             raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
+        here, beside = (os.path.join(d, f"{scenario.name}.h5.part") for d in (out_dir, os.path.dirname(os.path.abspath(restart))))
+        if not os.path.exists(here):
+            if not os.path.exists(beside):
+                raise ParameterError(f"--restart {restart}: neither --out {out_dir} nor the checkpoint's folder holds "
+                                     f"the stopped run's {scenario.name}.h5.part, whose frames the run continues")
+            stopped_elsewhere = beside
+    what = scenario.name + (" with " + ", ".join(f"{k} = {v}" for k, v in overrides.items()) if overrides else "")
+    members = 1 if seeds is None else len(seeds)
+    if comm is None and scenario.count is not None:  # before the set-up's arrays are made
+        memory.check(lower_estimate(scenario, params, members, search), device, what)
     if seeds is None:
-        member_params, dirs = [params], [out_dir]
+        member_params = [params]
         setup = scenario.setup(params)
         check_initial_state(setup.particles)
     else:
         member_params = [resolve(scenario.params, {**(overrides or {}), "seed": seed}) for seed in seeds]
-        dirs = [os.path.join(out_dir, f"realisation_{first + k}") for k in range(len(seeds))]
         setups = [scenario.setup(p) for p in member_params]
         for s in setups:
             check_initial_state(s.particles)
         setup = batch(setups, seeds) if len(seeds) > 1 else setups[0]
-    members = len(member_params)
+    if comm is None:
+        memory.check(memory_estimate(setup, search), device, what)
     dt_max, limit = choose_dt(setup)
     plan = schedule(setup.t_out, dt_max)
     total = sum(n for _, _, n in plan)
@@ -301,6 +423,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
         raise ParameterError(f"restart: the checkpoint holds the fields {sorted(checkpoint)}; this model's are "
                              f"{sorted(primary)}")
     outputs = stored_fields(model, setup.frame_fields)
+    notice = CompileNotice(log, device or str(wp.get_device()))
     solver = start(setup, device, comm=comm, split_axis=split_axis, checkpoint=checkpoint, search=search)
     part, count = solver.part, len(setup.particles["x"])
     meta = {"version": __version__, "device": solver.device, "device_name": wp.get_device(solver.device).name,
@@ -319,10 +442,16 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     paths = [os.path.join(d, f"{scenario.name}.h5") for d in dirs]
     ckpts = [os.path.join(d, f"{scenario.name}.checkpoint.h5") for d in dirs]
     if rank == 0:
+        for old in [p for path in paths for p in (path, path[:-3] + ".xdmf")] if overwrite else ():
+            if os.path.exists(old):  # the folder never holds the results of two runs
+                os.remove(old)
         for d, p in zip(dirs, member_params):
             write_setup(os.path.join(d, f"{scenario.name}.toml"), scenario.name, p,
                         {"version": __version__, "commit": commit(), "device": meta["device_name"],
                          **defined_in(scenario)})
+        if stopped_elsewhere is not None:
+            shutil.copyfile(stopped_elsewhere, atomic_path(paths[0]))
+            os.replace(atomic_path(paths[0]), paths[0] + ".part")
     with_member = ["member"] if model.batched else []
 
     def gather(names, wrap=False):  # in id order: the ids travel whether or not a frame stores them
@@ -376,9 +505,11 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     elif rank == 0:
         writers[0].truncate_after(start_step)
 
+    notice.stop()
     progress = Progress(total, count, quiet or rank != 0)
     t0 = wallclock.perf_counter()
     step, t, results, verdicts = start_step, 0.0, [{} for _ in range(members)], [[] for _ in range(members)]
+    stop = StopRequest() if comm is None else None  # Ctrl-C: over MPI ranks, mpirun's own handling
     try:
         for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
             if chunk is None:
@@ -394,6 +525,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
             progress(step, t)
             if interval_end:
                 frame(step, t)
+            if stop is not None and stop.requested:
+                raise StopIteration
     except StopIteration:
         solver.check()
         final = save_checkpoint(step, t)
@@ -402,6 +535,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
             set_status("stopped", checkpoint_step=step)
             for writer in writers:
                 writer.close(complete=False)
+        if stop is not None and stop.requested:
+            raise Interrupted(results_of(final, complete=False)) from None
         return results_of(final, complete=False)
     except InstabilityError as exc:
         if rank == 0:
@@ -410,6 +545,9 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                 writer.close(complete=False)
         last = ", ".join(c for c in ckpts if os.path.exists(c)) or "none"
         raise InstabilityError(f"{exc}; last good checkpoint: {last}") from None
+    finally:
+        if stop is not None:
+            stop.restore()
     progress.done()
     wall = wallclock.perf_counter() - t0
     final = save_checkpoint(step, t)
@@ -424,6 +562,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                 verdicts[k] = checks_of(scenario, member_params[k], results[k])
                 writer.write_results(results[k], verdicts[k])
             writer.close(complete=True)
-    log(f"{scenario.name}: {step} steps in {wall:.2f} s ({step * count / max(wall, 1e-9):.3g} particle-steps/s)"
+    taken = step - start_step
+    log(f"{scenario.name}: {taken} steps" + (f" (steps {start_step} to {step}, from the checkpoint)" if start_step else "")
+        + f" in {wall:.2f} s ({taken * count / max(wall, 1e-9):.3g} particle-steps/s)"
         + (f", {migrated} particle migrations" if comm is not None else ""))
     return results_of(final, complete=True)

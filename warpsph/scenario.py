@@ -68,6 +68,8 @@ class Scenario:
     check: Callable | None = None
     view: dict = field(default_factory=dict)  # default camera for movies
     runner: Callable | None = None  # runner(params, out_dir=, device=, log=) -> (path, results), bypassing run()
+    count: Callable | None = None  # count(params): its particles, from the parameters alone (with COMMON's):
+    # the memory check before the set-up is made (warpsph.run.lower_estimate)
 
 
 def solid_and_fluid(bodies, domain: Domain, fluid: Fluid, *, solid_phase: int, fluid_phase=None) -> tuple:
