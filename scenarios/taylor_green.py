@@ -4,21 +4,28 @@ Reynolds number, where plain weakly compressible SPH loses its particle order.
 2D: box side L, u = U (sin kx cos ky, -cos kx sin ky), k = 2 pi / L, p = p_b + (rho U^2 / 4)
 (cos 2kx + cos 2ky), Re = U L / nu. The exact solution decays as exp(-t / T), T = 1 / (2 nu k^2);
 times are in units of T. Results: the mode amplitude (the velocity field projected on the mode)
-over its exact value, the L2 velocity error against the exact field, the kinetic energy.
+over its exact value, the L2 velocity error against the exact field, the kinetic energy. The
+check: at every output the amplitude within 1% of exp(-t / T) and the L2 error below 3%.
 
 3D: box side 2 pi L, u = U (sin x cos y cos z, -cos x sin y cos z, 0) with x in units of L,
 p = p_b + (rho U^2 / 16)(cos 2x + cos 2y)(cos 2z + 2), Re = U L / nu (1600 is the transition
-benchmark); times are in units of L / U. Results: the kinetic energy per unit mass and its
-dissipation rate -dE/dt (in U^3 / L) between outputs.
+benchmark); times are in units of L / U. Results: the kinetic energy per unit mass over U^2 and
+its dissipation rate -dE/dt (in U^3 / L) between outputs (no check).
 
 The initial pressure is carried by the particle masses (rho_i = m_i n0 on the lattice). A strain
 flow keeps a perfect lattice's symmetry, so that a central-pair regulariser (shifting, the
 transport velocity) sees no gradient to act on until the lattice has been drawn into lines along
 the outflow of the stagnation points and breaks up at once; ``perturb`` displaces the particles
-a little at the start so that it acts from the start. The regularisation terms are each off at 0:
-the transport velocity (``transport``, Adami et al. 2013, with its extra stress by
-``transport_stress``), and those every fluid scenario has, particle shifting (``shifting``) and
-density diffusion (``delta``, with ``density = continuity``).
+a little at the start so that it acts from the start. ``method`` is the regulariser: particle
+shifting (coefficient ``shifting``), the transport velocity (Adami et al. 2013; ``transport``,
+with its extra stress by ``transport_stress``), or none, plain WCSPH (``wcsph``), which fails at
+Re = 100; density diffusion (``delta``, with ``density = continuity``) adds to any of them.
+
+The default is the validated setting of README's Moderate-Re table: Re = 100, 50 across,
+shifting A = 1.5, Wendland C2 at h = 2.25 dx, the lattice displaced by up to 0.05 dx, 20 outputs
+to T (amplitude within 0.5%, L2 error 2.4%; 25 s on one CPU core). The failing plain
+WCSPH of the old default: ``--set method=wcsph --set kernel=quintic --set h_over_dx=1 --set
+perturb=0`` (71% low at T).
 """
 
 import math
@@ -28,13 +35,16 @@ import numpy as np
 from warpsph.analytic import shear_amplitude
 from warpsph.geometry import lattice
 from warpsph.model import Fluid, Model
-from warpsph.params import Param
-from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms
+from warpsph.params import Param, ParameterError
+from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms
 from warpsph.solver import Domain
 from warpsph.terms.transport_velocity import TransportVelocity
 
 PARAMS = {
     **COMMON,
+    "kernel": Param("wendland_c2", "", "smoothing kernel", choices=("quintic", "wendland_c2")),
+    "h_over_dx": Param(2.25, "", "smoothing length / particle spacing (2.25: the smallest L2 error at Re = 100)",
+                       low=0.8, high=3.0),
     "n_side": Param(50, "", "particles along each side of the box", low=4, high=4096),
     "Re": Param(100.0, "", "Reynolds number U L / nu", low=0.0, low_open=True),
     "L": Param(1.0, "m", "2D: box side; 3D: length unit (the box side is 2 pi L)", low=0.0, low_open=True),
@@ -42,13 +52,21 @@ PARAMS = {
     "rho0": Param(1e3, "kg/m^3", "fluid density", low=0.0, low_open=True),
     "t_end": Param(1.0, "", "end of the run, in units of T = 1 / (2 nu k^2) (2D) or L / U (3D)", low=0.0,
                    low_open=True),
-    "outputs": Param(10, "", "output frames, evenly spaced up to t_end", low=1, high=100000),
-    "perturb": Param(0.0, "", "random displacement of each lattice particle, uniform within +-perturb dx per axis",
+    "outputs": Param(20, "", "output frames, evenly spaced up to t_end", low=1, high=100000),
+    "perturb": Param(0.05, "", "random displacement of each lattice particle, uniform within +-perturb dx per axis",
                      low=0.0, high=0.3),
     "seed": Param(1, "", "seed of the displacements", low=0),
-    "transport": Param(0.0, "", "background pressure of the transport velocity / (rho0 c^2); 0: off", low=0.0),
-    "transport_stress": Param(True, "", "with the transport velocity, its extra stress rho v (v~ - v)"),
+    "method": Param("shifting", "", "regularisation of the particle distribution: particle shifting, the transport "
+                    "velocity, or none (wcsph: plain weakly compressible SPH, which fails at Re = 100)",
+                    choices=("shifting", "transport", "wcsph")),
+    "shifting": Param(1.5, "", "particle-shifting coefficient A of method = shifting (du = -A h v_max grad C)",
+                      low=0.0, low_open=True, high=10.0),
+    "transport": Param(1.0, "", "background pressure of the transport velocity / (rho0 c^2), method = transport",
+                       low=0.0, low_open=True),
+    "transport_stress": Param(True, "", "with method = transport, its extra stress rho v (v~ - v)"),
 }
+METHOD_PARAMS = {"shifting": ("shifting",), "transport": ("transport", "transport_stress")}
+AMPLITUDE_BOUND, L2_BOUND = 0.01, 0.03  # the issue's bounds (README, Moderate Reynolds number: 1%; 3%)
 
 
 def box_side(p: dict) -> float:
@@ -88,7 +106,17 @@ def initial_pressure(x: np.ndarray, p: dict) -> np.ndarray:
     return q / 16 * (np.cos(2 * a) + np.cos(2 * b)) * (np.cos(2 * c) + 2)
 
 
+def check_method(p: dict):
+    """A parameter of a method other than ``method`` is refused where it is set: it would do nothing."""
+    for method, names in METHOD_PARAMS.items():
+        for name in names:
+            if p["method"] != method and p[name] != PARAMS[name].default:
+                raise ParameterError(f"parameter {name!r} = {p[name]!r} belongs to method = {method}; with method = "
+                                     f"{p['method']} it does nothing: set method = {method}, or leave {name} out")
+
+
 def setup(p: dict) -> Setup:
+    check_method(p)
     dim, n, side = p["dim"], p["n_side"], box_side(p)
     dx = side / n
     x = lattice([n] * dim, dx, (0.0, 0.0, 0.0))
@@ -100,8 +128,9 @@ def setup(p: dict) -> Setup:
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"], sound_speed=sound,
                   v_max=p["U"])
     nu = p["U"] * p["L"] / p["Re"]
-    terms = fluid_terms(p, nu=nu, free_surface=False)
-    if p["transport"] > 0:
+    terms = fluid_terms({**p, "shifting": p["shifting"] if p["method"] == "shifting" else 0.0}, nu=nu,
+                        free_surface=False)
+    if p["method"] == "transport":
         terms.append(TransportVelocity(p_background=p["transport"] * p["rho0"] * sound ** 2,
                                        stress=p["transport_stress"]))
     model = Model(fluid=fluid, terms=terms)
@@ -151,5 +180,19 @@ def decay(p: dict, frames) -> dict:
     return out
 
 
+def check(p: dict, results: dict) -> list:
+    """2D: the mode amplitude and the velocity field at every output against the exact solution;
+    3D: none (the transition benchmark's reference is the DNS's peak, README, Moderate Re)."""
+    if p["dim"] == 3:
+        return []
+    t = results["time"]
+    outputs = f"the {len(t) - 1} outputs to t = {t[-1]:g} T"
+    # exact: u = U exp(-t / T) (sin kx cos ky, -cos kx sin ky), T = 1 / (2 nu k^2)
+    return [Check(f"largest |mode amplitude / U exp(-t / T) - 1| of {outputs}",
+                  float(np.max(np.abs(results["amplitude"] - 1))), AMPLITUDE_BOUND, "the exact decay exp(-t / T)"),
+            Check(f"largest relative L2 error of the velocity of {outputs}", float(np.max(results["l2_error"])),
+                  L2_BOUND, "the exact field U exp(-t / T) (sin kx cos ky, -cos kx sin ky)")]
+
+
 TAYLOR_GREEN = Scenario("taylor_green", "decaying Taylor-Green vortex in a periodic box (2D or 3D)", PARAMS, setup,
-                        decay)
+                        decay, check)

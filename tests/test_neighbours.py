@@ -180,7 +180,8 @@ def test_bad_cluster_is_rejected(cluster, reorder):
 
 CELL_CASES = {
     "box": {"dim": 3, "n_side": 10, "v_rms": 1e-3, "density": "continuity", "t_out": (0.5, 1.0)},  # periodic 3D
-    "taylor_green": {"n_side": 20, "perturb": 0.05, "t_end": 0.1, "outputs": 1},  # periodic 2D, re-sorted
+    "taylor_green": {"n_side": 20, "perturb": 0.05, "t_end": 0.1, "outputs": 1, "method": "wcsph", "kernel": "quintic",
+                     "h_over_dx": 1.0},  # periodic 2D, re-sorted
     "poiseuille": {"dim": 3, "n_across": 10, "t_out": (0.01,)},  # walls: a non-periodic axis
     "wall_drop": {"n_x": 24, "n_y": 12, "drop_radius": 4e-5, "kT": 1e-15, "t_out": (2e-3,)},  # two phases, noise
 }

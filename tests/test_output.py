@@ -250,7 +250,8 @@ def test_a_run_reports_its_progress_from_its_steps_and_particles(tmp_path, capsy
 
 
 def test_a_scene_stores_the_frames_it_names_and_a_wrong_name_is_refused(tmp_path):
-    res = run(get_scenario("taylor_green"), {"n_side": 8, "t_end": 0.01, "outputs": 1}, out_dir=str(tmp_path), **QUIET)
+    res = run(get_scenario("taylor_green"), {"n_side": 8, "t_end": 0.01, "outputs": 1, "kernel": "quintic",
+                                             "h_over_dx": 1.0}, out_dir=str(tmp_path), **QUIET)
     with h5py.File(res.path) as f:
         stored = {name for name in f["particles/all"] if "value" in f["particles/all"][name]}
     assert stored == {"position", "velocity", "species"}

@@ -9,6 +9,9 @@ from warpsph.params import ParameterError, resolve
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 
+LATTICE = {"kernel": "quintic", "h_over_dx": 1.0, "perturb": 0.0}  # quintic, h = dx, from the lattice (old default)
+PLAIN = {**LATTICE, "method": "wcsph"}  # and no regulariser: plain WCSPH
+
 
 def taylor_green(tmp_path, device, **overrides):
     res = run(get_scenario("taylor_green"), overrides, out_dir=str(tmp_path), device=device, quiet=True,
@@ -17,7 +20,7 @@ def taylor_green(tmp_path, device, **overrides):
 
 
 def test_taylor_green_at_re_10_decays_as_exact(tmp_path, device):
-    r = taylor_green(tmp_path, device, Re=10, n_side=30, t_end=0.3, outputs=3)
+    r = taylor_green(tmp_path, device, Re=10, n_side=30, t_end=0.3, outputs=3, **PLAIN)
     # measured: amplitude within 0.13% of exp(-t/T) at 50 across; 0.5% leaves room for 30 across
     # and fails a wrong viscosity (1% off in nu is 0.3% in the amplitude at 0.3 T), time unit or mode
     assert np.all(np.abs(r["amplitude"] - 1) < 5e-3), r["amplitude"]
@@ -29,7 +32,7 @@ def test_3d_taylor_green_at_re_100_loses_energy_at_its_viscous_rate(tmp_path, de
     # Wendland C2 kernel (support 4 dx): 0.9450 against 0.9418 at t = L / U (0.03% off at 24^3);
     # the quintic at h = dx breaks up as in 2D (0.819). A viscosity 10% off moves it by 0.6% at t = L / U
     r = taylor_green(tmp_path, device, dim=3, n_side=16, Re=100, t_end=1.0, outputs=4, kernel="wendland_c2",
-                     h_over_dx=2.0)
+                     h_over_dx=2.0, method="wcsph", perturb=0.0)
     exact = np.exp(-6 * 0.01 * r["time"])
     print(f"\n3D Taylor-Green Re = 100, 16^3: E / E0 {np.round(r['energy'] / r['energy'][0], 4)}, exact "
           f"{np.round(exact, 4)}")
@@ -38,8 +41,8 @@ def test_3d_taylor_green_at_re_100_loses_energy_at_its_viscous_rate(tmp_path, de
 
 
 def test_shifting_keeps_the_taylor_green_mode_at_re_100(tmp_path, device):
-    plain = taylor_green(tmp_path / "plain", device, t_end=0.3, outputs=3)
-    shifted = taylor_green(tmp_path / "shifted", device, t_end=0.3, outputs=3, shifting=2.0)
+    plain = taylor_green(tmp_path / "plain", device, t_end=0.3, outputs=3, **PLAIN)
+    shifted = taylor_green(tmp_path / "shifted", device, t_end=0.3, outputs=3, shifting=2.0, **LATTICE)
     print(f"\nTaylor-Green Re = 100, 50 across, amplitude / exact at t/T = {plain['time']}: plain "
           f"{np.round(plain['amplitude'], 4)}, shifting {np.round(shifted['amplitude'], 4)}")
     # measured: plain WCSPH 0.41 at 0.3 T (the particles line up along the stagnation points'
@@ -48,7 +51,8 @@ def test_shifting_keeps_the_taylor_green_mode_at_re_100(tmp_path, device):
     assert np.all(np.abs(shifted["amplitude"] - 1) < 0.05), shifted["amplitude"]
 
 
-@pytest.mark.parametrize("term", [{"shifting": 1.5}, {"transport": 1.0}], ids=["shifting", "transport"])
+@pytest.mark.parametrize("term", [{"method": "shifting", "shifting": 1.5}, {"method": "transport", "transport": 1.0}],
+                         ids=["shifting", "transport"])
 def test_the_regularised_setting_holds_the_mode_within_one_percent(term, tmp_path, device):
     from warpsph.studies.taylor_green import SETTING
 
@@ -63,12 +67,13 @@ def test_the_regularised_setting_holds_the_mode_within_one_percent(term, tmp_pat
     assert np.all(r["l2_error"] < 0.05), r["l2_error"]
 
 
-@pytest.mark.parametrize("terms", [{"shifting": 2.0}, {"transport": 1.0}, {"transport": 1.0, "density": "continuity"},
-                                   {"density": "continuity", "delta": 0.1},
+@pytest.mark.parametrize("terms", [{"shifting": 2.0}, {"method": "transport", "transport": 1.0},
+                                   {"method": "transport", "transport": 1.0, "density": "continuity"},
+                                   {"method": "wcsph", "density": "continuity", "delta": 0.1},
                                    {"shifting": 2.0, "density": "continuity", "delta": 0.1}],
                          ids=["shifting", "transport", "transport+continuity", "delta", "shifting+delta"])
 def test_momentum_and_mass_conserved_with_each_term(terms, device):
-    solver, _, setup = solver_for("taylor_green", {"n_side": 20, **terms}, device)
+    solver, _, setup = solver_for("taylor_green", {"n_side": 20, **LATTICE, **terms}, device)
     state = solver.state
     dt = min(setup.model.dt_limits().values())
     solver.initialise(dt)

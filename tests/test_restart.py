@@ -10,9 +10,11 @@ from warpsph.scenarios import get_scenario
 
 CASES = {"poiseuille": {"n_across": "20", "t_out": "0.01,0.02"},  # 64 steps in two output intervals
          # the vortex carries particles across cells: the list builds after the checkpoint re-sort them
-         "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05"},  # 336 steps
+         "taylor_green": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05", "method": "wcsph",
+                          "kernel": "quintic", "h_over_dx": "1"},  # 336 steps
          # the last force pass's dn/dt and the last drift's shift are part of the state (the next step reads them)
          "taylor_green,shifting": {"n_side": "20", "t_end": "0.3", "outputs": "2", "perturb": "0.05",
+                                   "kernel": "quintic", "h_over_dx": "1",
                                    "shifting": "1.5", "density": "continuity"}}
 
 

@@ -23,14 +23,14 @@ from warpsph.studies import register, run_case
 # displaced by up to 0.05 dx (scenarios.taylor_green: a perfect lattice keeps its symmetry in the
 # strain flow, and shifting cannot act on it until it breaks up)
 SETTING = {"kernel": "wendland_c2", "h_over_dx": 2.25, "perturb": 0.05}
-VARIANTS = {"plain, quintic h = dx": {},
-            "plain": SETTING,
-            "shifting": {**SETTING, "shifting": 1.5},
-            "transport": {**SETTING, "transport": 1.0},
-            "shifting+delta": {**SETTING, "shifting": 1.5, "density": "continuity", "delta": 0.1},
+VARIANTS = {"plain, quintic h = dx": {"method": "wcsph", "kernel": "quintic", "h_over_dx": 1.0, "perturb": 0.0},
+            "plain": {**SETTING, "method": "wcsph"},
+            "shifting": {**SETTING, "method": "shifting", "shifting": 1.5},
+            "transport": {**SETTING, "method": "transport", "transport": 1.0},
+            "shifting+delta": {**SETTING, "method": "shifting", "shifting": 1.5, "density": "continuity", "delta": 0.1},
             # support 6 dx: at Re = 1000 the box's shear modes take half the error of the 4.5 dx support
             # from the particles (50 across at 0.1 T: 2.9e-3 against 5.8e-3 of the vortex)
-            "shifting, h = 3 dx": {**SETTING, "h_over_dx": 3.0, "shifting": 1.5}}
+            "shifting, h = 3 dx": {**SETTING, "h_over_dx": 3.0, "method": "shifting", "shifting": 1.5}}
 
 
 def decay_run(overrides: dict, device: str, log=lambda *_: None) -> dict:
