@@ -99,8 +99,8 @@ def poiseuille_analyse(p, frames):
     return profile_errors(frames, lambda y, t: poiseuille_startup(y, t, force=p["force"], nu=p["nu"], width=p["width"]))
 
 
-STARTUP_BOUND, STEADY_BOUND = 0.02, 0.0075  # the bounds (README, Validation: 2e-2, steady 7.5e-3)
-SLIP_STEADY_BOUND = 0.01  # README, Navier slip: the steady slip channels, 1% at 40 across
+STARTUP_BOUND, STEADY_BOUND = 0.02, 0.0075  # the bounds (docs/channels.md: 2e-2, steady 7.5e-3)
+SLIP_STEADY_BOUND = 0.01  # docs/solids-and-slip.md: the steady slip channels, 1% at 40 across
 MORRIS = "the start-up series of Morris, Fox and Zhu (1997)"
 
 
@@ -188,7 +188,7 @@ def thermal_channel_analyse(p, frames) -> dict:
     return out
 
 
-THERMAL_BOUND = 0.03  # README, Solids: the thermal-walls rows, 3% of kB T
+THERMAL_BOUND = 0.03  # docs/channels.md: the thermal-walls rows, 3% of kB T
 
 
 def thermal_channel_check(p, results):

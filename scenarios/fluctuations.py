@@ -127,11 +127,11 @@ def concentration_analyse(p, frames) -> dict:
             "solute_mass_drift": float(np.max(np.abs(solute - solute[0])) / solute[0])}
 
 
-TEMPERATURE_BOUND = 0.03  # README, Validation: equipartition, each component within 3%
-NU_BOUND = 0.10  # README, Validation: nu fitted to the transverse modes' decay, within 10%
+TEMPERATURE_BOUND = 0.03  # docs/fluctuations.md: equipartition, each component within 3%
+NU_BOUND = 0.10  # docs/fluctuations.md: nu fitted to the transverse modes' decay, within 10%
 MODE_DECAY_TIMES = 1000  # decay times 1 / (nu k1^2) in the statistics for a fit of nu within ~3% (tests)
-S_CC_BOUND = 0.10  # README, Validation: S_cc / its prediction in each half of k, within 10%
-SOLUTE_DRIFT_BOUND = 1e-6  # README, Validation: float32 rounding of sum m C
+S_CC_BOUND = 0.10  # docs/fluctuations.md: S_cc / its prediction in each half of k, within 10%
+SOLUTE_DRIFT_BOUND = 1e-6  # docs/fluctuations.md: float32 rounding of sum m C
 
 
 def thermal_check(p, results):

@@ -21,7 +21,7 @@ shifting (coefficient ``shifting``), the transport velocity (Adami et al. 2013; 
 with its extra stress by ``transport_stress``), or none, plain WCSPH (``wcsph``), which fails at
 Re = 100; density diffusion (``delta``, with ``density = continuity``) adds to any of them.
 
-The default is the validated setting of README's Moderate-Re table: Re = 100, 50 across,
+The default is the validated setting of docs/moderate-re.md's table: Re = 100, 50 across,
 shifting A = 1.5, Wendland C2 at h = 2.25 dx, the lattice displaced by up to 0.05 dx, 20 outputs
 to T (amplitude within 0.5%, L2 error 2.4%; 25 s on one CPU core). The failing plain
 WCSPH of the old default: ``--set method=wcsph --set kernel=quintic --set h_over_dx=1 --set
@@ -66,7 +66,7 @@ PARAMS = {
     "transport_stress": Param(True, "", "with method = transport, its extra stress rho v (v~ - v)"),
 }
 METHOD_PARAMS = {"shifting": ("shifting",), "transport": ("transport", "transport_stress")}
-AMPLITUDE_BOUND, L2_BOUND = 0.01, 0.03  # the issue's bounds (README, Moderate Reynolds number: 1%; 3%)
+AMPLITUDE_BOUND, L2_BOUND = 0.01, 0.03  # the issue's bounds (docs/moderate-re.md: 1%; 3%)
 
 
 def box_side(p: dict) -> float:
@@ -182,7 +182,7 @@ def decay(p: dict, frames) -> dict:
 
 def check(p: dict, results: dict) -> list:
     """2D: the mode amplitude and the velocity field at every output against the exact solution;
-    3D: none (the transition benchmark's reference is the DNS's peak, README, Moderate Re)."""
+    3D: none (the transition benchmark's reference is the DNS's peak, docs/moderate-re.md)."""
     if p["dim"] == 3:
         return []
     t = results["time"]
