@@ -2,10 +2,11 @@
 
 import json
 import os
+import shlex
 
 import numpy as np
 
-from warpsph.render import open_run
+from warpsph.render import open_run, read
 from warpsph.scenario import Check
 
 STATUS = {
@@ -31,12 +32,28 @@ def changed_parameters(scenario: str, values: dict) -> dict:
     return out
 
 
+def continue_command(path: str) -> str | None:
+    """The command that continues the stopped run of the file ``path`` (its NAME.h5.part) from its
+    last checkpoint, in its folder, on its device and ranks; None where it wrote no checkpoint."""
+    with open_run(path) as f:
+        prm = f["parameters"].attrs
+        if not prm.get("checkpoint"):
+            return None
+        scenario = str(prm.get("scenario", "SCENARIO"))
+        sets = "".join(f" --set {shlex.quote(f'{k}={v}')}"
+                       for k, v in changed_parameters(scenario, json.loads(prm["json"])).items())
+        where = (f" --device {prm['device']}" if "device" in prm else "") + (
+            f" --ranks {int(prm['ranks'])} --split-axis {prm['split_axis']}" if "ranks" in prm else "")
+        return (f"warpsph run {scenario}{sets} --restart {shlex.quote(str(prm['checkpoint']))} --out "
+                f"{shlex.quote(os.path.dirname(os.path.abspath(path)))}{where}")
+
+
 def describe(path: str) -> str:
     """A few lines on the run in ``path`` (an ``.h5`` or ``.h5.part`` file)."""
     with open_run(path) as f:
         prm = f["parameters"].attrs
         g = f["particles/all"]
-        times = g["position/time"][:]
+        times = read(g["position/time"])
         status = str(prm.get("status", "unknown"))
         lines = [
             f"file:       {os.path.abspath(path)}",
@@ -50,21 +67,16 @@ def describe(path: str) -> str:
         if status == "unstable":
             lines.append(f"            {prm.get('error', '')}")
         if status != "complete":
-            ckpt = prm.get("checkpoint")
-            if ckpt:
-                sets = "".join(f" --set {k}={v}" for k, v in changed_parameters(str(prm.get("scenario", "")),
-                                                                              json.loads(prm["json"])).items())
-                lines.append(f"continue:   warpsph run {prm.get('scenario', 'SCENARIO')}{sets} --restart {ckpt} "
-                             f"(checkpoint at step {int(prm.get('checkpoint_step', 0))})")
-            else:
-                lines.append("continue:   no checkpoint was written")
+            command = continue_command(path)
+            lines.append(f"continue:   {command} (checkpoint at step {int(prm.get('checkpoint_step', 0))})" if command
+                         else "continue:   no checkpoint was written")
         if "wall_time" in prm:
             lines.append(f"wall time:  {float(prm['wall_time']):.2f} s")
         lines.append("parameters: " + json.dumps(json.loads(prm["json"]), sort_keys=True))
         if "results" in f and len(f["results"]):
             lines.append("results:")
             for key in sorted(f["results"]):
-                value = f["results"][key][()]
+                value = read(f["results"][key], ())
                 text = np.array2string(np.asarray(value), precision=5) if np.ndim(value) else str(value)
                 lines.append(f"  {key}: {text}")
         for check in json.loads(prm.get("checks", "[]")):

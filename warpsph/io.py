@@ -34,6 +34,12 @@ def atomic_path(path: str) -> str:
     return path + ".tmp"
 
 
+def reason(exc: Exception) -> str:
+    """An h5py error's message, one line."""
+    text = str(exc.args[0]) if exc.args else str(exc)
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
 def udunits(unit: str, dim: int) -> str:
     """A field's unit (warpsph.terms.Field: d for the dimension) as a UDUNITS string for ``dim``."""
     return unit.replace("m1-d", f"m{1 - dim}").replace("m-d", f"m-{dim}")
@@ -54,7 +60,11 @@ class H5MDWriter:
         self._flushed = wallclock.monotonic()
         self._queue = []
         if resume and os.path.exists(self.part):
-            self.f = h5py.File(self.part, "a")
+            try:
+                self.f = h5py.File(self.part, "a")
+            except OSError as exc:
+                raise ValueError(f"{self.part}: the stopped run's file cannot be opened to continue it: "
+                                 f"{reason(exc)}") from None
             return
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         self.f = f = h5py.File(self.part, "w")
@@ -231,12 +241,21 @@ def write_checkpoint(path: str, host: dict, *, step: int, time: float, parameter
 
 
 def read_checkpoint(path: str):
-    """(arrays, step, time, parameters) from a checkpoint file."""
+    """(arrays, step, time, parameters) from a checkpoint file; a ValueError naming the file and
+    what of it cannot be read."""
+    what = "it as HDF5"
     try:
         with h5py.File(path, "r") as f:
-            arrays = {name: f[name][:] for name in f if isinstance(f[name], h5py.Dataset)}
+            arrays = {}
+            for name in f:
+                what = f"its dataset {name!r}"
+                if isinstance(f[name], h5py.Dataset):
+                    arrays[name] = f[name][:]
+            what = "its positions 'x'"
             if "x" not in arrays:
-                raise KeyError("no positions")
+                raise KeyError("no such dataset")
+            what = "its attributes step, time and json"
             return arrays, int(f.attrs["step"]), float(f.attrs["time"]), json.loads(f.attrs["json"])
-    except (OSError, KeyError) as exc:
-        raise ValueError(f"restart file {path!r} is not a warpsph checkpoint: {exc}") from None
+    except (OSError, KeyError, ValueError) as exc:
+        raise ValueError(f"restart file {path!r} is not a whole warpsph checkpoint: cannot read {what} "
+                         f"({reason(exc)})") from None

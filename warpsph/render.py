@@ -12,9 +12,12 @@ simulated time; 2D runs are drawn flat, seen from +z.
 import ctypes.util
 import json
 import os
+import re
 
 import h5py
 import numpy as np
+
+from warpsph.io import reason
 
 COLOURS = {  # --color -> (H5MD field, bar title)
     "velocity": ("velocity", "|v| [m/s]"),
@@ -44,17 +47,54 @@ def ensure_offscreen():
 
 
 def open_run(path: str):
-    """The run's h5py file, checked to be H5MD written by warpsph."""
+    """The run's h5py file, checked to be H5MD written by warpsph, every object of it opened and
+    every attribute read (``whole``)."""
     if not os.path.exists(path):
         raise RenderError(f"{path}: no such file")
     try:
         f = h5py.File(path, "r")
     except OSError:
         raise RenderError(f"{path}: not an HDF5 file") from None
-    if "h5md" not in f or "particles/all/position/value" not in f:
+    try:
+        whole(f)
+        if "h5md" not in f or "particles/all/position/value" not in f:
+            raise RenderError(f"{path}: not an H5MD particle file (no /h5md or /particles/all/position)")
+        if "parameters" not in f:
+            raise RenderError(f"{path}: an H5MD file, but not a warpsph run's (no /parameters)")
+    except RenderError:
         f.close()
-        raise RenderError(f"{path}: not an H5MD particle file (no /h5md or /particles/all/position)")
+        raise
     return f
+
+
+def whole(f: h5py.File):
+    """A RenderError naming the file and the object where an object of ``f`` cannot be opened or
+    an attribute read (a corrupt file)."""
+    def walk(group):
+        for name in read(group, list):
+            try:
+                item = group[name]
+                dict(item.attrs)
+            except (OSError, KeyError, ValueError, RuntimeError) as exc:
+                raise RenderError(f"{f.filename}: cannot read {group.name.rstrip('/')}/{name}: {reason(exc)}") from None
+            if isinstance(item, h5py.Group):
+                walk(item)
+
+    walk(f)
+
+
+def read(node, index=slice(None)):
+    """``node[index]`` (a dataset's values), or ``index(node)``; a RenderError naming the file and
+    the node where the file cannot give it."""
+    try:
+        return index(node) if callable(index) else node[index]
+    except (OSError, KeyError, ValueError, RuntimeError) as exc:
+        raise RenderError(f"{node.file.filename}: cannot read {node.name}: {reason(exc)}") from None
+
+
+def beside(path: str) -> str:
+    """The movie RUN.mp4 beside the run's file RUN.h5 (or RUN.h5.part)."""
+    return re.sub(r"\.h5(\.part)?$", "", path) + ".mp4"
 
 
 def frame_range(spec: str | None, count: int) -> range:
@@ -94,21 +134,21 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
         raise RenderError(f"--color {color!r}: the run stores no {field}")
     solid = np.asarray(json.loads(f["parameters"].attrs.get("phase_solid", "[0]")))
     dim = int(g["box"].attrs["dimension"])
-    times = g["position/time"][:]
+    times = read(g["position/time"])
     todo = frame_range(frames, len(times))
     ensure_offscreen()
     import pyvista as pv
 
     x_all = g["position/value"]
-    species = g["species/value"][todo[0]] if "species/value" in g else np.zeros(x_all.shape[1], dtype=np.int32)
+    species = read(g["species/value"], todo[0]) if "species/value" in g else np.zeros(x_all.shape[1], dtype=np.int32)
     is_solid = solid[np.clip(species, 0, len(solid) - 1)] != 0  # a run that stores no species: all fluid
 
     def points(k):
-        x = x_all[k]
+        x = read(x_all, k)
         return np.column_stack([x, np.zeros(len(x))]) if dim == 2 else x
 
     def values(k):
-        v = g[f"{field}/value"][k]
+        v = read(g[f"{field}/value"], k)
         return np.linalg.norm(v, axis=1) if v.ndim == 2 else v.astype(np.float64)
 
     scalars = np.concatenate([values(k)[~is_solid] for k in todo])
@@ -134,27 +174,34 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
         plotter.enable_parallel_projection()
     plotter.reset_camera()
     written = []
-    if out.endswith((".mp4", ".gif")):
+    movie = out.endswith((".mp4", ".gif"))
+    partial = "{}.part{}".format(*os.path.splitext(out))  # the movie until its last frame: never half a movie at out
+    os.makedirs(os.path.dirname(os.path.abspath(out)) if movie else out, exist_ok=True)
+    if movie:
         try:
-            plotter.open_movie(out, framerate=fps) if out.endswith(".mp4") else plotter.open_gif(out, fps=fps)
+            plotter.open_movie(partial, framerate=fps) if out.endswith(".mp4") else plotter.open_gif(partial, fps=fps)
         except (ImportError, ModuleNotFoundError) as exc:
             raise RenderError(f"writing {out} needs imageio and imageio-ffmpeg: {exc}") from None
         written.append(out)
-    else:
-        os.makedirs(out, exist_ok=True)
     scenario = f["parameters"].attrs.get("scenario", "")
-    for k in todo:
-        fluid.points = points(k)[~is_solid]
-        fluid[title] = values(k)[~is_solid]
-        if wall is not None:
-            wall.points = points(k)[is_solid]
-        label.SetText(2, f"{scenario}  t = {times[k]:.4g} s")
-        if out.endswith((".mp4", ".gif")):
-            plotter.write_frame()  # renders the scene itself
-        else:
-            plotter.render()  # before every screenshot: a stale frame otherwise
-            name = os.path.join(out, f"frame_{k:05d}.png")
-            plotter.screenshot(name)
-            written.append(name)
-    plotter.close()
+    done = False
+    try:
+        for k in todo:
+            fluid.points = points(k)[~is_solid]
+            fluid[title] = values(k)[~is_solid]
+            if wall is not None:
+                wall.points = points(k)[is_solid]
+            label.SetText(2, f"{scenario}  t = {times[k]:.4g} s")
+            if movie:
+                plotter.write_frame()  # renders the scene itself
+            else:
+                plotter.render()  # before every screenshot: a stale frame otherwise
+                name = os.path.join(out, f"frame_{k:05d}.png")
+                plotter.screenshot(name)
+                written.append(name)
+        done = True
+    finally:
+        plotter.close()  # and the movie's writer
+        if movie and os.path.exists(partial):
+            os.replace(partial, out) if done else os.remove(partial)
     return written

@@ -1,15 +1,22 @@
-"""Starting several MPI ranks: under mpirun, or re-launched by ``--ranks N``; each rank's device."""
+"""Starting several MPI ranks: under mpirun, or re-launched by ``--ranks N``; each rank's device.
+
+Re-launched ranks leave the command's exit status to rank 0, which writes it where ``relaunch``
+reads it (STATUS_FILE), and exit 0: a refused run prints its one line once, without mpirun's
+banner of a failed job.
+"""
 
 import os
 import shutil
 import subprocess
 import sys
+import tempfile
 
 import warp as wp
 
 from warpsph.params import ParameterError
 
 MPI_ENV = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE")  # set by mpirun (OpenMPI, MPICH/Slurm, PMIx)
+STATUS_FILE = "WARPSPH_STATUS_FILE"  # set by relaunch: the file where rank 0 leaves the exit status
 
 
 def launched_ranks() -> int:
@@ -47,6 +54,23 @@ def world():
     return MPI.COMM_WORLD
 
 
+def rank() -> int:
+    """This process's MPI rank (0 when not under mpirun)."""
+    return world().Get_rank() if launched_ranks() else 0
+
+
+def finish(status: int) -> int:
+    """This process's exit status for the command's ``status``: under ``relaunch`` 0, rank 0
+    leaving ``status`` in the status file; else ``status``."""
+    path = os.environ.get(STATUS_FILE)
+    if not (path and launched_ranks()):
+        return status
+    if rank() == 0:
+        with open(path, "w") as f:
+            f.write(str(status))
+    return 0
+
+
 def rank_device(comm, requested):
     """The device of this rank: ``cuda:<local rank>`` when CUDA is present (or ``requested`` is
     'cuda'), else the CPU; an explicit ``cpu`` or ``cuda:N`` is used as given."""
@@ -66,4 +90,10 @@ def rank_device(comm, requested):
 def relaunch(ranks: int, argv) -> int:
     """Run this command line again under ``mpirun -n ranks``; its exit status."""
     cmd = mpirun_command(ranks) + [sys.executable, "-P", "-m", "warpsph.cli"] + list(argv)
-    return subprocess.call(cmd)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "status")
+        returned = subprocess.call(cmd, env={**os.environ, STATUS_FILE: path})
+        if returned != 0 or not os.path.exists(path):  # a rank failed outside the command's own handling
+            return returned
+        with open(path) as f:
+            return int(f.read())
