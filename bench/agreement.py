@@ -27,6 +27,8 @@ import numpy as np
 
 from warpsph.provenance import code, package_files
 
+# the Taylor-Green runs' vortex: 20 across, quintic kernel at h = dx, a perturbed lattice, to 0.2 T
+TG_QUINTIC = {"n_side": 20, "kernel": "quintic", "h_over_dx": 1.0, "perturb": 0.05, "t_end": 0.2, "outputs": 4}
 # name -> (scenario, --set overrides, extra command-line arguments)
 RUNS = {
     **{f"poiseuille-{n}": ("poiseuille", {"n_across": n}, []) for n in (20, 40, 80)},
@@ -38,7 +40,7 @@ RUNS = {
     **{f"nonlocal-{case}-square-{n}": ("nonlocal_diffusion", {"case": case, "geometry": "square", "n_across": n}, [])
        for case in ("dirichlet", "neumann") for n in (10, 20, 40)},
     "nonlocal-flux-strip-20": ("nonlocal_diffusion", {"case": "flux"}, []),
-    "box-3d": ("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3, "nu": 1e-4}, []),
+    "box-3d": ("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3, "nu": 1e-4, "t_out": "0.1"}, []),
     "thermal-box-2d": ("thermal_box", {"n_side": 16, "t_end": 5e-5, "frames": 10}, []),
     "thermal-box-3d": ("thermal_box", {"dim": 3, "n_side": 8, "t_end": 2e-5, "frames": 4}, []),
     "concentration-box": ("concentration_box", {"kT": 4.11e-21, "t_end": 1e-4, "frames": 10}, []),
@@ -48,10 +50,9 @@ RUNS = {
                                 "drop_radius": 8e-5, "t_out": "1e-4"}, []),
     "wall-drop-thermal": ("wall_drop", {"shape": "gaussian", "n_x": 48, "n_y": 24, "drop_radius": 8e-5,
                                         "kT": 1e-19, "nu": 1e-7, "t_out": "2e-4"}, []),
-    "taylor-green-shifting-delta-20": ("taylor_green", {"n_side": 20, "perturb": 0.05, "density": "continuity",
-                                                        "shifting": 1.5, "delta": 0.1, "t_end": 0.2, "outputs": 4}, []),
-    "taylor-green-transport-20": ("taylor_green", {"n_side": 20, "perturb": 0.05, "transport": 1.0, "t_end": 0.2,
-                                                   "outputs": 4}, []),
+    "taylor-green-shifting-delta-20": ("taylor_green", {**TG_QUINTIC, "density": "continuity", "method": "shifting",
+                                                        "shifting": 1.5, "delta": 0.1}, []),
+    "taylor-green-transport-20": ("taylor_green", {**TG_QUINTIC, "method": "transport", "transport": 1.0}, []),
     "cylinder-array-transport-10": ("cylinder_array", {"n_diameter": 10, "t_end": 100, "frames": 10}, []),
     "poiseuille-2-ranks-x": ("poiseuille", {"n_across": 20, "t_out": "0.01,0.02"}, ["--ranks", "2", "--split-axis", "x"]),
     "thermal-box-2-ranks": ("thermal_box", {"n_side": 12, "t_end": 2e-5, "frames": 4}, ["--ranks", "2"]),

@@ -30,6 +30,8 @@ from warpsph.state import State
 from warpsph.terms.random_stress import RandomStress
 
 GRAPH = {"reorder": True, "graph": True}
+# the Taylor-Green variants' vortex: on the unperturbed lattice, quintic kernel at h = dx, with the continuity equation
+TG_LATTICE = {"kernel": "quintic", "h_over_dx": 1.0, "perturb": 0.0, "density": "continuity"}
 # name -> (Solver options, scenario, scenario overrides, terms added to the scenario's); all with a support of 3 dx
 VARIANTS = {
     "plain": ({"reorder": False, "graph": False}, "box", {}, ()),
@@ -49,13 +51,14 @@ VARIANTS = {
                                     (RandomStress(kT=4.11e-21),)),
     # the regularisation terms (warpsph.terms.shifting, transport_velocity, density_diffusion) on the fast path,
     # against the same flow without them: the Taylor-Green vortex at Re = 100
-    "tg+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity"}, ()),
-    "tg+shifting+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "shifting": 2.0}, ()),
-    "tg+transport+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "transport": 1.0}, ()),
-    "tg+delta+continuity+graph": (GRAPH, "taylor_green", {"density": "continuity", "delta": 0.1}, ()),
+    "tg+continuity+graph": (GRAPH, "taylor_green", {**TG_LATTICE, "method": "wcsph"}, ()),
+    "tg+shifting+continuity+graph": (GRAPH, "taylor_green", {**TG_LATTICE, "method": "shifting", "shifting": 2.0}, ()),
+    "tg+transport+continuity+graph": (GRAPH, "taylor_green", {**TG_LATTICE, "method": "transport", "transport": 1.0},
+                                      ()),
+    "tg+delta+continuity+graph": (GRAPH, "taylor_green", {**TG_LATTICE, "method": "wcsph", "delta": 0.1}, ()),
     # the vortex rebuilds its lists every fourth step: a wider skin, longer lists and fewer builds
     "tg+shifting+continuity+skin0.2+graph": ({**GRAPH, "skin": 0.2}, "taylor_green",
-                                             {"density": "continuity", "shifting": 2.0}, ()),
+                                             {**TG_LATTICE, "method": "shifting", "shifting": 2.0}, ()),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, ()),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, (RandomStress(kT=4.11e-21),)),
