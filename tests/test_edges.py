@@ -89,7 +89,8 @@ def test_output_folders(tmp_path, capsys):
     refused(capsys, "run", "box", "--out", tmp_path / "file", names=[f"{tmp_path / 'file'} is a file, not a folder"])
     refused(capsys, "run", "box", "--out", tmp_path / "file" / "x", names=["is a file, not a folder"])
     if os.path.isdir("/proc"):  # not writable, even by root
-        refused(capsys, "run", "box", "--out", "/proc/warpsph", names=["--out '/proc/warpsph'", "cannot write in /proc"])
+        refused(capsys, "run", "box", "--out", "/proc/warpsph",
+                names=["--out '/proc/warpsph'", "cannot write in /proc"])
     status, out, _ = cli(capsys, "run", "box", *QUICK, "--out", tmp_path / "new" / "deeper")
     assert status == 0 and (tmp_path / "new" / "deeper" / "box.h5").exists()
 

@@ -11,9 +11,10 @@ import pytest
 import warpsph.memory
 from warpsph.cli import main
 
-# the peak resident memory of a run of a 3D box on the CPU, over the process's before the run
+# the peak resident memory of a run of a 3D box on the CPU over the process's before the run: VmHWM,
+# the high-water mark of this process's memory (ru_maxrss would start from the parent's at the fork)
 PEAK = """
-import json, os, resource, sys
+import json, os, sys
 import warp as wp
 wp.config.quiet = True
 wp.init()
@@ -21,20 +22,20 @@ from warpsph.params import resolve
 from warpsph.run import memory_estimate, run
 from warpsph.scenarios import get_scenario
 
-def resident():
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+def status(key):
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) * 1024 for line in f if line.startswith(key + ":"))
 
 box, overrides = get_scenario("box"), {"dim": 3, "n_side": int(sys.argv[1]), "t_out": (0.02, 0.04, 0.06, 0.08, 0.1)}
-before = resident()
+before = status("VmRSS")
 run(box, overrides, out_dir=sys.argv[2], device="cpu", quiet=True, log=lambda *_: None)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
+peak = status("VmHWM") - before
 estimate = memory_estimate(box.setup(resolve(box.params, overrides)), "lists").need(cpu=True)[0]
 print(json.dumps({"peak": peak, "estimate": estimate}))
 """
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/statm")
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/status")
 def test_estimate_is_within_20_percent_of_the_measured_peak(tmp_path):
     for n in (30, 40, 50):
         done = subprocess.run([sys.executable, "-P", "-c", PEAK, str(n), str(tmp_path / str(n))], capture_output=True,

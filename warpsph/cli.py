@@ -225,7 +225,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="run a scenario", parents=[common])
     p.add_argument("scenario", help="a scenario's name, or a TOML set-up file (NAME.toml, as every run writes)")
-    p.add_argument("--device", type=Device(), default=None, help="cpu, cuda or cuda:N (default: Warp's preferred device)")
+    p.add_argument("--device", type=Device(), default=None,
+                   help="cpu, cuda or cuda:N (default: Warp's preferred device)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
     p.add_argument("--out", type=Folder(), default="runs", help="output folder (default: runs; made if missing)")
     p.add_argument("--overwrite", action="store_true",

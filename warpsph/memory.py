@@ -127,6 +127,7 @@ def check(need: Estimate, device, what: str):
     where = (f"{gigabytes(device_need)} on {device or wp.get_device()}, which has {gigabytes(device_free)} free"
              if device_need > device_free else f"{gigabytes(host_need)} of host memory, which has "
              f"{gigabytes(host_free)} free")
-    lists = f"; --search cells leaves out the lists ({gigabytes(need.device['lists'])})" if "lists" in need.device else ""
+    lists = (f"; --search cells leaves out the lists ({gigabytes(need.device['lists'])})" if "lists" in need.device
+             else "")
     raise ParameterError(f"{what}: {need.count:.4g} particles need about {where} ({need.describe()}); allowed: "
                          f"fewer particles{lists}")

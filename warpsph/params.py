@@ -70,7 +70,8 @@ class Param:
             return kind(text)
         except ValueError:
             what = "comma-separated numbers" if kind is tuple else kind.__name__
-            raise ParameterError(f"parameter {name!r}: cannot read {text!r} as {what}; allowed: {self.allowed()}") from None
+            raise ParameterError(f"parameter {name!r}: cannot read {text!r} as {what}; "
+                                 f"allowed: {self.allowed()}") from None
 
     def check(self, name: str, value):
         """A ParameterError naming ``name``, ``value`` and what is allowed, unless ``value`` is allowed."""

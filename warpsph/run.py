@@ -265,8 +265,9 @@ class CompileNotice:
     ``stop`` ends the watch."""
 
     def __init__(self, log, device):
+        wp.init()  # the kernel cache's folder is known from here on
         self.log, self.device, self.done = log, device, threading.Event()
-        self.pattern = os.path.join(wp.config.kernel_cache_dir or "", f"*_p{os.getpid()}_t*")
+        self.pattern = os.path.join(wp.config.kernel_cache_dir, f"*_p{os.getpid()}_t*")
         threading.Thread(target=self._watch, daemon=True).start()
 
     def _watch(self):
@@ -302,16 +303,15 @@ def lower_estimate(scenario, params: dict, members: int, search: str) -> memory.
     radius = get_kernel(params["kernel"]).support(params["h_over_dx"]) * (1 + SKIN)
     return memory.estimate(count=count, dim=params["dim"], radius=radius, fields=CORE_FIELDS, frames=2,
                            stored=sum(memory.field_bytes(f, params["dim"]) for f in CORE_FIELDS if f.output),
-                           setup_bytes=48 * count,
-                           search=search)
+                           setup_bytes=48 * count, search=search)
 
 
 def memory_estimate(setup, search: str) -> memory.Estimate:
     """What a run of ``setup`` needs (warpsph.memory.estimate)."""
     model, fluid = setup.model, setup.model.fluid
+    stored = sum(memory.field_bytes(f, fluid.dim) for f in stored_fields(model, setup.frame_fields))
     return memory.estimate(count=len(setup.particles["x"]), dim=fluid.dim, radius=fluid.support * (1 + SKIN) / fluid.dx,
-                           fields=model.fields, frames=len(setup.t_out) + 1,
-                           stored=sum(memory.field_bytes(f, fluid.dim) for f in stored_fields(model, setup.frame_fields)),
+                           fields=model.fields, frames=len(setup.t_out) + 1, stored=stored,
                            setup_bytes=sum(np.asarray(a).nbytes for a in setup.particles.values()), search=search)
 
 
@@ -365,7 +365,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     for option, value in (("checkpoint_every", checkpoint_every), ("stop_step", stop_step)):
         if value is not None and not (isinstance(value, int) and value >= 1):
             raise ParameterError(f"{option} = {value!r}: allowed: an integer >= 1")
-    dirs = [out_dir] if seeds is None else [os.path.join(out_dir, f"realisation_{first + k}") for k in range(len(seeds))]
+    dirs = [out_dir] if seeds is None else [os.path.join(out_dir, f"realisation_{first + k}")
+                                            for k in range(len(seeds))]
     earlier = earlier_results(scenario.name, dirs, restart) if rank == 0 else None
     earlier = earlier if comm is None else comm.bcast(earlier)
     if earlier and not overwrite:
@@ -392,7 +393,8 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
         if saved != now:
             changed = sorted(k for k in now if saved.get(k) != now[k])
             raise ParameterError(f"restart: parameters differ from the checkpoint's: {', '.join(changed)}")
-        here, beside = (os.path.join(d, f"{scenario.name}.h5.part") for d in (out_dir, os.path.dirname(os.path.abspath(restart))))
+        here, beside = (os.path.join(d, f"{scenario.name}.h5.part")
+                        for d in (out_dir, os.path.dirname(os.path.abspath(restart))))
         if not os.path.exists(here):
             if not os.path.exists(beside):
                 raise ParameterError(f"--restart {restart}: neither --out {out_dir} nor the checkpoint's folder holds "
@@ -563,7 +565,7 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                 writer.write_results(results[k], verdicts[k])
             writer.close(complete=True)
     taken = step - start_step
-    log(f"{scenario.name}: {taken} steps" + (f" (steps {start_step} to {step}, from the checkpoint)" if start_step else "")
-        + f" in {wall:.2f} s ({taken * count / max(wall, 1e-9):.3g} particle-steps/s)"
+    log(f"{scenario.name}: {taken} steps"
+        + (f" (steps {start_step} to {step}, from the checkpoint)" if start_step else "") + f" in {wall:.2f} s ({taken * count / max(wall, 1e-9):.3g} particle-steps/s)"
         + (f", {migrated} particle migrations" if comm is not None else ""))
     return results_of(final, complete=True)
