@@ -118,7 +118,8 @@ def test_a_step_of_the_continuity_equation_is_the_force_pass_between_two_particl
 
     assert kernels(solver.plan()) == [k.first_half, k.force, k.clock] and kernels(solver.closing()) == [k.second_half]
     assert kernels(solver.plan(joined=True)) == [k.joined_halves, k.force, k.clock]
-    assert all(st.at != "density" for _, st, _ in k.stages) and not k.summation and "p" in k.first_half_halo
+    plan = setup.model.plan
+    assert not plan.alone and not plan.summation and "p" in plan.step()[0].halo
 
 
 @pytest.mark.parametrize("scenario, over", [("box", {"dim": 2, "n_side": 12}),

@@ -1,4 +1,4 @@
-"""The ``warpsph`` command line: run, list, info, render, bench, validate.
+"""The ``warpsph`` command line: run, plan, list, info, render, bench, validate.
 
 Every option's value is checked by its kind (warpsph.options) and every parameter by its Param
 before any work; a bad one exits with status 2 and one line on stderr that names it, its value
@@ -94,6 +94,16 @@ def cmd_run(args) -> int:
             print(f"{key}: {np.array2string(np.asarray(value), precision=5) if np.ndim(value) else value}")
         for check in res.checks:
             print(check.line())
+    return 0
+
+
+def cmd_plan(args) -> int:
+    """``plan``: the kernels of one step of a scenario's model in the order they run (warpsph.plan)."""
+    from warpsph.scenarios import get_scenario
+
+    scenario = get_scenario(args.scenario)
+    setup = scenario.setup(resolve(scenario.params, parse_assignments(args.set)))
+    print(setup.model.plan.describe(scenario.name))
     return 0
 
 
@@ -250,6 +260,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="neighbour search: Verlet lists (default), or cells, list-free (the same numbers bit for "
                         "bit, about a seventh of the memory; one device)")
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("plan", parents=[common], help="the kernels of one step of a scenario, in order, with the "
+                       "terms in each")
+    p.add_argument("scenario", help="a scenario's name")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
+    p.set_defaults(func=cmd_plan)
     p = sub.add_parser("render", parents=[common], help="render a run's frames to a movie or PNGs, off-screen")
     p.add_argument("run", type=InputFile(), help="the run's H5MD file")
     p.add_argument("--out", type=OutputFile(MOVIES, "of PNG frames"), default=None,

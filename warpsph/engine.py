@@ -1,4 +1,4 @@
-"""The kernels of a model, generated from its terms, and the step plan that runs them.
+"""The kernels of a model, generated from its terms and its step plan.
 
 For each model signature (kernel, fields, terms and their options) this makes, once, in one Warp
 module:
@@ -8,18 +8,16 @@ module:
   record, the list's trigger and the drift's flags of a particle past it), and the force pass's
   ``Sums`` (particle i's running sums) and ``Pair`` (one pair's quantities), each with the fields
   the terms declare;
-- the kernels: the density summation (n, then rho and P by the pressure term's equation of state),
-  the force pass (every term's hooks in one loop over the neighbours), the stress (virial) pass,
-  the velocity Verlet half steps, the clock, and each term's own stages. A half step is one
-  kernel of the per-particle updates that follow one another: the first, the start's stages, the
-  kick and the drift, and the density's stages up to its first neighbour pass (the continuity
-  equation's n += dt dn/dt, then rho and P); the second, the kick and the end's stages (C += dt
-  dC/dt); and the two joined, the second half of one step then the first of the next, for the
-  steps between two ends of ``Solver.advance``. Each reads and writes a particle's fields once.
+- the kernels of the model's step plan (``Model.plan``, warpsph.plan): the density summation (n,
+  then rho and P by the pressure term's equation of state), the force pass (every term's hooks in
+  one loop over the neighbours), the stress (virial) pass, the velocity Verlet half steps, the
+  clock, and each term's own stages launched alone. A half step is one kernel of the per-particle
+  updates that the plan joins: the first (``first_half``), the second (``second_half``) and the
+  two joined (``joined_halves``, the second half of one step then the first of the next, for the
+  steps between two ends of ``Solver.advance``). Each reads and writes a particle's fields once.
 
-``warpsph.solver.Solver.plan`` lists a step's launches in order, with the halo exchanges that
-several ranks need between them (on one device they are nothing, and a step is two CUDA graphs:
-the first half, whose drift flags a particle past the list's trigger, and the rest).
+The solver replays the plan (warpsph.solver), with the halo exchanges that several ranks need
+between its kernels.
 """
 
 from dataclasses import dataclass
@@ -91,10 +89,17 @@ class Kernels:
     second_half: Any  # v += dt/2 a, the end's stages (after the clock)
     joined_halves: Any  # the second half of the step before, then the first half of this one
     clock: Any
-    stages: tuple  # ((term name, Stage, kernel), ...) of the stages launched alone; a "core" stage's kernel is None
-    first_half_halo: tuple  # the fields of the first half's density stages refreshed on halo copies after it
-    summation: bool  # n by the density summation at every step (no density stage)
+    stages: tuple  # ((warpsph.plan.TermStage, kernel), ...) of the stages launched alone; a "core" stage's is None
     solid_force: Any = None  # the fluid's force on each solid particle (models with solids)
+
+    def named(self, name: str):
+        """The kernel of a plan's launch (warpsph.plan.Launch.kernel): the engine's or a term stage's."""
+        core = {"first_half": self.first_half, "second_half": self.second_half, "joined_halves": self.joined_halves,
+                "number_density": self.density, "state_from_n": self.state_from_n, "force": self.force,
+                "clock": self.clock}
+        if name in core:
+            return core[name]
+        return next(k for ts, k in self.stages if ts.kernel == name)
 
 
 @wp.func
@@ -146,10 +151,7 @@ def make_types(model, hooks) -> Types:
 
 def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     hooks = [t.hooks(model) for t in model.terms]
-    views = [h.view for h in hooks if h.view is not None]
-    if len(views) > 1:
-        raise ParameterError(f"terms {[t.name for t, h in zip(model.terms, hooks) if h.view]} each say how a "
-                             "neighbour is seen; a model may have one")
+    views = [h.view for h in hooks if h.view is not None]  # one at most (warpsph.plan)
     types = make_types(model, hooks)
     Sums, Pair = types.Sums, types.Pair
     view = views[0] if views else fluid_view
@@ -302,53 +304,28 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
 
     core_updates = {"state_from_n": state_from_n}  # the engine's kernels that act on each particle alone
 
-    def update_of(st):
-        """The per-particle update of a stage, or None for a neighbour pass."""
-        if st.kind == "particles":
-            return st.hooks[0]
-        return core_updates.get(st.hooks[0]) if st.kind == "core" else None
+    def update_of(ts):
+        """The per-particle update of a term's stage (warpsph.plan.TermStage.per_particle)."""
+        st = ts.stage
+        return st.hooks[0] if st.kind == "particles" else core_updates[st.hooks[0]]
 
-    term_stages = [(t.name, st) for t in model.terms for st in t.stages(model)]  # in term order
-    for term, st in term_stages:
-        if st.kind not in ("neighbours", "particles", "core"):
-            raise ValueError(f"term {term!r}: stage {st.name!r} has an unknown kind {st.kind!r}")
-
-    def leading(at):
-        """The stages at ``at`` up to the first neighbour pass: they join a half step's kernel."""
-        run = []
-        for _, st in term_stages:
-            if st.at == at:
-                if update_of(st) is None:
-                    return run
-                run.append(st)
-        return run
-
-    drifts = [st.hooks[0] for _, st in term_stages if st.at == "drift"]
-    if len(drifts) > 1:
-        raise ParameterError("two terms each replace the velocity Verlet drift; a model may have one")
-    starts, densities, ends = leading("start"), leading("density"), leading("end")
-    for at, run in (("start", starts), ("end", ends)):
-        if len(run) != sum(st.at == at for _, st in term_stages):
-            raise ValueError(f"a stage at the {at} must act on each particle alone (kind 'particles')")
-    fused = [*starts, *densities, *ends]
-    first = [update_of(st) for st in starts] + [integrate.kick, drifts[0] if drifts else integrate.drift, flag_moved] \
-        + [update_of(st) for st in densities]
-    second = [integrate.closing_kick] + [update_of(st) for st in ends]
+    plan = model.plan
+    first = [update_of(ts) for ts in plan.start] + [integrate.kick, update_of(plan.drift) if plan.drift else
+                                                    integrate.drift, flag_moved] \
+        + [update_of(ts) for ts in plan.density]
+    second = [integrate.closing_kick] + [update_of(ts) for ts in plan.end]
     stages = []
-    for term, st in term_stages:
-        if st.at == "drift" or any(st is f for f in fused):
-            continue
-        kernel = None
+    for ts in (*plan.alone, *plan.build, *plan.calibrate):
+        st, kernel = ts.stage, None
         if st.kind == "neighbours":
-            kernel = neighbours(f"{term}_{st.name}", *st.hooks, out_dtype=st.out_dtype)
+            kernel = neighbours(ts.kernel, *st.hooks, out_dtype=st.out_dtype)
         elif st.kind == "particles":
-            kernel = particles(f"{term}_{st.name}", st.hooks[0])
-        stages.append((term, st, kernel))
+            kernel = particles(ts.kernel, st.hooks[0])
+        stages.append((ts, kernel))
     # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
-    # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4, for 8
-    # more instructions of spill code. The deterministic force pass loads its next list entry ahead
-    # (0.89 -> 0.77 ns a step between builds at 1e6 on an H100, bench/NOTES.md); the noisy one,
-    # bound by issue, lost 5% with it, and the density pass 2%
+    # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4. The
+    # deterministic force pass loads its next list entry ahead; the noisy one, bound by issue, does
+    # not, nor the density pass (bench/NOTES.md: the measurements)
     return Kernels(types=types,
                    density=neighbours("number_density", density_select, density_begin, density_pair, density_finish),
                    state_from_n=particles("state_from_n", state_from_n),
@@ -361,7 +338,5 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                    joined_halves=particles("joined_halves", sequence(second + first, module=module,
                                                                      name="joined_halves")),
                    clock=particles("clock", integrate.next_step), stages=tuple(stages),
-                   first_half_halo=tuple(name for st in densities for name in st.halo),
-                   summation=not any(st.at == "density" for _, st in term_stages),
                    solid_force=neighbours("solid_force", solid_particles, solid_force_begin, solid_force_pair,
                                           solid_force_finish) if model.has("walls") else None)

@@ -3,8 +3,9 @@ units), and the particle fields they need.
 
 ``Fluid`` holds what every weakly compressible SPH fluid has; the terms (warpsph.terms) hold the
 rest. ``Model`` joins them, checks them against each other, gives the time-step limits and the
-device constants, and owns the kernels made for it (warpsph.engine). It does not change during a
-run, except where a calibration says so (``Model.calibrate``).
+device constants, and its step plan (``Model.plan``, warpsph.plan: checked here, at construction);
+the kernels are made from it (warpsph.engine). It does not change during a run, except by the
+calibration on the initial lattice (``Solver.calibrate``).
 """
 
 from dataclasses import dataclass, replace
@@ -17,6 +18,7 @@ from warpsph.kernels.geometry import Box
 from warpsph.kernels.philox import seed_key, seed_round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
+from warpsph.plan import StepPlan
 from warpsph.terms import Field, ordered
 
 SPEED_MARGIN = 1.5  # particles up to this many times v_max stay inside the Verlet skin between checks
@@ -98,6 +100,7 @@ class Model:
         self.check()
         fields = [f for t in self.terms for f in t.fields] + ([MEMBER] if self.batched else [])
         self.fields = merge_fields(CORE_FIELDS, fields)
+        self.plan = StepPlan.of(self)  # what a step runs (warpsph.plan)
 
     @property
     def members(self) -> int:

@@ -1,8 +1,9 @@
 """Velocity Verlet (kick-drift-kick) time stepping of a model's kernels over a particle state.
 
-One step (``Solver.plan``): v += dt/2 a; x += dt v; n, rho, P (density summation, or the terms'
-density stages); the terms' stages after the density (the walls' pressure); a from the force
-pass; v += dt/2 a; the terms' stages at the end (C += dt dC/dt). The per-particle updates before
+One step (the model's plan, warpsph.plan, replayed by ``Solver.plan``): v += dt/2 a; x += dt v;
+n, rho, P (density summation, or the terms' density stages); the terms' stages after the density
+(the walls' pressure); a from the force pass; v += dt/2 a; the terms' stages at the end (C += dt
+dC/dt). The per-particle updates before
 the first neighbour pass are one kernel, and those after the force pass another
 (warpsph.engine). Between two steps of one ``advance`` with no list build between them, the
 second half of the one and the first half of the next are one kernel: the same operations on
@@ -32,6 +33,7 @@ from warpsph.kernels.integrate import FAULT_LEFT_DOMAIN, FAULT_NAMES
 from warpsph.kernels.passes import SEARCHES
 from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
+from warpsph.plan import Launch
 
 SKIN = 0.1  # Verlet skin / support radius: the lists' radius is r_c (1 + SKIN)
 
@@ -185,42 +187,31 @@ class Solver:
         return wp.launch(kernel, dim=self.part.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
                          record_cmd=record)
 
-    def _stage(self, stage, kernel, record: bool = False, out=None):
-        """Launch (or record) a term's stage."""
-        if stage.kind == "core":
-            return self._launch(getattr(self.kernels, stage.hooks[0]), neighbours=stage.hooks[0] == "density",
-                                record=record)
-        return self._launch(kernel, neighbours=stage.kind == "neighbours", record=record, out=out)
+    def _run(self, launch, record: bool = False, out=None):
+        """Launch (or record) one kernel of the plan (warpsph.plan.Launch)."""
+        return self._launch(self.kernels.named(launch.kernel), neighbours=launch.neighbours, out=out, record=record,
+                            dim=self.model.members if launch.per_member else None)
 
-    def stages(self, at: str) -> list:
-        """(stage, kernel) of the terms' stages at ``at`` (warpsph.terms.Stage)."""
-        return [(st, k) for _, st, k in self.kernels.stages if st.at == at]
+    def _run_stages(self, stages):
+        """Launch each term stage of ``stages`` (warpsph.plan.TermStage) and refresh its halo fields."""
+        for ts in stages:
+            self._run(Launch(ts.kernel, (), neighbours=ts.neighbours))
+            self.part.exchange(self, ts.stage.halo)
 
     def plan(self, joined: bool = False) -> list:
-        """The launches of one step, recorded (arguments packed once; on the CPU packing costs more
-        than a small system's kernels), with the halo exchanges between them: the first half (with
-        ``joined``, the second half of the step before and then the first half, in one kernel), the
-        passes, the clock. The step's second half is ``closing``, or the next step's first kernel."""
-        k = self.kernels
-        names = {f.name for f in self.model.fields}
-
-        def halo(which):
-            return Exchange(tuple(f.name for f in self.model.fields if f.halo == which))
-
-        plan = [self._launch(k.joined_halves if joined else k.first_half, neighbours=False, record=True),
-                Exchange(halo("drift").names + k.first_half_halo)]
-        if k.summation:
-            plan += [self._launch(k.density, neighbours=True, record=True), halo("density")]
-        for st, kernel in self.stages("density") + self.stages("after density"):
-            plan += [self._stage(st, kernel, record=True), Exchange(st.halo)]
-        plan += [self._launch(k.force, neighbours=True, record=True),
-                 self._launch(k.clock, neighbours=False, dim=self.model.members, record=True)]
-        assert all(n in names for item in plan if isinstance(item, Exchange) for n in item.names)
+        """The launches of one step (the model's plan, warpsph.plan.StepPlan.step), recorded
+        (arguments packed once; on the CPU packing costs more than a small system's kernels), each
+        followed by the halo exchange of its fields: the first half (with ``joined``, the second
+        half of the step before and then the first half, in one kernel), the passes, the clock. The
+        step's second half is ``closing``, or the next step's first kernel."""
+        plan = []
+        for launch in self.model.plan.step(joined):
+            plan += [self._run(launch, record=True), Exchange(launch.halo)]
         return plan
 
     def closing(self) -> list:
         """The launch of a step's second half alone (v += dt/2 a, the end's stages), recorded."""
-        return [self._launch(self.kernels.second_half, neighbours=False, record=True)]
+        return [self._run(self.model.plan.closing(), record=True)]
 
     def _record(self):
         """The step as segments between halo exchanges, its first half alone in two forms (on its
@@ -291,14 +282,12 @@ class Solver:
 
     def after_density(self):
         """The terms' stages after the density (the walls' pressure)."""
-        for st, kernel in self.stages("after density"):
-            self._stage(st, kernel)
-            self.part.exchange(self, st.halo)
+        self._run_stages(self.model.plan.after_density)
 
     def derive_state(self):
         """rho and P (and, by summation, n) from the current state: on a restart, n comes from the
         checkpoint when a density stage (the continuity equation) carries it."""
-        if not self.kernels.summation:
+        if not self.model.plan.summation:
             self._launch(self.kernels.state_from_n, neighbours=False)
             self.part.exchange(self, ("n", "rho", "p"))
         else:
@@ -311,10 +300,10 @@ class Solver:
         self._launch(self.kernels.force, neighbours=True)
 
     def run_stage(self, term, name: str, out_dtype) -> np.ndarray:
-        """Launch the term's stage ``name`` once and return its result array (host, owned particles)."""
-        st, kernel = next((st, k) for t, st, k in self.kernels.stages if t == term.name and st.name == name)
+        """Launch the term's calibration stage ``name`` once and return its result array (host, owned particles)."""
+        ts = next(ts for ts in self.model.plan.calibrate if ts.term == term.name and ts.stage.name == name)
         out = wp.zeros(self.state.count, dtype=out_dtype, device=self.device)
-        self._stage(st, kernel, out=out)
+        self._run(Launch(ts.kernel, (), neighbours=ts.neighbours), out=out)
         return out.numpy()[:self.part.owned(self)]
 
     # --- neighbour lists --------------------------------------------------------------------------
@@ -346,9 +335,7 @@ class Solver:
         built = self.constants.member_built
         if self.member is not None:
             wp.copy(built, self.neighbours.rebuild)
-        for st, kernel in self.stages("build"):
-            self._stage(st, kernel)
-            self.part.exchange(self, st.halo)
+        self._run_stages(self.model.plan.build)
         if self.member is not None:
             built.fill_(1)
 

@@ -7,18 +7,21 @@ engine needs to know about it:
   (``m.<name>``) that holds its ``Constants`` struct;
 - ``fields``: the per-particle arrays it needs (``Field``), which of them define a run
   (checkpointed, sent with halos) and which travel with the halo at each step;
-- ``requires``: the terms it cannot act without (the random stress: the viscosity);
+- ``requires``: the terms it cannot act without (the random stress: the viscosity), and
+  ``conflicts``: the terms it cannot run beside, each with the reason (checked once, ``ordered``);
 - ``check``, ``dt_limits``, ``constants``: its input checks, its time-step limits and its device
   constants, from the model it is part of;
 - ``hooks``: the ``@wp.func`` pieces it adds to the force pass (``Hooks``), and ``stages``: the
-  kernels of its own it adds to the step (``Stage``).
+  kernels of its own it adds to the step (``Stage``, at a step point ``At``).
 
-A term is one registration (``register``): registration order is the order of the terms' pair
-contributions in the force pass. A model lists the terms it wants; a term that is not listed is
-not compiled, and costs nothing.
+A term is one registration (``register``). ``ORDER`` is the order of the terms' pair
+contributions in the force pass; a term registered from outside (a plug-in) comes after those it
+lists, in the order of registration. A model lists the terms it wants; a term that is not listed
+is not compiled, and costs nothing. What a model's step runs is its plan (warpsph.plan).
 """
 
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import Any, ClassVar
 
 from warpsph.params import ParameterError
@@ -66,28 +69,45 @@ class Hooks:
     virial: Any = None
 
 
+class At(Enum):
+    """The points of a step where a term's own kernel (``Stage``) runs (warpsph.plan)."""
+
+    START = "start"  # before the first kick, per particle (a moving body's velocity for the drift)
+    DRIFT = "drift"  # in place of the velocity Verlet drift, per particle (the transport velocity)
+    DENSITY = "density"  # in place of the density summation (the continuity equation)
+    AFTER_DENSITY = "after density"  # after the density, before the force pass (the walls' pressure)
+    END = "end"  # after the second kick, per particle (the solute's Euler step)
+    BUILD = "build"  # after each list build (the continuity equation re-sums n)
+    CALIBRATE = "calibrate"  # when the term measures the initial lattice (Term.measure)
+
+
+STAGE_KINDS = ("neighbours", "particles", "core")
+
+
 @dataclass(frozen=True)
 class Stage:
     """A kernel of a term's own in the step plan (kernels.passes makes it).
 
-    ``at``: where it runs: "start" (before the first kick, ``kind`` "particles": a moving body's
-    velocity), "drift" (it replaces the drift, ``kind`` "particles": the transport velocity),
-    "density" (instead of the density summation: the continuity equation), "after density" (the
-    walls' pressure), "end" (after the second kick, ``kind`` "particles": the solute's Euler step),
-    "build" (after each list build) or "calibrate" (when the term measures the initial lattice,
-    ``Term.measure``). ``kind``: "neighbours" (``hooks`` = select, begin, pair, finish, as
-    kernels.passes.neighbour_pass; ``out_dtype`` the element of its result array), "particles"
-    (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core" (``hooks`` = (name,):
-    one of the engine's kernels). ``halo``: the fields refreshed on halo copies after it. The
-    stages at the start and at the end, and those of the density up to its first neighbour pass,
-    join the step's per-particle kernels: the kick and drift, and the second kick (warpsph.engine)."""
+    ``at``: the step point where it runs (``At``). ``kind``: "neighbours" (``hooks`` = select,
+    begin, pair, finish, as kernels.passes.neighbour_pass; ``out_dtype`` the element of its result
+    array), "particles" (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core"
+    (``hooks`` = (name,): the engine's kernel of that name, warpsph.plan.CORE_KERNELS). ``halo``:
+    the fields refreshed on halo copies after it. Which stages join the step's per-particle
+    kernels is the plan's (warpsph.plan)."""
 
-    at: str
+    at: At
     name: str
     kind: str
     hooks: tuple
     halo: tuple = ()
     out_dtype: Any = float
+
+    def __post_init__(self):
+        if not isinstance(self.at, At):
+            raise ValueError(f"stage {self.name!r}: at = {self.at!r} is not a step point; allowed: "
+                             + ", ".join(f"At.{a.name}" for a in At))
+        if self.kind not in STAGE_KINDS:
+            raise ValueError(f"stage {self.name!r}: kind {self.kind!r} is not one of {', '.join(STAGE_KINDS)}")
 
 
 class Term:
@@ -95,7 +115,8 @@ class Term:
 
     name: ClassVar[str] = ""
     fields: ClassVar[tuple] = ()
-    requires: ClassVar[tuple] = ()
+    requires: ClassVar[tuple] = ()  # names of the terms it needs
+    conflicts: ClassVar[dict] = {}  # name of a term it cannot run beside -> why (one sentence)
     pair_noise: ClassVar[bool] = False  # draws the pair noise xi_ij (Philox) in the force pass
     Constants: ClassVar[Any] = None  # wp.struct type of the device constants, or None
 
@@ -128,21 +149,26 @@ class Term:
         """Change this term's device ``constants`` by the values measured on the initial lattice."""
 
 
-TERMS: dict = {}  # name -> term class, in registration order
+# the terms of warpsph in the order of their pair contributions to the force pass
+ORDER = ["pressure", "pairwise", "continuity", "viscosity", "walls", "random_stress", "diffusion", "random_flux",
+         "body_force", "transport_velocity", "shifting", "density_diffusion"]
+TERMS: dict = {}  # name -> term class
 
 
 def register(cls):
-    """Make the term class ``cls`` known to models (a class decorator); its place in the order of
-    registration is its place in the force pass."""
+    """Make the term class ``cls`` known to models (a class decorator); a name that ``ORDER`` does
+    not list (a plug-in's) takes the next place in the force pass."""
     if not cls.name or cls.name in TERMS and TERMS[cls.name] is not cls:
         raise ValueError(f"term {cls.__name__}: name {cls.name!r} is empty or taken by {TERMS.get(cls.name)}")
     TERMS[cls.name] = cls
+    if cls.name not in ORDER:
+        ORDER.append(cls.name)
     return cls
 
 
 def ordered(terms) -> tuple:
-    """``terms`` in registration order, each registered, none twice, each with what it requires."""
-    order = list(TERMS)
+    """``terms`` in ``ORDER``, each registered, none twice, each with what it requires and none
+    beside a term it conflicts with."""
     names = [t.name for t in terms]
     for t in terms:
         if TERMS.get(t.name) is not type(t):
@@ -151,11 +177,13 @@ def ordered(terms) -> tuple:
         for need in t.requires:
             if need not in names:
                 raise ParameterError(f"term {t.name!r} needs the term {need!r}, which the model does not list")
+        for other, why in t.conflicts.items():
+            if other in names:
+                raise ParameterError(f"terms {t.name!r} and {other!r} cannot run together: {why}")
     if len(set(names)) != len(names):
         raise ParameterError(f"a model lists a term twice: {', '.join(names)}")
-    return tuple(sorted(terms, key=lambda t: order.index(t.name)))
+    return tuple(sorted(terms, key=lambda t: ORDER.index(t.name)))
 
 
-# the terms of warpsph, registered in the order of their pair contributions
 from warpsph.terms import (pairwise, pressure, continuity, viscosity, walls, random_stress, diffusion,  # noqa: E402,F401
                            random_flux, body_force, transport_velocity, shifting, density_diffusion)

@@ -9,7 +9,7 @@ from typing import Any
 import warp as wp
 
 from warpsph.kernels.integrate import euler
-from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, shift_begin
 
 
@@ -64,6 +64,6 @@ class Continuity(Term):
 
     def stages(self, model) -> tuple:
         density = ("n", "rho", "p")
-        return (Stage("density", "euler", "particles", (continuity_euler,)),
-                Stage("density", "state", "core", ("state_from_n",), halo=density),
-                Stage("build", "summation", "core", ("density",), halo=density))
+        return (Stage(At.DENSITY, "euler", "particles", (continuity_euler,)),
+                Stage(At.DENSITY, "state", "core", ("state_from_n",), halo=density),
+                Stage(At.BUILD, "summation", "core", ("number_density",), halo=density))

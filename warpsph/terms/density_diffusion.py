@@ -45,6 +45,10 @@ class DensityDiffusion(Term):
     """A diffusion of the number density of strength ``delta`` in the continuity equation."""
 
     name = "density_diffusion"
+    conflicts = {"pairwise": "density diffusion does not hold the Laplace pressure jump at a fluid-fluid interface: "
+                             "with two fluids set delta = 0",
+                 "random_stress": "density diffusion damps density fluctuations that no noise balances: it cannot "
+                                  "run with kT > 0"}
     requires = ("continuity",)
     Constants = DensityDiffusionConstants
 
@@ -53,12 +57,6 @@ class DensityDiffusion(Term):
     def check(self, model):
         if not (math.isfinite(self.delta) and 0 < self.delta <= 1):
             raise ParameterError(f"parameter 'delta' = {self.delta!r} is not allowed: must be in (0, 1]")
-        if model.has("pairwise"):
-            raise ParameterError("density diffusion does not hold the Laplace pressure jump at a fluid-fluid "
-                                 "interface: with two fluids set delta = 0")
-        if model.has("random_stress"):
-            raise ParameterError("density diffusion damps density fluctuations that no noise balances: it cannot run "
-                                 "with kT > 0")
 
     def constants(self, model, device):
         f = model.fluid

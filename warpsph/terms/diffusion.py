@@ -12,7 +12,7 @@ import warp as wp
 from warpsph.kernels.fluid import pair_conductance
 from warpsph.kernels.integrate import euler
 from warpsph.params import ParameterError
-from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.viscosity import CFL_VISCOUS, ETA2
 
 
@@ -86,4 +86,4 @@ class Diffusion(Term):
                      begin=diffusion_begin, prepare=diffusion_conductance, pair=diffusion_pair, finish=diffusion_finish)
 
     def stages(self, model) -> tuple:
-        return (Stage("end", "euler", "particles", (solute_euler,)),)
+        return (Stage(At.END, "euler", "particles", (solute_euler,)),)

@@ -29,7 +29,7 @@ import warp as wp
 from warpsph.kernels.fluid import shifting_weight
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
-from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 SURFACE_COMPLETENESS = 0.97  # below this kernel sum a particle is within about r_c of a free surface
@@ -107,6 +107,10 @@ class Shifting(Term):
     """Particles drift at v + du, du down the gradient of their concentration (``coefficient`` A)."""
 
     name = "shifting"
+    conflicts = {"transport_velocity": "particle shifting and the transport velocity each set the particles' "
+                                       "drift: switch one off (parameter 'shifting' = 0, or 'transport' = 0)",
+                 "random_stress": "particle shifting moves particles outside the Hamiltonian dynamics that the "
+                                  "random stress keeps at kB T: it cannot run with kT > 0"}
     fields = (Field("shift", wp.vec3, "m s-1", "the shifting velocity du of the last force pass"), SHIFT_VELOCITY)
     Constants = ShiftingConstants
 
@@ -117,12 +121,6 @@ class Shifting(Term):
         if not (math.isfinite(self.coefficient) and 0 < self.coefficient <= 10):
             raise ParameterError(f"parameter 'shifting' (coefficient A) = {self.coefficient!r} is not allowed: "
                                  "must be in (0, 10]")
-        if model.has("transport_velocity"):
-            raise ParameterError("particle shifting and the transport velocity each set the particles' drift: switch "
-                                 "one off (parameter 'shifting' = 0, or 'transport' = 0)")
-        if model.has("random_stress"):
-            raise ParameterError("particle shifting moves particles outside the Hamiltonian dynamics that the random "
-                                 "stress keeps at kB T: it cannot run with kT > 0")
 
     def constants(self, model, device):
         f = model.fluid
@@ -148,4 +146,4 @@ class Shifting(Term):
                      finish=shifting_finish(free_surface))
 
     def stages(self, model) -> tuple:
-        return (Stage("drift", "drift", "particles", (shifting_drift,)),)
+        return (Stage(At.DRIFT, "drift", "particles", (shifting_drift,)),)

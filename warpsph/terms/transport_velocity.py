@@ -21,7 +21,7 @@ import math
 import warp as wp
 
 from warpsph.params import ParameterError
-from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 
@@ -59,6 +59,10 @@ class TransportVelocity(Term):
     """Particles drift with the transport velocity of a background pressure ``p_background``."""
 
     name = "transport_velocity"
+    conflicts = {"pairwise": "the transport velocity does not stop at a fluid-fluid interface (it would carry "
+                             "particles across): with two fluids use particle shifting (parameter 'shifting')",
+                 "random_stress": "the transport velocity shifts particles outside the Hamiltonian dynamics that the "
+                                  "random stress keeps at kB T: it cannot run with kT > 0"}
     fields = (Field("transport_acc", wp.vec3, "m s-2", "the background pressure's acceleration a_b of the last "
                     "force pass"), SHIFT_VELOCITY)
     Constants = TransportConstants
@@ -72,12 +76,6 @@ class TransportVelocity(Term):
     def check(self, model):
         if not (math.isfinite(self.p_background) and self.p_background > 0):
             raise ParameterError(f"parameter 'p_background' = {self.p_background!r} is not allowed: must be > 0")
-        if model.has("pairwise"):
-            raise ParameterError("the transport velocity does not stop at a fluid-fluid interface (it would carry "
-                                 "particles across): with two fluids use particle shifting (parameter 'shifting')")
-        if model.has("random_stress"):
-            raise ParameterError("the transport velocity shifts particles outside the Hamiltonian dynamics that the "
-                                 "random stress keeps at kB T: it cannot run with kT > 0")
 
     def constants(self, model, device):
         k = TransportConstants()
@@ -91,4 +89,4 @@ class TransportVelocity(Term):
         return Hooks(sums={"background": wp.vec3}, pair=background_pair, finish=background_finish)
 
     def stages(self, model) -> tuple:
-        return (Stage("drift", "drift", "particles", (transport_drift,)),)
+        return (Stage(At.DRIFT, "drift", "particles", (transport_drift,)),)

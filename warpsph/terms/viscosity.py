@@ -18,7 +18,7 @@ from warpsph.kernels.fluid import pair_friction, pair_viscosity
 from warpsph.kernels.passes import fluid_particles, neighbour_n
 from warpsph.kernels.smoothing import kernel_gradient
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Stage, Term, register
+from warpsph.terms import At, Hooks, Stage, Term, register
 
 CFL_VISCOUS = 0.125  # dt <= 0.125 h^2 / nu (Morris et al. 1997)
 ETA2 = 1e-4  # regulariser of 1 / r_ij^2: eta^2 = 1e-4 h^2 (eta = 0.01 h)
@@ -113,7 +113,7 @@ class Viscosity(Term):
         return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model)), pair=viscous_pair)
 
     def stages(self, model) -> tuple:
-        return (Stage("calibrate", "moment", "neighbours", (fluid_particles, moment_begin, moment_pair, moment_finish)),)
+        return (Stage(At.CALIBRATE, "moment", "neighbours", (fluid_particles, moment_begin, moment_pair, moment_finish)),)
 
     def measure(self, solver) -> dict:
         """The median over fluid particles of the viscous operator's second moment on the current

@@ -38,7 +38,7 @@ from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
 from warpsph.kernels.passes import neighbour_p, neighbour_v, solid_particles
 from warpsph.kernels.smoothing import kernel_value
-from warpsph.terms import Field, Hooks, Stage, Term, register
+from warpsph.terms import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
 
 WALL_DMIN = 0.01  # the smallest fluid-wall distance d_i of the ghost, in particle spacings (a floor against 1/0)
@@ -304,10 +304,10 @@ class Walls(Term):
 
     def stages(self, model) -> tuple:
         moving = self.moving()
-        stages = (Stage("after density", "pressure", "neighbours", wall_pressure_hooks(moving), halo=("p",)),)
+        stages = (Stage(At.AFTER_DENSITY, "pressure", "neighbours", wall_pressure_hooks(moving), halo=("p",)),)
         if moving:
-            stages += (Stage("start", "motion_for_drift", "particles", (velocity_for_drift,)),
-                       Stage("after density", "motion_for_force", "particles", (velocity_for_force,), halo=("v",)))
+            stages += (Stage(At.START, "motion_for_drift", "particles", (velocity_for_drift,)),
+                       Stage(At.AFTER_DENSITY, "motion_for_force", "particles", (velocity_for_force,), halo=("v",)))
         return stages
 
     def body_of(self, body_index: int) -> str:
