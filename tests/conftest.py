@@ -1,4 +1,6 @@
-"""Shared fixtures: every test that takes ``device`` runs on each available Warp device."""
+"""Shared fixtures: every test that takes ``device`` runs on each available Warp device; a CUDA
+device's runs are marked ``cuda`` (``-m "not cuda"`` leaves them out). The lanes (markers
+``slow``, ``mpi``, ``cuda``) are registered in pyproject.toml."""
 
 import pytest
 import warp as wp
@@ -9,6 +11,6 @@ wp.init()
 DEVICES = ["cpu"] + [str(d) for d in wp.get_cuda_devices()]
 
 
-@pytest.fixture(params=DEVICES)
+@pytest.fixture(params=[pytest.param(d, marks=pytest.mark.cuda if d.startswith("cuda") else ()) for d in DEVICES])
 def device(request):
     return request.param
