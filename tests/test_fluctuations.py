@@ -47,6 +47,7 @@ def test_equipartition_and_gaussian_velocities(dim, n_side, tmp_path):
     assert res["ks_p_value"] > 0.01  # Kolmogorov-Smirnov against N(0, kT/m) does not reject
 
 
+@pytest.mark.slow
 def test_transverse_modes_decay_at_nu_k2(tmp_path):
     # 12 x 12 box: tau = 1/(nu k1^2) = 3.65e-6 s; frames every tau/6 for 1100 tau. The estimator's
     # relative error is about sqrt(11/frames)/ (modes)^1/2 ~ 3%; the discrete operator's own
@@ -56,6 +57,7 @@ def test_transverse_modes_decay_at_nu_k2(tmp_path):
     assert np.all(np.abs(res["nu_fit"] / 1e-6 - 1.0) < 0.10)
 
 
+@pytest.mark.slow
 def test_concentration_structure_factor_is_flat(tmp_path):
     # dt = half the diffusive limit: explicit Euler inflates S_cc(k) by 1 / (1 - lambda(k) dt / 2),
     # lambda(k) ~ D k^2 the mode's decay rate: at dt = the limit that is +9% at the largest k

@@ -55,6 +55,7 @@ def relative(a, b):
     return float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("axis", ["x", "y"])
 def test_poiseuille_on_two_ranks_equals_one_rank(axis, tmp_path):
     # x: a periodic seam between the ranks, walls in both slabs; y: across the channel, a wall on each end rank
@@ -71,6 +72,7 @@ def test_poiseuille_on_two_ranks_equals_one_rank(axis, tmp_path):
         assert np.allclose(f["results/l2_error"][:], one.results["l2_error"], rtol=1e-4)
 
 
+@pytest.mark.mpi
 def test_random_stresses_do_not_depend_on_the_rank_count(tmp_path):
     one = run(get_scenario("thermal_box"), THERMAL, out_dir=str(tmp_path / "one"), **QUIET)
     other_seed = run(get_scenario("thermal_box"), {**THERMAL, "seed": "2"}, out_dir=str(tmp_path / "seed2"), **QUIET)
@@ -82,6 +84,7 @@ def test_random_stresses_do_not_depend_on_the_rank_count(tmp_path):
     assert relative(v1, frames(other_seed.path, "velocity")[-1]) > 0.5  # the velocities are the noise's
 
 
+@pytest.mark.mpi
 @pytest.mark.parametrize("name, overrides, axis", [
     ("poiseuille", {**POISEUILLE, "density": "continuity"}, "y"),  # a wall on each rank
     ("thermal_box", {"n_side": "12", "t_end": "1.25e-5", "frames": "4", "density": "continuity"}, "x"),  # 100 steps
@@ -119,6 +122,8 @@ def box_runs(tmp_path_factory):
     return root, resumed1
 
 
+@pytest.mark.mpi
+@pytest.mark.slow  # the box's five runs (box_runs): 16 s of CPU time
 def test_migration_conserves_particles_and_momentum(box_runs):
     root, _ = box_runs
     path = str(root / "full" / "box.h5")
@@ -139,6 +144,8 @@ def test_migration_conserves_particles_and_momentum(box_runs):
     assert drift < 1e-6  # pair forces across the slab edges are antisymmetric (float32 sums: ~1e-8)
 
 
+@pytest.mark.mpi
+@pytest.mark.slow
 def test_restart_from_two_ranks_on_one_and_two_ranks(box_runs):
     root, resumed1 = box_runs
     full = str(root / "full" / "box.h5")
@@ -155,6 +162,8 @@ def test_restart_from_two_ranks_on_one_and_two_ranks(box_runs):
     assert relative(frames(full, "velocity")[-1], half[-1]) > 1e-3  # it did move on after the stop
 
 
+@pytest.mark.mpi
+@pytest.mark.slow
 def test_restart_from_one_rank_on_two_ranks(box_runs):
     root, _ = box_runs
     d = relative(frames(str(root / "full" / "box.h5"), "velocity")[-1],
@@ -163,6 +172,7 @@ def test_restart_from_one_rank_on_two_ranks(box_runs):
     assert d < 1e-4  # float32 rounding amplified by the flow, as above
 
 
+@pytest.mark.mpi
 def test_ensemble_of_thermal_boxes(tmp_path):
     overrides = {"n_side": "8", "frames": "50"}
     out = mpi_run("thermal_box", overrides, tmp_path, "--ensemble", "4", launcher=False)  # --ranks 2 re-launches

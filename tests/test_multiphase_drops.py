@@ -23,11 +23,14 @@ def settled_angle(theta0: float, start: str, slip_length: float = 0.0) -> float:
     return sum(run["values"][-6:]) / 6
 
 
-@pytest.mark.parametrize("theta0, slip_length", [(60.0, 0.0), (120.0, 0.0), (60.0, 2e-5)],
-                         ids=["60", "120", "60-navier-slip-2dx"])
+@pytest.mark.slow
+@pytest.mark.parametrize("theta0, slip_length", [(120.0, 0.0), (60.0, 2e-5)], ids=["120", "60-navier-slip-2dx"])
 def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length):
     # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
-    # both sides of 90, with the contact line moving outward and inward. Without thermal motion
+    # both sides of 90, with the contact line moving outward and inward. The spreading block at 60
+    # on no-slip walls is the wall_drop scenario's default run (R = 12 dx, 72 across, 4000 steps),
+    # which tests/test_defaults.py runs against the same bound (this test ran it too, 64 across and
+    # 6000 steps: 59.7 on 23 Dec 2026, when the two cases here gave 124.6 and 57.9). Without thermal motion
     # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
     # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 62.1 and 121.5 (60.0
     # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit reads
@@ -41,6 +44,7 @@ def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length):
     assert abs(theta - theta0) < 5.0
 
 
+@pytest.mark.slow
 def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():
     # density ratio 1:10 (fluid b ten times lighter, its sound speed sqrt(10) higher, the time step
     # smaller): the drop stays stable and its pressure jump stays within 25% of sigma / R after
@@ -73,6 +77,7 @@ def test_relaxation_stops_at_its_wall_clock_limit():
     assert run["steps"][-1] == 10 * len(run["values"])
 
 
+@pytest.mark.slow
 def test_two_fluid_layers_under_gravity_stay_hydrostatic(tmp_path):
     # fluid a (rho0) below fluid b (rho0 / 2) between walls, g = 10 m/s^2 along -y, each particle
     # starting at the density of the continuum hydrostatic pressure: the pressure gradient in each

@@ -30,12 +30,14 @@ def slab_sigma(shape: str):
     return sigma, se
 
 
+@pytest.mark.slow
 def test_kirkwood_buff_surface_tension_gaussian_shape():
     # the 5%: measured 0.970 (h_int = 4.5 dx, 2D 24 x 48)
     sigma, se = slab_sigma("gaussian")
     assert abs(sigma - 1.0) < 0.05 and se < 0.01
 
 
+@pytest.mark.slow
 def test_kirkwood_buff_surface_tension_cosine_shape():
     # measured 1.10 once the mean pressure has settled (1.01 in the first 2000 steps; 0.79 at
     # h_int = 3 dx: the seed's quadrature error): the cosine shape orders the particles at the

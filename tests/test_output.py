@@ -98,6 +98,7 @@ def test_xdmf_opens_in_vtk_with_every_field(channel_run):
     assert np.allclose(vtk_v, v_last)  # the last frame's values, particle by particle
 
 
+@pytest.mark.slow
 def test_info_of_a_run_killed_mid_way_names_its_checkpoint(tmp_path):
     cmd = [sys.executable, "-P", "-m", "warpsph.cli", "run", "poiseuille", "--device", "cpu", "--out", str(tmp_path),
            "--set", "n_across=40", "--set", "mach=0.2", "--checkpoint-every", "200", "--quiet"]

@@ -40,6 +40,7 @@ def test_3d_taylor_green_at_re_100_loses_energy_at_its_viscous_rate(tmp_path, de
     assert np.all(np.abs(r["energy"] / r["energy"][0] / exact - 1) < 5e-3)
 
 
+@pytest.mark.slow
 def test_shifting_keeps_the_taylor_green_mode_at_re_100(tmp_path, device):
     plain = taylor_green(tmp_path / "plain", device, t_end=0.3, outputs=3, **PLAIN)
     shifted = taylor_green(tmp_path / "shifted", device, t_end=0.3, outputs=3, shifting=2.0, **LATTICE)
@@ -110,8 +111,8 @@ def test_density_diffusion_damps_the_density_noise(device):
     assert damped < 0.5 * plain
 
 
-@pytest.mark.parametrize("overrides", [{"shifting": 2.0}, {"density": "continuity", "delta": 0.1}],
-                         ids=["shifting", "delta"])
+@pytest.mark.parametrize("overrides", [pytest.param({"shifting": 2.0}, id="shifting", marks=pytest.mark.slow),
+                                       pytest.param({"density": "continuity", "delta": 0.1}, id="delta")])
 def test_poiseuille_startup_keeps_its_bounds_with_the_term_next_to_walls(overrides, tmp_path, device):
     res = run(get_scenario("poiseuille"), overrides, out_dir=str(tmp_path), device=device, quiet=True,
               log=lambda *_: None)
@@ -121,6 +122,7 @@ def test_poiseuille_startup_keeps_its_bounds_with_the_term_next_to_walls(overrid
     assert np.all(e < 0.02) and e[-1] < 0.0075, e
 
 
+@pytest.mark.slow
 def test_shifting_does_not_carry_particles_across_an_interface(device):
     from scipy.spatial import cKDTree
 

@@ -29,7 +29,7 @@ def errors(flow, overrides, tmp_path):
 
 
 @pytest.mark.parametrize("flow", ["poiseuille", "couette"])
-@pytest.mark.parametrize("ratio", [0.01, 0.1, 1.0])
+@pytest.mark.parametrize("ratio", [0.01, 0.1, pytest.param(1.0, marks=pytest.mark.slow)])
 def test_steady_slip_profiles(tmp_path, flow, ratio):
     # 20 across, after 12 decay times of the slowest mode: u = F/(2 nu) (y (H - y) + H l) and
     # u = U (y + l)/(H + 2 l) within 1e-3 (measured 1.4e-4 to 7.6e-4); no slip would be off by
@@ -69,6 +69,7 @@ def test_free_slip_walls_drag_nothing(tmp_path):
         run(get_scenario("poiseuille"), {"slip_length": math.inf}, out_dir=str(tmp_path), device="cpu", quiet=True)
 
 
+@pytest.mark.slow
 def test_3d_slip_channel_gives_the_2d_profile(tmp_path):
     # l / H = 0.1, 10 across, steady: 3.5e-4 (3D) and 4.9e-4 (2D) against the profile (the issue's
     # bound is 1% at 20 across, the slip-channels study; here about six times the measured)

@@ -119,6 +119,7 @@ def test_no_slip_is_exact_off_the_lattice(tmp_path):
     assert res.results["l2_error"] < 2e-4
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("slip, n_R", [(0.0, 8), (0.1, 12)], ids=["no-slip", "slip-0.1R"])
 def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
     # steady flow along a pipe of radius R = n_R dx (3D, a concave wall cut across the lattice)
@@ -162,6 +163,7 @@ def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
     assert res.results["l2_error"] < 1e-2 and abs(res.results["flux_ratio"] - 1) < 1e-2
 
 
+@pytest.mark.slow
 def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
     # 20 per diameter to t = 4000 s: K = 30.23 against Sangani and Acrivos's 30.30 (-0.2%), U
     # steady to 5e-4 over the last tenth, the force on the cylinder 0.9955 rho F (L^2 - pi a^2)
@@ -177,6 +179,7 @@ def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
         assert abs(f["parameters"].attrs["porosity"] / f["parameters"].attrs["geometric_porosity"] - 1) < 2e-3
 
 
+@pytest.mark.slow
 def test_galilean_invariance_with_moving_cylinders(tmp_path):
     # the start-up at 20 per diameter to t = 600 s, fixed and with cylinders and fluid moving at
     # V = 8e-6 m/s (2 U) along y: the superficial velocity along x and the drag agree to 1%

@@ -16,6 +16,8 @@ import pytest
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
+pytestmark = pytest.mark.slow  # each run 8 to 17 s of CPU time
+
 
 def layers(results, walls) -> dict:
     """Layer name -> (T / kT, error), averaged over the components."""
