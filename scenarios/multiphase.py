@@ -4,13 +4,27 @@
 fluid b: two flat interfaces normal to y, the Kirkwood-Buff set-up sigma = (L_y/2)<P_yy - P_xx>.
 Strengths s_ab come from sigma and theta0 (warpsph.multiphase); the equation of state carries a
 background pressure equal and opposite to the bulk pressure of the pairwise force, so the
-initial lattice starts near equilibrium.
+initial lattice starts near equilibrium. The pressure tensor of a stored frame is the virial of
+a solver set to that frame's particles (``frame_stresses``).
 
 ``drop``: a square (cube) of fluid a relaxing to a circular (spherical) drop in fluid b, periodic.
 ``wall_drop``: a block of fluid a on the bottom of two solid walls (fluid b elsewhere), periodic
 along x (and z), spreading or beading up to the static contact angle theta0.
 ``layers``: fluid a below fluid b between two solid walls, under gravity along -y: hydrostatic,
 dP/dy = -rho_k g in each layer.
+
+Each default is a validated setting (docs/multiphase.md) and its check takes that study's bound:
+the slab (gaussian shape, 870 steps) sigma_KB within 5% of sigma (15% with ``shape = cosine``,
+which settles after about 2500 steps: ``--set shape=cosine --set t_out=0.04,0.045,0.05``); the
+layers dP/dy within 1% of -rho g at each output. Two defaults are the studies' runs cut short
+(each takes about a minute on one CPU core). ``wall_drop``: the contact-angles-r12 study's drop
+at theta0 = 60 (R = 12 dx, from a block, with the random stress that frees the contact line) to
+4000 of its 6000 steps, the mean angle of the last fifth within 5 degrees of theta0 (the study's
+stored series at this setting: 59 +- 1 over steps 3400-4000); the study's length is
+``--set t_out=0.0275,0.055,0.0825``. ``drop``: the young-laplace study's R = 10 dx drop to 4070
+steps of its 80000, where the jump still rings with the box's sound waves (its stored series
+settle only after about 36000): the mean over the second half within 5% of sigma / R plus three
+standard errors of that mean; the study's length is ``--set t_out=0.6,0.7,0.8,0.9,1,1.1``.
 """
 
 import math
@@ -18,9 +32,11 @@ import numpy as np
 
 from warpsph.multiphase import pairwise_strengths
 from warpsph.model import Fluid, Model, Phase
-from warpsph.params import Param, output_times
+from warpsph.params import Param, ParameterError, output_times
 from warpsph.geometry import Body, HalfSpace, lattice
-from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.measure import block_mean, contact_angle, laplace_jump
+from warpsph.run import start
+from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.pairwise import Pairwise
@@ -44,10 +60,11 @@ PARAMS = {
                    "scene's velocity scale, which sets the sound speed)", low=0.0, low_open=True),
     "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
                     high=179.999),
-    "shape": Param("cosine", "", "pairwise-force shape function", choices=("cosine", "gaussian")),
+    "shape": Param("gaussian", "", "pairwise-force shape function (gaussian: the shape of every two-phase study; "
+                   "cosine: the slab's other)", choices=("gaussian", "cosine")),
     "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing (the lattice sums of the "
                            "pairwise energy match the seed's integrals to 1% at 4.5, 21% low at 3)", low=1.0, high=9.0),
-    "t_out": output_times((1e-3,)),
+    "t_out": output_times(tuple(round(k * 1e-3, 6) for k in range(1, 13))),  # 870 steps
 }
 
 
@@ -89,6 +106,64 @@ def slab_setup(p: dict) -> Setup:
     domain = Domain(lo=(0.0, 0.0, 0.0), hi=(side_x, side_y, side_x if dim == 3 else 0.0),
                     periodic=(True, True, dim == 3))
     return Setup(particles={"x": x, "phase": phase}, model=two_fluids(p), domain=domain, t_out=p["t_out"], dt=p["dt"])
+
+
+def frame_stresses(setup: Setup, frames, indices) -> list:
+    """Solver.particle_stress [J] (per particle, in id order) at each stored frame of ``indices``:
+    the frame's positions, velocities and number densities (which a density summation recomputes)
+    on a solver of the run's set-up, calibrated on its initial lattice as the run was, on the run's
+    device; the density and pressure follow from them, as in the run's step."""
+    solver = start(setup, str(frames["parameters"].attrs["device"]))
+    s, dim = solver.state, setup.model.fluid.dim
+    g = frames["particles/all"]
+    out = []
+    for k in indices:
+        pid = s.pid.numpy()
+        for name, stored in (("x", "position"), ("v", "velocity")):
+            host = np.zeros((s.count, 3), dtype=np.float32)
+            host[:, :dim] = g[f"{stored}/value"][k][pid]
+            getattr(s, name).assign(host)
+        s.n.assign(g["number_density/value"][k][pid].astype(np.float32))
+        solver.build_neighbours(sort=False)
+        solver.derive_state()
+        stress = np.empty((s.count, dim))
+        stress[pid] = solver.particle_stress()
+        out.append(stress)
+    return out
+
+
+def second_half(times) -> np.ndarray:
+    """Indices of the stored frames at t >= t_end / 2 (t > 0): the settled part of a run."""
+    return np.nonzero((times >= times[-1] / 2) & (times > 0))[0]
+
+
+def slab_analyse(p, frames) -> dict:
+    """The Kirkwood-Buff surface tension over the prescribed sigma at each stored time of the second
+    half of the run (P = the sum of the particle stresses / box volume, P_N = P_yy, P_T the mean of
+    the other components), and its mean with the standard error."""
+    times = frames["particles/all/position/time"][:]
+    later = second_half(times)
+    dim, side_y = p["dim"], p["n_y"] * p["dx"]
+    volume = side_y * (p["n_x"] * p["dx"]) ** (dim - 1)
+    ratios = []
+    for stress in frame_stresses(slab_setup(p), frames, later):
+        pressure = stress.sum(axis=0) / volume
+        # Kirkwood-Buff, two interfaces: sigma = (L_y / 2) <P_N - P_T>
+        ratios.append(0.5 * side_y * (pressure[1] - np.delete(pressure, 1).mean()) / p["sigma"])
+    ratios = np.array(ratios)
+    return {"time": times[later], "sigma_over_prescribed": ratios, "mean_sigma_over_prescribed": float(ratios.mean()),
+            "sigma_error": float(ratios.std() / math.sqrt(len(ratios)))}
+
+
+SLAB_BOUNDS = {"gaussian": 0.05, "cosine": 0.15}  # docs/multiphase.md, the slab-shapes row: 5% (15%)
+
+
+def slab_check(p, results):
+    """sigma_KB against the prescribed sigma, the slab-shapes study's bound for the shape."""
+    return [Check(f"|sigma_KB / sigma - 1|, sigma_KB the Kirkwood-Buff integral (L_y / 2) <P_N - P_T> over "
+                  f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s ({p['shape']} shape)",
+                  abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUNDS[p["shape"]],
+                  f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}")]
 
 
 def between_walls(p: dict, model: Model, fluid_phase) -> Setup:
@@ -133,6 +208,37 @@ def wall_drop_setup(p: dict) -> Setup:
     return between_walls(p, two_fluids(p, walls=True), block)
 
 
+def wall_drop_analyse(p, frames) -> dict:
+    """The contact angle [degrees] at each stored time after the start (warpsph.measure.contact_angle:
+    a circle fit to the a-b interface above the layer h_int next to the bottom wall, cut with the
+    wall; NaN where no interface is left to fit) and its mean over the last fifth of those times."""
+    g = frames["particles/all"]
+    times = g["position/time"][:]
+    later = np.nonzero(times > 0)[0]
+    dx, side = p["dx"], p["n_x"] * p["dx"]
+    angles = []
+    for k in later:
+        try:
+            angles.append(contact_angle(g["position/value"][k], g["species/value"][k], FLUID_A, FLUID_B, dx, 0.0,
+                                        p["h_int_over_dx"] * dx, side))
+        except ValueError:  # the drop spread flat or left the wall
+            angles.append(math.nan)
+    angles = np.array(angles)
+    return {"time": times[later], "theta": angles, "settled_theta": float(angles[-max(len(angles) // 5, 1):].mean())}
+
+
+CONTACT_ANGLE_BOUND = 5.0  # degrees; docs/multiphase.md, the thermal contact-angle rows
+
+
+def wall_drop_check(p, results):
+    """The settled angle against Young's law's theta0 (a pinned contact line, kT = 0, stops short)."""
+    t = results["time"]
+    first = t[-max(len(t) // 5, 1)]
+    return [Check(f"|theta - theta0| [degrees], theta the contact angle's mean over t = {first:g} ... {t[-1]:g} s",
+                  abs(results["settled_theta"] - p["theta0"]), CONTACT_ANGLE_BOUND,
+                  f"Young's law, the static angle theta0 = {p['theta0']:g} degrees")]
+
+
 def layers_setup(p: dict) -> Setup:
     """Fluid a fills y < fraction H, fluid b (density_ratio rho_a) the rest, each particle at the
     density of the hydrostatic pressure P(y) = g int_y^H rho dy' (the equation of state inverted):
@@ -171,14 +277,70 @@ def layers_analyse(p, frames) -> dict:
     return {"time": times[times > 0], "gradient_over_rho_g": ratios, "mean_gradient_over_rho_g": ratios.mean(axis=0)}
 
 
+HYDROSTATIC_BOUND = 0.01  # tests/test_multiphase_drops.py: 1% at every output; a body force missing from the
+# walls' pressure, or the wrong density in it, is off by 10% or more
+
+
+def layers_check(p, results):
+    """Each layer's gradient at every stored time against hydrostatics."""
+    t = ", ".join(f"{x:g}" for x in results["time"])
+    return [Check(f"largest |dP/dy / (-rho g) - 1| in layer {name} at t = {t} s",
+                  float(np.max(np.abs(results["gradient_over_rho_g"][:, k] - 1))), HYDROSTATIC_BOUND,
+                  f"hydrostatics, dP/dy = -rho_{name} g")
+            for k, name in enumerate("ab")]
+
+
 def drop_setup(p: dict) -> Setup:
-    """A square of fluid a (side 2 R, R = drop_radius) in the middle of the box, in fluid b."""
+    """A square (cube) of fluid a of the area (volume) of the disk (ball) of radius R = drop_radius
+    in the middle of a square (cubic) box, in fluid b."""
+    side = p["n_x"] * p["dx"]
+    if p["n_y"] != p["n_x"]:
+        raise ParameterError(f"parameter 'n_y' = {p['n_y']} is not allowed: the drop's box is square (cubic); "
+                             f"allowed: n_y = n_x = {p['n_x']}")
+    if not 2 * (p["drop_radius"] + p["h_int_over_dx"] * p["dx"]) < side:
+        raise ParameterError(f"parameter 'drop_radius' = {p['drop_radius']:g} m is not allowed: the drop and its "
+                             f"interface, 2 (R + h_int), must fit in the box of side {side:g} m; allowed: "
+                             f"drop_radius < {side / 2 - p['h_int_over_dx'] * p['dx']:g} m")
     s = slab_setup(p)
     x = s.particles["x"]
     centre = np.array([p["n_x"], p["n_y"], p["n_x"]])[:p["dim"]] * p["dx"] / 2
     inside = np.all(np.abs(x[:, :p["dim"]] - centre) < p["drop_radius"] * math.sqrt(math.pi) / 2, axis=1)
     s.particles["phase"] = np.where(inside, FLUID_A, FLUID_B)  # the square has the area of the circle
     return s
+
+
+def drop_analyse(p, frames) -> dict:
+    """The Laplace jump dp [Pa] and equivalent radius R [m] (warpsph.measure.laplace_jump, the band
+    h_int + 2 dx around the interface left out) at each stored time of the second half of the run,
+    dp R / ((d - 1) sigma), and its mean with the standard error of 10 block means (the jump rings
+    with the box's sound waves)."""
+    g = frames["particles/all"]
+    times = g["position/time"][:]
+    later = second_half(times)
+    dim, dx = p["dim"], p["dx"]
+    ratios = []
+    for k, stress in zip(later, frame_stresses(drop_setup(p), frames, later)):
+        dp, radius = laplace_jump(g["position/value"][k], g["species/value"][k], g["number_density/value"][k], stress,
+                                  dim, dx, (p["h_int_over_dx"] + 2) * dx, p["n_x"] * dx)
+        ratios.append(dp * radius / ((dim - 1) * p["sigma"]))  # Young-Laplace: dp = (d - 1) sigma / R
+    ratios = np.array(ratios)
+    mean, error = block_mean(ratios, blocks=min(10, len(ratios))) if len(ratios) > 1 else (ratios.mean(), math.nan)
+    return {"time": times[later], "laplace_ratio": ratios, "mean_laplace_ratio": float(mean),
+            "laplace_error": float(error)}
+
+
+YOUNG_LAPLACE_BOUND = 0.05  # docs/multiphase.md, the young-laplace row: 5%
+
+
+def drop_check(p, results):
+    """The mean jump against Young-Laplace: within the young-laplace study's 5% plus three standard
+    errors of the mean (the jump rings with the box's sound waves until long after the default's
+    end: docs/multiphase.md, drops at rest)."""
+    t, error = results["time"], results["laplace_error"]
+    bound = YOUNG_LAPLACE_BOUND + (3 * error if math.isfinite(error) else 0.0)
+    return [Check(f"|dp R / ((d - 1) sigma) - 1|, dp the drop's Laplace jump, mean over t = {t[0]:g} ... {t[-1]:g} s "
+                  f"(bound: 5% + 3 standard errors of {error:.3g})", abs(results["mean_laplace_ratio"] - 1), bound,
+                  "Young-Laplace, dp = sigma / R (2D), 2 sigma / R (3D)")]
 
 
 START_ASPECT = {"film": 2.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
@@ -189,9 +351,19 @@ WALLS = {**PARAMS, "kT": Param(0.0, "J", "thermal energy of the random stress (0
          "slip_length": Param(0.0, "m", "Navier slip length of both walls (0: no slip, inf: free slip)", low=0.0,
                               infinite=True)}
 WALL_DROP_PARAMS = {**WALLS, "start": Param("block", "", "starting shape of the drop", choices=tuple(START_ASPECT)),
+                    "theta0": Param(60.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0,
+                                    low_open=True, high=179.999),
                     "n_x": Param(72, "", "particles along x (and z in 3D)", low=4, high=4096),
+                    "n_y": Param(28, "", "fluid particles between the walls", low=8, high=4096),
                     "drop_radius": Param(1.2e-4, "m", "radius of the half-disk (half-ball) of the drop's area (volume)",
-                                         low=0.0, low_open=True)}
+                                         low=0.0, low_open=True),
+                    "nu": Param(1e-7, "m^2/s", "kinematic viscosity (Ohnesorge number ~0.1: docs/multiphase.md, "
+                                "drops at rest)", low=0.0, low_open=True),
+                    "kT": Param(6.13e-13, "J", "thermal energy of the random stress (0: none); the default, a thermal "
+                                "speed (kB T / m)^(1/2) of 0.1 the capillary speed at the default sigma and dx, frees "
+                                "the contact line, which pins without it", low=0.0),
+                    "seed": Param(1, "", "seed of the random stress", low=0),
+                    "t_out": output_times(tuple(round(k * 2.75e-3, 7) for k in range(1, 21)))}  # 4000 steps
 LAYERS_PARAMS = {**WALLS, "n_x": Param(12, "", "particles along x (and z in 3D)", low=4, high=4096),
                  "n_y": Param(80, "", "fluid particles between the walls", low=8, high=4096),
                  "fraction": Param(0.5, "", "height of the layer of fluid a / the gap", low=0.0, low_open=True, high=1.0),
@@ -202,11 +374,19 @@ LAYERS_PARAMS = {**WALLS, "n_x": Param(12, "", "particles along x (and z in 3D)"
                  # (they start in the continuum equilibrium, not the discrete one) dies out in 3 ms
                  "nu": Param(3e-5, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
                  "t_out": output_times((0.004, 0.005, 0.006))}
-SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup)
-DROP = Scenario("drop", "a square of fluid a relaxing to a circular (2D) or spherical drop in fluid b",
-                {**PARAMS, "drop_radius": Param(1.2e-4, "m", "radius of the drop once round", low=0.0, low_open=True)},
-                drop_setup)
+DROP_PARAMS = {**PARAMS, "n_x": Param(60, "", "particles along x and y (and z in 3D): a square (cubic) box", low=4,
+                                       high=4096),
+               "n_y": Param(60, "", "particles along y (= n_x)", low=8, high=4096),
+               "drop_radius": Param(1e-4, "m", "radius of the drop once round", low=0.0, low_open=True),
+               "nu": Param(1e-7, "m^2/s", "kinematic viscosity (Ohnesorge number ~0.1: docs/multiphase.md, drops at "
+                           "rest)", low=0.0, low_open=True),
+               # 4070 steps; outputs every 25 steps over the second half, where the jump is measured
+               "t_out": output_times(tuple(round(0.028 + k * 3.5e-4, 7) for k in range(81)))}
+SLAB = Scenario("slab", "periodic slab of fluid a in fluid b: two flat PF-SPH interfaces", PARAMS, slab_setup,
+                slab_analyse, slab_check)
+DROP = Scenario("drop", "a square of fluid a relaxing to a circular (2D) or spherical drop in fluid b", DROP_PARAMS,
+                drop_setup, drop_analyse, drop_check)
 WALL_DROP = Scenario("wall_drop", "a block of fluid a on a solid wall settling to the static contact angle theta0",
-                     WALL_DROP_PARAMS, wall_drop_setup)
+                     WALL_DROP_PARAMS, wall_drop_setup, wall_drop_analyse, wall_drop_check)
 LAYERS = Scenario("layers", "fluid a below fluid b between walls, under gravity: hydrostatic in each layer",
-                  LAYERS_PARAMS, layers_setup, layers_analyse)
+                  LAYERS_PARAMS, layers_setup, layers_analyse, layers_check)

@@ -83,8 +83,8 @@ def test_two_fluid_layers_under_gravity_stay_hydrostatic(tmp_path):
     # starting at the density of the continuum hydrostatic pressure: the pressure gradient in each
     # layer (a least-squares line away from the walls and the interface, against its mean density)
     # stays within 1% of rho g at every output once the layers' ringing has died out (measured
-    # 1.0004 / 0.9987 at 4, 5 and 6 ms). A body force missing from the wall pressure, or the
-    # wrong density in it, is off by 10% or more
+    # 0.9994 ... 1.0002 / 1.0034 at 4, 5 and 6 ms; the cosine shape: 1.0003 / 0.9991 ... 1.002).
+    # A body force missing from the wall pressure, or the wrong density in it, is off by 10% or more
     res = run(get_scenario("layers"), {}, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
     ratio = res.results["gradient_over_rho_g"]
     print(f"\nlayers under gravity, dP/dy / (-rho g) in layer a, b at t = {res.results['time']}: {ratio.tolist()}")

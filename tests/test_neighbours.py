@@ -149,7 +149,7 @@ def test_the_drifts_flags_make_the_checks_that_moved_beyond_makes():
 
 
 @pytest.mark.parametrize("name,overrides", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}),
-                                            ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24})])
+                                            ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24, "shape": "cosine"})])
 def test_cluster_lists_give_the_same_forces(name, overrides):
     # Shared lists change only the order of the pair sums: n and a agree to float32 rounding. n is
     # a sum of positive terms (1e-5 relative, ~100 terms of 6e-8 each); a is a sum of pressure and
