@@ -21,6 +21,17 @@ rho F (L^d - V_solid), without the mean gradient's buoyancy G V_solid, so K take
 times lower at every c (the cylinder-array study, 20 particles per diameter, c = 0.05, 0.1257 and
 0.2: 15.60, 30.46 and 51.84 against the tables' 15.56, 30.30 and 51.53 with L^2; 14.82, 26.63 and
 41.47 with L^2 - pi a^2).
+
+Each default is a validated setting (docs/solids-and-slip.md) and its check takes that study's
+bound: ``cylinder_array`` the cylinder-array study's 20 per diameter at Mach 0.05 to t = 6000 s,
+K within 2% of Sangani and Acrivos (with kB T, the layers around the cylinder within 3% of kB T);
+``disc_pack`` the disc-pack study's 10 per radius, to t = 2.1 s (U 0.07% below its value at the
+study's 3 s: ``--set t_end=3`` runs the study's), k within 1% of the study's (``--set
+force=7.5e-9`` is its Darcy check); ``sphere_array`` a reduced array, 12 per diameter to t = 4000 s
+(a minute on one CPU core; the sphere-array study's 16 and 20 per diameter to 5000 s take 6 and 19
+minutes there: ``--set n_diameter=16 --set t_end=5000``), K within 3% of Zick and Homsy: this
+default measured 4.311 (+0.45%; 4.304 to 5000 s, 4.370 at 10 per diameter; the study's 4.278 and
+4.258 at 16 and 20).
 """
 
 import math
@@ -33,7 +44,7 @@ from warpsph.kernels.smoothing import get_kernel
 from warpsph.measure import block_mean, layer_temperatures
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param, ParameterError
-from warpsph.scenario import COMMON, Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.random_stress import RandomStress
@@ -66,10 +77,17 @@ FLOW = {
 }
 ARRAY = {**FLOW, "cell": Param(0.1, "m", "side L of the periodic cell", low=0.0, low_open=True),
          "n_diameter": Param(20, "", "particles per diameter (L / dx is rounded to a whole number)", low=4, high=1024)}
-CYLINDERS = {**ARRAY, "radius": Param(0.02, "m", "cylinder radius a", low=0.0, low_open=True)}
+CYLINDERS = {**ARRAY, "radius": Param(0.02, "m", "cylinder radius a", low=0.0, low_open=True),
+             "mach": Param(0.05, "", "velocity scale / sound speed, as the porous flows' (0.05, the cylinder-array "
+                           "study's: at 0.1 U still drifts by a few 1e-3 over the last tenth)", low=0.0, low_open=True,
+                           high=0.3),
+             "t_end": Param(6000.0, "s", "simulated time (U steady to 1e-3 over the last tenth)", low=0.0,
+                            low_open=True)}
 SPHERES = {**ARRAY, "radius": Param(0.031018, "m", "sphere radius a (0.031018 L: solid fraction 0.125)", low=0.0,
                                     low_open=True),
-           "force": Param(1.5e-8, "m/s^2", "body force along x", low=0.0, low_open=True)}
+           "force": Param(1.5e-8, "m/s^2", "body force along x", low=0.0, low_open=True),
+           "n_diameter": Param(12, "", "particles per diameter (L / dx is rounded to a whole number)", low=4, high=1024),
+           "t_end": Param(4000.0, "s", "simulated time", low=0.0, low_open=True)}
 PACK = {**FLOW, "n_discs": Param(50, "", "discs in the periodic cell", low=1, high=100000),
         "solid_fraction": Param(0.5, "", "area of the discs / area of the cell", low=0.0, low_open=True, high=0.6),
         "radius": Param(1e-3, "m", "mean disc radius R", low=0.0, low_open=True),
@@ -78,7 +96,8 @@ PACK = {**FLOW, "n_discs": Param(50, "", "discs in the periodic cell", low=1, hi
                      low_open=True),
         "n_radius": Param(10, "", "particles per mean radius R", low=2, high=1024),
         "pack_seed": Param(1, "", "seed of the random sequential addition", low=0),
-        "t_end": Param(3.0, "s", "simulated time (the mean flow relaxes at about 4 /s)", low=0.0, low_open=True)}
+        "t_end": Param(2.1, "s", "simulated time (the mean flow relaxes at about 4 /s: at 2.1 s U is 0.07% below its "
+                       "value at 3 s, the disc-pack study's end)", low=0.0, low_open=True)}
 
 
 def periodic_medium(p: dict, *, dim: int, length: float, dx: float, shapes: dict, v_max: float,
@@ -238,6 +257,28 @@ def thermal_layers(p, frames, *, centre, length: float, dx: float) -> dict:
     return {"layer_temperature": mean, "layer_error": error}
 
 
+SANGANI_ACRIVOS_BOUND = 0.02  # docs/solids-and-slip.md, the cylinder-array row: 2% (0.5% at 20 per diameter)
+THERMAL_BOUND = 0.03  # docs/channels.md, the thermal-walls row around the cylinders: 3% of kB T
+
+
+def drag_check(p, results, bound: float, reference: str) -> Check:
+    """K against the reference's drag coefficient."""
+    return Check(f"|K / K_ref - 1|, K = {results['K']:.4g} at t = {results['time'][-1]:g} s, "
+                 f"{p['n_diameter']} per diameter", abs(results["K"] / results["K_reference"] - 1), bound,
+                 f"{reference}, K_ref = {results['K_reference']:.4g}")
+
+
+def cylinder_array_check(p, results):
+    """K against Sangani and Acrivos where a force drives the flow; with kB T, the temperature of
+    the layers around the cylinder against equipartition."""
+    checks = [drag_check(p, results, SANGANI_ACRIVOS_BOUND, "Sangani and Acrivos (1982)")] if p["force"] > 0 else []
+    if p["kT"] > 0:
+        worst = float(np.max(np.abs(results["layer_temperature"] - 1)))
+        checks.append(Check(f"largest |m <v_a^2> / kB T - 1| of the first {THERMAL_LAYERS} layers around the "
+                            "cylinder and beyond, each component", worst, THERMAL_BOUND, "equipartition, m <v_a^2> = kB T"))
+    return checks
+
+
 def sphere_array_analyse(p, frames) -> dict:
     L, _ = array_cell(p)
     out = flow_through(p, frames, length=L, dim=3)
@@ -247,13 +288,40 @@ def sphere_array_analyse(p, frames) -> dict:
     return out
 
 
+ZICK_HOMSY_BOUND = 0.03  # docs/solids-and-slip.md, the sphere-array row: 3%
+
+
+def sphere_array_check(p, results):
+    return [drag_check(p, results, ZICK_HOMSY_BOUND, "Zick and Homsy (1982)")]
+
+
 def disc_pack_analyse(p, frames) -> dict:
     return flow_through(p, frames, length=float(frames["particles/all/box/edges/value"][0][0]), dim=2)
 
 
+# k [m^2] of the default pack at n_radius = 10 and 14, t_end = 3 s, F = 1.5e-8 m/s^2 (the disc-pack study,
+# docs/figures/disc-pack.cpu.json; the H200's agree to 2e-6); the parameters free of it: F, nu and rho0
+# (Darcy, Stokes flow), the speed (Galilean invariance), the run's length and outputs, and n_radius, the key
+STORED_PERMEABILITY = {10: 6.676487510996291e-08, 14: 6.725502377236126e-08}
+DARCY_FREE = ("force", "nu", "rho0", "speed", "t_end", "frames", "dt", "n_radius")
+DARCY_BOUND = 0.01  # docs/solids-and-slip.md, the disc-pack row: k at F / 2 within 1% of k at F
+
+
+def disc_pack_check(p, results):
+    """The permeability against the disc-pack study's at the same resolution (Darcy: at any force
+    F); a pack or resolution the study did not run has no stored value, and no check."""
+    stored = STORED_PERMEABILITY.get(p["n_radius"])
+    if stored is None or any(p[name] != spec.default for name, spec in PACK.items() if name not in DARCY_FREE):
+        return []
+    k = results["permeability"]
+    return [Check(f"|k / k_study - 1|, k = nu U / F = {k:.4g} m^2 at t = {results['time'][-1]:g} s, {p['n_radius']} "
+                  "per radius", abs(k / stored - 1), DARCY_BOUND,
+                  f"Darcy: the disc-pack study's k = {stored:.4g} m^2 (F = 1.5e-8 m/s^2, t = 3 s)")]
+
+
 CYLINDER_ARRAY = Scenario("cylinder_array", "Stokes flow through a square array of cylinders (Sangani and Acrivos "
-                          "1982)", CYLINDERS, cylinder_array_setup, cylinder_array_analyse)
+                          "1982)", CYLINDERS, cylinder_array_setup, cylinder_array_analyse, cylinder_array_check)
 SPHERE_ARRAY = Scenario("sphere_array", "Stokes flow through a simple cubic array of spheres (Zick and Homsy 1982)",
-                        SPHERES, sphere_array_setup, sphere_array_analyse)
+                        SPHERES, sphere_array_setup, sphere_array_analyse, sphere_array_check)
 DISC_PACK = Scenario("disc_pack", "Darcy flow through a random pack of polydisperse discs", PACK, disc_pack_setup,
-                     disc_pack_analyse)
+                     disc_pack_analyse, disc_pack_check)

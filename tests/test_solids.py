@@ -165,11 +165,11 @@ def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
 
 @pytest.mark.slow
 def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
-    # 20 per diameter to t = 4000 s: K = 30.23 against Sangani and Acrivos's 30.30 (-0.2%), U
+    # 20 per diameter to t = 4000 s at Mach 0.1: K = 30.23 against Sangani and Acrivos's 30.30 (-0.2%), U
     # steady to 5e-4 over the last tenth, the force on the cylinder 0.9955 rho F (L^2 - pi a^2)
     # (the masses follow the lattice's number density, 0.35% above 1/dx^2); the porosity of the
     # particles 0.8736 against 0.8743
-    res = quiet_run(get_scenario("cylinder_array"), {"n_diameter": 20, "t_end": 4000.0}, tmp_path)
+    res = quiet_run(get_scenario("cylinder_array"), {"n_diameter": 20, "t_end": 4000.0, "mach": 0.1}, tmp_path)
     r = res.results
     assert abs(r["K"] / r["K_reference"] - 1) < 0.02
     assert abs(r["U_change_last_tenth"]) < 1e-3 and abs(r["drag_over_rho_F_V"] - 1) < 0.01
@@ -183,8 +183,9 @@ def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
 def test_galilean_invariance_with_moving_cylinders(tmp_path):
     # the start-up at 20 per diameter to t = 600 s, fixed and with cylinders and fluid moving at
     # V = 8e-6 m/s (2 U) along y: the superficial velocity along x and the drag agree to 1%
-    fixed = quiet_run(get_scenario("cylinder_array"), {"t_end": 600.0, "frames": 10}, tmp_path / "fixed").results
-    moving = quiet_run(get_scenario("cylinder_array"), {"t_end": 600.0, "frames": 10, "speed": 8e-6},
+    fixed = quiet_run(get_scenario("cylinder_array"), {"t_end": 600.0, "frames": 10, "mach": 0.1},
+                      tmp_path / "fixed").results
+    moving = quiet_run(get_scenario("cylinder_array"), {"t_end": 600.0, "frames": 10, "mach": 0.1, "speed": 8e-6},
                        tmp_path / "moving").results
     assert np.allclose(moving["superficial_velocity"][1:], fixed["superficial_velocity"][1:], rtol=1e-2)
     assert abs(moving["drag_over_rho_F_V"] / fixed["drag_over_rho_F_V"] - 1) < 1e-2

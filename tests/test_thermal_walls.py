@@ -50,7 +50,7 @@ def test_channel_at_rest_stays_at_kT_next_to_both_walls(tmp_path, overrides):
 
 
 def test_fluid_around_the_cylinders_stays_at_kT(tmp_path):
-    over = {"force": 0.0, "kT": 4.11e-21, "transport": 0.0, "t_end": 1500.0, "frames": 600}
+    over = {"force": 0.0, "kT": 4.11e-21, "transport": 0.0, "t_end": 1500.0, "frames": 600, "mach": 0.1}
     r = run(get_scenario("cylinder_array"), over, out_dir=str(tmp_path), device="cpu", quiet=True,
             log=lambda *_: None).results
     t, e = r["layer_temperature"], r["layer_error"]

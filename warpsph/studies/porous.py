@@ -217,7 +217,7 @@ def thermal_walls(table: dict, device: str, log=print, slip_ratio: float = 0.0):
     cases = {"channel_2d": ("thermal_channel", dict(walls)),
              "channel_3d": ("thermal_channel", {"dim": 3, "n_across": 10, "n_along": 8, "frames": 400, **walls}),
              "cylinders": ("cylinder_array", {"force": 0.0, "kT": 4.11e-21, "transport": 0.0, "t_end": 1500.0,
-                                              "frames": 600, "slip_length": slip_ratio * radius})}
+                                              "frames": 600, "mach": 0.1, "slip_length": slip_ratio * radius})}
     for name, (scenario, overrides) in cases.items():
         r = table[name] = run_case(scenario, overrides, device, log)
         values = {k: np.asarray(v) for k, v in r.items() if k.endswith("temperature")}

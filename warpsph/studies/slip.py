@@ -205,8 +205,8 @@ def slip_cylinders(table: dict, device: str, log=print, ratios=(0.0, 0.001, 0.03
     cases += [(n, ratio) for n in resolutions[1:] for ratio in tuple(second) + free_slip]
     table.update(radius=a)
     for n, ratio in cases:
-        r = run_case("cylinder_array", {"n_diameter": n, "t_end": t_end, "frames": frames, "slip_length": ratio * a},
-                     device, log)
+        r = run_case("cylinder_array", {"n_diameter": n, "t_end": t_end, "frames": frames, "slip_length": ratio * a,
+                                        "mach": 0.1}, device, log)
         table.setdefault("runs", {}).setdefault(str(n), {})[str(ratio)] = r
         log(f"cylinders, {n} per diameter, l / a = {ratio}: K = {k_mean(r):.3f} from the mean U of the second half "
             f"(spread {r['U_second_half_spread']:.1%}; {r['K']:.3f} at the end); {r['wall_s']:.0f} s")
