@@ -49,11 +49,11 @@ RUNS = {
     "drop-ratio-0.1": ("drop", {"shape": "gaussian", "n_x": 40, "n_y": 40, "density_ratio": 0.1, "nu": 1e-7,
                                 "drop_radius": 8e-5, "t_out": "1e-4"}, []),
     "wall-drop-thermal": ("wall_drop", {"shape": "gaussian", "n_x": 48, "n_y": 24, "drop_radius": 8e-5,
-                                        "kT": 1e-19, "nu": 1e-7, "t_out": "2e-4"}, []),
+                                        "kT": 1e-19, "nu": 1e-7, "theta0": 90.0, "seed": 0, "t_out": "2e-4"}, []),
     "taylor-green-shifting-delta-20": ("taylor_green", {**TG_QUINTIC, "density": "continuity", "method": "shifting",
                                                         "shifting": 1.5, "delta": 0.1}, []),
     "taylor-green-transport-20": ("taylor_green", {**TG_QUINTIC, "method": "transport", "transport": 1.0}, []),
-    "cylinder-array-transport-10": ("cylinder_array", {"n_diameter": 10, "t_end": 100, "frames": 10}, []),
+    "cylinder-array-transport-10": ("cylinder_array", {"n_diameter": 10, "mach": 0.1, "t_end": 100, "frames": 10}, []),
     "poiseuille-2-ranks-x": ("poiseuille", {"n_across": 20, "t_out": "0.01,0.02"}, ["--ranks", "2", "--split-axis", "x"]),
     "thermal-box-2-ranks": ("thermal_box", {"n_side": 12, "t_end": 2e-5, "frames": 4}, ["--ranks", "2"]),
 }

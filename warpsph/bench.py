@@ -30,6 +30,8 @@ from warpsph.state import State
 from warpsph.terms.random_stress import RandomStress
 
 GRAPH = {"reorder": True, "graph": True}
+# the two-phase variants' slab: the cosine shape, pairwise forces within 3 dx, h = dx
+SLAB_3DX = {"shape": "cosine", "h_over_dx": 1.0, "h_int_over_dx": 3.0}
 # the Taylor-Green variants' vortex: on the unperturbed lattice, quintic kernel at h = dx, with the continuity equation
 TG_LATTICE = {"kernel": "quintic", "h_over_dx": 1.0, "perturb": 0.0, "density": "continuity"}
 # name -> (Solver options, scenario, scenario overrides, terms added to the scenario's); all with a support of 3 dx
@@ -47,8 +49,7 @@ VARIANTS = {
     "cluster16+continuity+graph": ({**GRAPH, "cluster": 16}, "box", {"density": "continuity"}, ()),
     # list-free: the passes visit the particles of the cells around each particle (no list in memory)
     "cells+continuity+graph": ({**GRAPH, "search": "cells"}, "box", {"density": "continuity"}, ()),
-    "cells+noise+two-phase+graph": ({**GRAPH, "search": "cells"}, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0},
-                                    (RandomStress(kT=4.11e-21),)),
+    "cells+noise+two-phase+graph": ({**GRAPH, "search": "cells"}, "slab", SLAB_3DX, (RandomStress(kT=4.11e-21),)),
     # the regularisation terms (warpsph.terms.shifting, transport_velocity, density_diffusion) on the fast path,
     # against the same flow without them: the Taylor-Green vortex at Re = 100
     "tg+continuity+graph": (GRAPH, "taylor_green", {**TG_LATTICE, "method": "wcsph"}, ()),
@@ -61,7 +62,7 @@ VARIANTS = {
                                              {**TG_LATTICE, "method": "shifting", "shifting": 2.0}, ()),
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, ()),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
-    "noise+two-phase+graph": (GRAPH, "slab", {"h_over_dx": 1.0, "h_int_over_dx": 3.0}, (RandomStress(kT=4.11e-21),)),
+    "noise+two-phase+graph": (GRAPH, "slab", SLAB_3DX, (RandomStress(kT=4.11e-21),)),
 }
 
 
@@ -306,12 +307,14 @@ def bench_solids(*, device, n_diameter: int = 80, steps: int = 200, repeats: int
     return table
 
 
+# a member of the wall-drop ensemble: 72 x 32, a drop of 1.2e-4 m at 90 degrees, cosine shape, nu = 1e-6, kB T 1e-15 J
+WALL_DROP_MEMBER = {"kT": 1e-15, "shape": "cosine", "theta0": 90.0, "n_y": 32, "nu": 1e-6, "drop_radius": 1.2e-4}
 # batched ensembles against one large system of the same terms: (scenario, member overrides, the large
 # system's overrides as a function of the member count: about as many particles)
 ENSEMBLES = {
     "thermal_box": ("thermal_box", {"n_side": 64}, lambda k: {"n_side": round(64 * k ** 0.5)}),
-    "wall_drop": ("wall_drop", {"kT": 1e-15}, lambda k: {"kT": 1e-15, "n_x": 72 * k // 4, "n_y": 32 * 4,
-                                                           "drop_radius": 4 * 1.2e-4}),
+    "wall_drop": ("wall_drop", WALL_DROP_MEMBER, lambda k: {**WALL_DROP_MEMBER, "n_x": 72 * k // 4, "n_y": 32 * 4,
+                                                             "drop_radius": 4 * 1.2e-4}),
 }
 
 
