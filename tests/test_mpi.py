@@ -72,6 +72,29 @@ def test_poiseuille_on_two_ranks_equals_one_rank(axis, tmp_path):
         assert np.allclose(f["results/l2_error"][:], one.results["l2_error"], rtol=1e-4)
 
 
+@pytest.mark.parametrize("name, overrides, bound", [("poiseuille", POISEUILLE, 1e-5), ("box", BOX, 1e-4)],
+                         ids=["walls", "periodic"])
+def test_one_slab_in_this_process_is_the_run_on_the_device(name, overrides, bound, tmp_path):
+    # warpsph.parallel.halo on one rank, MPI.COMM_SELF in the test's own process (no mpirun): the
+    # slab along y between Poiseuille's walls has no neighbours; the box's periodic slab is its own
+    # neighbour across the seam, its halo the periodic images it sends itself at every list build
+    # (the particles cross the seam: 132 steps at v_rms dt ~ 1 dx). The same pairs summed in
+    # another order: float32 rounding, measured 1.1e-7 (Poiseuille) and 1.0e-5 (the box, whose flow
+    # amplifies it: 1 against 2 ranks 1.6e-5, test_restart_from_two_ranks_on_one_and_two_ranks);
+    # a halo short of the list radius leaves the seam's particles without neighbours, O(1) off
+    from mpi4py import MPI
+
+    one = run(get_scenario(name), overrides, out_dir=str(tmp_path / "device"), **QUIET)
+    slab = run(get_scenario(name), overrides, out_dir=str(tmp_path / "slab"), comm=MPI.COMM_SELF, **QUIET)
+    assert slab.steps == one.steps
+    axis = "y" if name == "poiseuille" else "x"  # the longest
+    with h5py.File(slab.path) as f:
+        assert f["parameters"].attrs["ranks"] == 1 and f["parameters"].attrs["split_axis"] == axis
+        assert np.array_equal(f["particles/all/id/value"][-1], np.arange(len(one.final["pid"])))
+    assert relative(frames(one.path, "velocity"), frames(slab.path, "velocity")) < bound
+    assert relative(frames(one.path, "position"), frames(slab.path, "position")) < 1e-6
+
+
 @pytest.mark.mpi
 def test_random_stresses_do_not_depend_on_the_rank_count(tmp_path):
     one = run(get_scenario("thermal_box"), THERMAL, out_dir=str(tmp_path / "one"), **QUIET)
