@@ -33,7 +33,7 @@ def test_square_converges_at_second_order_in_h(case):
     # fixed Delta/h = 2/3: the seed's integral error C1 h^2 (measured orders: Dirichlet 2.10, 2.14;
     # Neumann with mirror ghosts 2.05, 2.10)
     n = np.array([10, 20, 40])
-    e = np.array([l2(case=case, geometry="square", n_across=k) for k in n])
+    e = np.array([l2(case=case, geometry="square", n_across=int(k)) for k in n])  # a parameter takes a Python int
     order = -np.polyfit(np.log(n), np.log(e), 1)[0]
     print(f"\n{case} square: errors {e}, order {order:.2f}")
     assert 1.8 <= order <= 2.2
