@@ -8,7 +8,8 @@ import numpy as np
 from warpsph.model import Fluid, Model
 from warpsph.params import Param, output_times
 from warpsph.geometry import lattice
-from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms
+from warpsph.scenario import Check, Scenario, Setup
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.solver import Domain
 
 BOX = {  # what every periodic box shares

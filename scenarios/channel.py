@@ -22,7 +22,8 @@ from warpsph.geometry import Body, HalfSpace
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param, ParameterError, output_times
-from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.random_stress import RandomStress

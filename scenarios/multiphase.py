@@ -36,7 +36,8 @@ from warpsph.params import Param, ParameterError, output_times
 from warpsph.geometry import Body, HalfSpace, lattice
 from warpsph.measure import block_mean, contact_angle, laplace_jump
 from warpsph.run import start
-from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.pairwise import Pairwise

@@ -36,7 +36,8 @@ from warpsph.analytic import shear_amplitude
 from warpsph.geometry import lattice
 from warpsph.model import Fluid, Model
 from warpsph.params import Param, ParameterError
-from warpsph.scenario import COMMON, Check, Scenario, Setup, fluid_terms
+from warpsph.scenario import Check, Scenario, Setup
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.solver import Domain
 from warpsph.terms.transport_velocity import TransportVelocity
 

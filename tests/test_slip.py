@@ -13,7 +13,8 @@ from warpsph.geometry import Body, Box, HalfSpace, Shape
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import ParameterError
 from warpsph.run import run
-from warpsph.scenario import Scenario, Setup, fluid_terms, solid_and_fluid
+from warpsph.scenario import Scenario, Setup, solid_and_fluid
+from warpsph.terms.common import fluid_terms
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.channel import POISEUILLE
 from warpsph.solver import Domain

@@ -138,7 +138,7 @@ def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
 
     def setup(p):
         from warpsph.model import Fluid, Phase
-        from warpsph.scenario import fluid_terms
+        from warpsph.terms.common import fluid_terms
         from warpsph.terms.body_force import BodyForce
 
         domain = Domain(lo=(0, 0, 0), hi=(side, side, length), periodic=(False, False, True))

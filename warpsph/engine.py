@@ -33,7 +33,6 @@ from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, n
                                     particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import RoundKeys, pair_noise, round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
-from warpsph.params import ParameterError
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
 
@@ -194,10 +193,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
 
     begins, prepares, pairs, finishes, virials = (hooks_of(kind) for kind in ("begin", "prepare", "pair", "finish",
                                                                               "virial"))
-    pressure = model.term("pressure")
-    if pressure is None:
-        raise ParameterError("a fluid model needs the pressure term (warpsph.terms.pressure.Pressure)")
-    state_of_n = pressure.equation_of_state()
+    state_of_n = model.equation_of_state()
 
     @wp.func(module=module, name="force_begin")
     def force_begin(i: int, s: Any, m: Any, c: Any):
@@ -254,8 +250,8 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     def virial_finish(o: Any, i: int, s: Any, m: Any, c: Any, out: Any):
         out[i] = o.virial
 
-    walls = model.term("walls")
-    reaction = walls.reaction() if walls is not None else None  # the wall friction's share (warpsph.terms.walls)
+    boundary = model.boundary  # the term of the solid bodies (warpsph.terms.Boundary), or None
+    reaction = boundary.reaction() if boundary is not None else None
 
     @wp.func(module=module, name="solid_force_begin")
     def solid_force_begin(i: int, s: Any, m: Any, c: Any):
@@ -267,8 +263,8 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         if m.phase_solid[s.phase[j]] == 0:
             before = force_begin(j, s, m, c)
             f = force_pair(force_begin(j, s, m, c), j, i, -r_ij, r, s, m, c)
-            # its pair forces, and its share of j's wall friction, -gamma_ij (1 + d_j / d_i) (v_j - v_ref,ij)
-            # times the cap on j's rate (warpsph.terms.walls)
+            # its pair forces, and the boundary's reaction beyond them (the walls: its share of j's wall
+            # friction, -gamma_ij (1 + d_j / d_i) (v_j - v_ref,ij) times the cap on j's rate)
             o -= (f.acc - before.acc) * s.mass[j] + (f.force - before.force) + wp.static(reaction)(f, before, j, s)
         return o
 
@@ -339,4 +335,4 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                                                                      name="joined_halves")),
                    clock=particles("clock", integrate.next_step), stages=tuple(stages),
                    solid_force=neighbours("solid_force", solid_particles, solid_force_begin, solid_force_pair,
-                                          solid_force_finish) if model.has("walls") else None)
+                                          solid_force_finish) if boundary is not None else None)

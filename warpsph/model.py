@@ -19,7 +19,7 @@ from warpsph.kernels.philox import seed_key, seed_round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
 from warpsph.plan import StepPlan
-from warpsph.terms import Field, ordered
+from warpsph.terms import Boundary, Field, ordered
 
 SPEED_MARGIN = 1.5  # particles up to this many times v_max stay inside the Verlet skin between checks
 
@@ -101,6 +101,11 @@ class Model:
         fields = [f for t in self.terms for f in t.fields] + ([MEMBER] if self.batched else [])
         self.fields = merge_fields(CORE_FIELDS, fields)
         self.plan = StepPlan.of(self)  # what a step runs (warpsph.plan)
+        boundaries = [t for t in self.terms if isinstance(t, Boundary)]
+        if len(boundaries) > 1:
+            raise ParameterError(f"terms {', '.join(repr(t.name) for t in boundaries)} are each a boundary of solid "
+                                 "bodies; a model may have one")
+        self.boundary = boundaries[0] if boundaries else None  # the term that holds the solid bodies (terms.Boundary)
 
     @property
     def members(self) -> int:
@@ -131,6 +136,24 @@ class Model:
 
     def has(self, name: str) -> bool:
         return self.term(name) is not None
+
+    def equation_of_state(self):
+        """The ``@wp.func`` (i, s, m) that sets rho_i and P_i from n_i (``Term.equation_of_state``)."""
+        closing = [f for f in (t.equation_of_state() for t in self.terms) if f is not None]
+        if len(closing) != 1:
+            raise ParameterError(f"a fluid model needs one term with an equation of state (the pressure, "
+                                 f"warpsph.terms.pressure.Pressure); got {len(closing)}")
+        return closing[0]
+
+    def inputs(self, term) -> dict:
+        """The inputs ``term`` declares (``Term.inputs``: name -> "term.parameter"), each the value of
+        that parameter of the listed term, or None where the model does not list it."""
+        out = {}
+        for name, source in term.inputs.items():
+            other, parameter = source.split(".")
+            found = self.term(other)
+            out[name] = None if found is None else getattr(found, parameter)
+        return out
 
     def replace(self, *, fluid=None, terms=None) -> "Model":
         """A model with another fluid or other terms."""

@@ -297,8 +297,8 @@ def earlier_results(name: str, dirs, restart) -> list:
 
 def lower_estimate(scenario, params: dict, members: int, search: str) -> memory.Estimate:
     """Less than a run of ``scenario`` needs, from its parameters alone (before its set-up is
-    built; ``Scenario.count``, with the parameters of scenario.COMMON): the core fields, x and v
-    in the set-up, two frames."""
+    built; ``Scenario.count``, with the parameters of warpsph.terms.common.COMMON): the core
+    fields, x and v in the set-up, two frames."""
     count = scenario.count(params) * members
     radius = get_kernel(params["kernel"]).support(params["h_over_dx"]) * (1 + SKIN)
     return memory.estimate(count=count, dim=params["dim"], radius=radius, fields=CORE_FIELDS, frames=2,
@@ -468,16 +468,16 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
                 write_checkpoint(ckpt, host, step=step, time=t, parameters=p, meta=m)
         return hosts
 
-    walls = model.term("walls")
+    boundary = model.boundary  # the term of the solid bodies (warpsph.terms.Boundary), or None
 
     def frame(step, t):
         hosts = gather([f.name for f in outputs], wrap=True)
-        bodies = solver.body_forces() if walls is not None and walls.bodies else None
+        bodies = solver.body_forces() if boundary is not None and boundary.bodies else None
         if rank == 0:
             for k, writer in enumerate(writers):
                 writer.write_frame(step, t, hosts[k])
                 if bodies is not None:
-                    writer.write_bodies(step, t, [b.name for b in walls.bodies], bodies[k])
+                    writer.write_bodies(step, t, [b.name for b in boundary.bodies], bodies[k])
 
     def set_status(status, **values):
         for writer, ckpt in zip(writers, ckpts):

@@ -405,8 +405,8 @@ class Solver:
         its start, which a model with bodies moving in time needs (their velocities are set before
         each step)."""
         every, trigger = self.list_schedule(dt)
-        walls = self.model.term("walls")
-        moving = walls is not None and walls.moving()
+        boundary = self.model.boundary
+        moving = boundary is not None and boundary.moves_in_time()
         if moving and time is None:
             raise ValueError("Solver.advance: bodies move in time, so the time of the first step is needed")
         self.set_clock(dt, first_step)
@@ -428,7 +428,7 @@ class Solver:
             if self._segments is None:
                 self._record()
             if moving:
-                walls.set_motion(self.constants.walls, time + k * dt, dt)
+                boundary.control(getattr(self.constants, boundary.name), time + k * dt, dt)
             look = (step + 1) % every == 0  # the next step checks the list: read the drift's flags of this one
             self._run_step(read_flags=look, joined=joined)
             joined = True
@@ -451,12 +451,13 @@ class Solver:
             if self.member is not None:
                 k = int(self.member.numpy()[index])
                 pid = f"{pid} of member {k} (seed {self.model.seeds[k]})"
-            walls = self.model.term("walls")
-            if code == FAULT_LEFT_DOMAIN and walls is not None:
+            boundary = self.model.boundary
+            if code == FAULT_LEFT_DOMAIN and boundary is not None:
                 host = self.part.gather(self, ["pid", "body"])
-                if host is not None and host["body"][host["pid"] == pid][0] >= 0:
-                    raise InstabilityError(f"unstable at step {step}: body {walls.body_of(host['body'][host['pid'] == pid][0])!r} "
-                                           "left the domain along a non-periodic axis")
+                body = host["body"][host["pid"] == pid][0] if host is not None else -1
+                if body >= 0:
+                    raise InstabilityError(f"unstable at step {step}: body {boundary.body_name(body)!r} left the "
+                                           "domain along a non-periodic axis")
             raise InstabilityError(f"unstable at step {step}: particle {pid}: {FAULT_NAMES[code]}")
 
     # --- diagnostics ------------------------------------------------------------------------------
@@ -474,12 +475,12 @@ class Solver:
         return (kinetic + virial.numpy().astype(np.float64))[:, :self.model.fluid.dim]
 
     def body_forces(self) -> list | None:
-        """The force [N] and torque [N m] the fluid exerts on each body (model with walls), from the
+        """The force [N] and torque [N m] the fluid exerts on each body (a model with a boundary), from the
         pair forces of the last step's force pass (its noise included) at the current state: per
         member (one for a run alone), {"force": (bodies, 3), "torque": (bodies, 3)}, the torque
         about the centroid of the body's particles (minimum images about its first particle).
         None on ranks other than 0."""
-        walls = self.model.term("walls")
+        bodies = len(self.model.boundary.bodies)
         dt, step = self._clock
         self.set_clock(dt or 0.0, (step or 0) - 1)
         self._launch(self.kernels.solid_force, neighbours=True)
@@ -491,8 +492,8 @@ class Solver:
         period = np.where(self.domain.periodic, np.asarray(self.domain.hi) - np.asarray(self.domain.lo), 0.0)
         out = []
         for k in range(self.model.members):
-            force, torque = np.zeros((len(walls.bodies), 3)), np.zeros((len(walls.bodies), 3))
-            for b in range(len(walls.bodies)):
+            force, torque = np.zeros((bodies, 3)), np.zeros((bodies, 3))
+            for b in range(bodies):
                 mine = (host["body"] == b) & (member == k)
                 if not mine.any():
                     continue

@@ -9,10 +9,15 @@ engine needs to know about it:
   (checkpointed, sent with halos) and which travel with the halo at each step;
 - ``requires``: the terms it cannot act without (the random stress: the viscosity), and
   ``conflicts``: the terms it cannot run beside, each with the reason (checked once, ``ordered``);
+- ``inputs``: the parameters of other terms it reads (``Model.inputs``: None where that term is
+  not listed); a term reads no other term's parameters but these;
 - ``check``, ``dt_limits``, ``constants``: its input checks, its time-step limits and its device
   constants, from the model it is part of;
 - ``hooks``: the ``@wp.func`` pieces it adds to the force pass (``Hooks``), and ``stages``: the
   kernels of its own it adds to the step (``Stage``, at a step point ``At``).
+
+A ``Boundary`` is a term that holds the model's solid bodies (walls, a membrane): the engine, the
+solver and the run loop reach them through its protocol alone.
 
 A term is one registration (``register``). ``ORDER`` is the order of the terms' pair
 contributions in the force pass; a term registered from outside (a plug-in) comes after those it
@@ -23,6 +28,8 @@ is not compiled, and costs nothing. What a model's step runs is its plan (warpsp
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, ClassVar
+
+import warp as wp
 
 from warpsph.params import ParameterError
 
@@ -117,6 +124,7 @@ class Term:
     fields: ClassVar[tuple] = ()
     requires: ClassVar[tuple] = ()  # names of the terms it needs
     conflicts: ClassVar[dict] = {}  # name of a term it cannot run beside -> why (one sentence)
+    inputs: ClassVar[dict] = {}  # its name for an input -> "term.parameter" of another term (Model.inputs)
     pair_noise: ClassVar[bool] = False  # draws the pair noise xi_ij (Philox) in the force pass
     Constants: ClassVar[Any] = None  # wp.struct type of the device constants, or None
 
@@ -141,12 +149,63 @@ class Term:
     def stages(self, model) -> tuple:
         return ()
 
+    def equation_of_state(self):
+        """The ``@wp.func`` (i, s, m) that sets rho_i and P_i from n_i, of the one term that closes
+        the fluid (the pressure); None for the others."""
+        return None
+
     def measure(self, solver) -> dict:
         """Values measured on the initial lattice for ``calibrate`` (by name)."""
         return {}
 
     def calibrate(self, constants, model, values: dict):
         """Change this term's device ``constants`` by the values measured on the initial lattice."""
+
+
+# the fields of a boundary's solid particles that the solver reads (Solver.body_forces, faults)
+BODY = Field("body", wp.int32, "", "a solid particle's body (index into the boundary's bodies; -1 for fluid)",
+             output="body")
+SOLID_FORCE = Field("solid_force", wp.vec3, "N", "the fluid's force on a solid particle (Solver.body_forces)",
+                    primary=False)
+
+
+class Boundary(Term):
+    """A term that holds the model's solid bodies (one at most a model), and the protocol through
+    which the engine, the solver and the run loop reach them. Beyond a term's declarations (its
+    ``view`` hook says how a fluid particle sees a solid neighbour), a boundary has:
+
+    - ``bodies``: objects with a ``name``, indexed by the particles' ``BODY`` field; its fields
+      include ``BODY`` and ``SOLID_FORCE``;
+    - ``reaction()``: ``@wp.func reaction(after, before, j, s) -> wp.vec3``, the force [N] on a
+      solid particle from fluid neighbour j beyond the pair forces of the force pass: ``after``
+      and ``before`` are j's running sums with and without that solid particle (the engine's
+      solid-force pass sums, per solid particle, minus each fluid neighbour's pair force, and this);
+    - ``moves_in_time()`` and ``control(constants, t, dt)``: the per-step control, which the solver
+      calls before each step from t to t + dt [s] where the bodies move in time (their velocities
+      and accelerations in the boundary's device ``constants``);
+    - ``body_name(index)``: the name of a body, for faults and output (``Solver.body_forces``: the
+      force and torque on each body, which the run loop writes).
+    """
+
+    bodies: tuple = ()
+
+    def reaction(self):
+        return no_reaction
+
+    def moves_in_time(self) -> bool:
+        return False
+
+    def control(self, constants, t: float, dt: float):
+        """Set the bodies' motion for the step from t to t + dt [s] in the device ``constants``."""
+
+    def body_name(self, index: int) -> str:
+        return self.bodies[index].name if 0 <= index < len(self.bodies) else f"#{index}"
+
+
+@wp.func
+def no_reaction(after: Any, before: Any, j: int, s: Any):
+    """A boundary whose force on the fluid is all in the pair forces."""
+    return wp.vec3(0.0)
 
 
 # the terms of warpsph in the order of their pair contributions to the force pass

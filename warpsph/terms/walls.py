@@ -38,7 +38,7 @@ from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
 from warpsph.kernels.passes import neighbour_p, neighbour_v, solid_particles
 from warpsph.kernels.smoothing import kernel_value
-from warpsph.terms import At, Field, Hooks, Stage, Term, register
+from warpsph.terms import BODY, SOLID_FORCE, At, Boundary, Field, Hooks, Stage, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
 
 WALL_DMIN = 0.01  # the smallest fluid-wall distance d_i of the ghost, in particle spacings (a floor against 1/0)
@@ -53,6 +53,7 @@ class WallConstants:
     nu: float  # kinematic viscosity [m^2/s] (the ghost's curvature)
     body_motion: wp.array2d(dtype=wp.vec3)  # rows DRIFT, END, ACCELERATION; a column per body [m/s, m/s^2]
     body_inv_slip: wp.array(dtype=float)  # per body: 1 / l, l the Navier slip length [1/m] (0: free slip)
+    kT: float  # thermal energy kB T [J] of the friction's noise (the random stress's; 0 without it)
 
 
 @cache
@@ -146,7 +147,7 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
             noise = wp.sqrt(cap) * o.wall_noise
             if wp.static(slip):
                 noise += wp.sqrt(cap_t) * o.wall_noise_t
-            o.acc += (wp.sqrt(2.0 * m.random_stress.kT / dt) * o.inv_mi) * noise
+            o.acc += (wp.sqrt(2.0 * m.walls.kT / dt) * o.inv_mi) * noise
         return o
 
     return Hooks(sums=sums, pair_fields=pair_fields, view=view, prepare=prepare, pair=pair, finish=finish)
@@ -233,26 +234,25 @@ def velocity_for_force(i: int, s: Any, m: Any, c: Any):
 
 @register
 @dataclass(frozen=True)
-class Walls(Term):
+class Walls(Boundary):
     """Solids of particles (phases with ``solid``), no-slip or Navier walls; ``bodies``:
-    warpsph.geometry.Body, indexed by the particles' ``body`` field."""
+    warpsph.geometry.Body, indexed by the particles' ``body`` field. Its inputs: the body force g
+    and the viscosity nu (the ghost's curvature), and the random stress's kT (the friction's noise)."""
 
     name = "walls"
     requires = ("viscosity",)
+    inputs = {"g": "body_force.g", "nu": "viscosity.nu", "kT": "random_stress.kT"}
     FIELDS = (Field("wall_normal", wp.vec3, "", "a solid particle's unit outward normal (into the fluid)"),
               Field("wall_cap", wp.vec2, "", "the factors (at most 1) the rate caps put on a fluid particle's wall "
                     "friction in the last force pass, normal and tangential (Solver.body_forces)", primary=False),
               Field("wall_depth", float, "m", "a solid particle's distance below its body's surface"),
-              Field("body", wp.int32, "", "a solid particle's body (index into the walls' bodies; -1 for fluid)",
-                    output="body"),
-              Field("solid_force", wp.vec3, "N", "the fluid's force on a solid particle (Solver.body_forces)",
-                    primary=False))
+              BODY, SOLID_FORCE)
     Constants = WallConstants
 
     bodies: tuple = ()
 
     def key(self, model) -> tuple:
-        return (self.moving(), model.has("random_stress"), self.slipping())
+        return (self.moves_in_time(), thermal(model, self), self.slipping())
 
     @property
     def fields(self) -> tuple:
@@ -262,23 +262,24 @@ class Walls(Term):
         """Some body has a Navier slip length."""
         return any(b.slip > 0 for b in self.bodies)
 
-    def moving(self) -> bool:
+    def moves_in_time(self) -> bool:
         """Some body's velocity is a function of time."""
         return any(b.moves_in_time() for b in self.bodies)
 
     def constants(self, model, device):
         k = WallConstants()
+        inputs = model.inputs(self)
         k.dmin = WALL_DMIN * model.fluid.dx
-        body = model.term("body_force")
-        k.g = wp.vec3(*(body.g if body is not None else (0.0, 0.0, 0.0)))
-        k.nu = model.term("viscosity").nu
+        k.g = wp.vec3(*(inputs["g"] if inputs["g"] is not None else (0.0, 0.0, 0.0)))
+        k.nu = inputs["nu"]
+        k.kT = inputs["kT"] or 0.0
         k.body_motion = wp.zeros((3, max(len(self.bodies), 1)), dtype=wp.vec3, device=device)
         k.body_inv_slip = wp.array([inverse_slip(b.slip) for b in self.bodies] or [0.0], dtype=float, device=device)
         if self.bodies:
-            self.set_motion(k, 0.0, 0.0)
+            self.control(k, 0.0, 0.0)
         return k
 
-    def set_motion(self, k: WallConstants, t: float, dt: float):
+    def control(self, k: WallConstants, t: float, dt: float):
         """The bodies' velocities for the step from t to t + dt [s] (mid-step, end) and their
         accelerations at its end (centred differences of the velocity over dt / 2)."""
         h = max(dt, 1e-300) / 2
@@ -296,19 +297,21 @@ class Walls(Term):
         return {}
 
     def hooks(self, model) -> Hooks:
-        return friction_hooks(self.moving(), model.has("random_stress"), self.slipping())
+        return friction_hooks(self.moves_in_time(), thermal(model, self), self.slipping())
 
     def reaction(self):
         """The wall friction's share of the force on a solid particle (warpsph.engine's solid_force)."""
         return friction_reaction(self.slipping())
 
     def stages(self, model) -> tuple:
-        moving = self.moving()
+        moving = self.moves_in_time()
         stages = (Stage(At.AFTER_DENSITY, "pressure", "neighbours", wall_pressure_hooks(moving), halo=("p",)),)
         if moving:
             stages += (Stage(At.START, "motion_for_drift", "particles", (velocity_for_drift,)),
                        Stage(At.AFTER_DENSITY, "motion_for_force", "particles", (velocity_for_force,), halo=("v",)))
         return stages
 
-    def body_of(self, body_index: int) -> str:
-        return self.bodies[body_index].name if 0 <= body_index < len(self.bodies) else f"#{body_index}"
+
+def thermal(model, walls) -> bool:
+    """The walls' friction draws noise: the model has a kT (its random stress)."""
+    return model.inputs(walls)["kT"] is not None
