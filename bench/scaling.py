@@ -24,11 +24,11 @@ def worker(args):
     """One timing on the ranks of this mpirun; rank 0 prints 'RESULT ranks particles s/step'."""
     import warp as wp
 
+    from warpsph.domain import Domain
     from warpsph.parallel.launch import world
     from warpsph.params import resolve
     from warpsph.run import choose_dt, start
     from warpsph.scenarios import get_scenario
-    from warpsph.solver import Domain
 
     wp.config.quiet = True
     wp.config.log_level = wp.LOG_WARNING

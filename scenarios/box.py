@@ -5,12 +5,12 @@ per 1000 steps (the issue's bound; the default runs 1056 steps, 3 s on one CPU c
 
 import numpy as np
 
+from warpsph.domain import Domain
+from warpsph.geometry import lattice
 from warpsph.model import Fluid, Model
 from warpsph.params import Param, output_times
-from warpsph.geometry import lattice
 from warpsph.scenario import Check, Scenario, Setup
 from warpsph.terms.common import COMMON, fluid_terms
-from warpsph.solver import Domain
 
 BOX = {  # what every periodic box shares
     **COMMON,

@@ -17,15 +17,15 @@ import numpy as np
 
 from warpsph.analytic import (couette_startup, poiseuille_startup, relative_l2, slip_couette_steady,
                               slip_poiseuille_startup)
-from warpsph.measure import block_mean, layer_temperatures
+from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace
 from warpsph.kernels.smoothing import get_kernel
+from warpsph.measure import block_mean, layer_temperatures
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
-from warpsph.terms.common import COMMON, fluid_terms
-from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.terms.random_stress import RandomStress
 from warpsph.terms.walls import Walls
 

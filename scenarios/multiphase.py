@@ -30,16 +30,16 @@ standard errors of that mean; the study's length is ``--set t_out=0.6,0.7,0.8,0.
 import math
 import numpy as np
 
-from warpsph.multiphase import pairwise_strengths
-from warpsph.model import Fluid, Model, Phase
-from warpsph.params import Param, ParameterError, output_times
+from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace, lattice
 from warpsph.measure import block_mean, contact_angle, laplace_jump
+from warpsph.model import Fluid, Model, Phase
+from warpsph.multiphase import pairwise_strengths
+from warpsph.params import Param, ParameterError, output_times
 from warpsph.run import start
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
-from warpsph.terms.common import COMMON, fluid_terms
-from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.terms.pairwise import Pairwise
 from warpsph.terms.random_stress import RandomStress
 from warpsph.terms.walls import Walls

@@ -39,15 +39,15 @@ import math
 import numpy as np
 
 from warpsph.analytic import simple_cubic_drag, square_array_drag
+from warpsph.domain import Domain
 from warpsph.geometry import Ball, Body, Grains, lattice, solid_from_image
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.measure import block_mean, layer_temperatures
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
-from warpsph.terms.common import COMMON, fluid_terms
-from warpsph.solver import Domain
 from warpsph.terms.body_force import BodyForce
+from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.terms.random_stress import RandomStress
 from warpsph.terms.transport_velocity import TransportVelocity
 from warpsph.terms.walls import Walls

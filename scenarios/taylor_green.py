@@ -33,12 +33,12 @@ import math
 import numpy as np
 
 from warpsph.analytic import shear_amplitude
+from warpsph.domain import Domain
 from warpsph.geometry import lattice
 from warpsph.model import Fluid, Model
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario, Setup
 from warpsph.terms.common import COMMON, fluid_terms
-from warpsph.solver import Domain
 from warpsph.terms.transport_velocity import TransportVelocity
 
 PARAMS = {

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from warpsph.cli import main
-from warpsph.parallel.ensemble import ensemble
+from warpsph.ensemble import ensemble
 from warpsph.params import ParameterError
 from warpsph.run import run, run_batch
 from warpsph.scenario import Scenario

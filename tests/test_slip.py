@@ -9,16 +9,16 @@ import h5py
 import numpy as np
 import pytest
 
+from warpsph.domain import Domain
 from warpsph.geometry import Body, Box, HalfSpace, Shape
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import ParameterError
 from warpsph.run import run
 from warpsph.scenario import Scenario, Setup, solid_and_fluid
-from warpsph.terms.common import fluid_terms
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.channel import POISEUILLE
-from warpsph.solver import Domain
 from warpsph.studies.slip import steady_time
+from warpsph.terms.common import fluid_terms
 from warpsph.terms.walls import Walls
 
 H, NU = 1e-3, 1e-6  # the channels' width [m] and viscosity [m^2/s] (their defaults)

@@ -8,6 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
+from warpsph.domain import Domain
 from warpsph.geometry import Ball, Body, Box, HalfSpace, Shape, fill, solid_from_image
 from warpsph.model import Model
 from warpsph.params import ParameterError, resolve
@@ -15,7 +16,6 @@ from warpsph.run import run
 from warpsph.scenario import Scenario, Setup, solid_and_fluid
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.channel import COUETTE, POISEUILLE, poiseuille_setup
-from warpsph.solver import Domain
 from warpsph.terms.walls import Walls
 
 

@@ -236,10 +236,10 @@ def time_warp_example(n_target: int, *, device, steps: int) -> dict:
 
 def bench_render(n: int = 100_000, frames: int = 100, size=(1280, 720), log=print) -> float:
     """Seconds to render ``frames`` frames of ``n`` particles (3D, moving) to an MP4 of ``size``."""
+    from warpsph.domain import Domain
     from warpsph.io import H5MDWriter
     from warpsph.render import render
     from warpsph.model import CORE_FIELDS
-    from warpsph.solver import Domain
 
     rng = np.random.default_rng(0)
     x0 = rng.uniform(0, 1, (n, 3)).astype(np.float32)

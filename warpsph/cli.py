@@ -69,7 +69,7 @@ def cmd_run(args) -> int:
         raise ParameterError(f"--ranks {args.ranks} under an mpirun of {comm.Get_size()} ranks; allowed: "
                              f"--ranks {comm.Get_size()} or no --ranks")
     if args.ensemble is not None:
-        from warpsph.parallel.ensemble import ensemble
+        from warpsph.ensemble import ensemble
 
         if args.restart or args.stop_step is not None or args.movie:
             raise ParameterError("--ensemble runs whole realisations: no --restart, --stop-step or --movie")

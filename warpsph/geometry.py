@@ -246,7 +246,7 @@ def read_image(path: str) -> np.ndarray:
 
 def solid_from_image(image, domain, dx: float, dim: int) -> ImageSolid:
     """The solid of a binary ``image`` (an array, or a path for ``read_image``) covering ``domain``
-    (warpsph.solver.Domain) for particles of spacing dx [m]: an error unless it has ``dim`` axes
+    (warpsph.domain.Domain) for particles of spacing dx [m]: an error unless it has ``dim`` axes
     and at least MIN_PIXELS_PER_DX pixels per dx."""
     image = read_image(image) if isinstance(image, str) else np.asarray(image)
     if image.ndim != dim:
@@ -321,7 +321,7 @@ class Filling:
 
 def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) -> Filling:
     """Fluid and solid particles of ``bodies`` (Body) on the cell-centred lattice of spacing dx [m]
-    over ``domain`` (warpsph.solver.Domain, whose sides are whole multiples of dx), with support
+    over ``domain`` (warpsph.domain.Domain, whose sides are whole multiples of dx), with support
     radius r_c = ``support`` [m]. The geometric porosity is sampled at ``samples``^d points per
     lattice cell. Errors: a side not a multiple of dx, no fluid, fluid within r_c of a non-periodic
     face of the domain (the solid there is cut), and a solid thinner than r_c (fluid that sees one

@@ -513,9 +513,11 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
     step, t, results, verdicts = start_step, 0.0, [{} for _ in range(members)], [[] for _ in range(members)]
     stop = StopRequest() if comm is None else None  # Ctrl-C: over MPI ranks, mpirun's own handling
     try:
+        stopped = False  # by stop_step or Ctrl-C, before the end of the schedule
         for chunk in step_chunks(plan, start_step, stop_step, checkpoint_every):
             if chunk is None:
-                raise StopIteration
+                stopped = True
+                break
             dt, first, n, t, interval_end = chunk
             solver.advance(dt, first, n, time=t - n * dt)
             step = first + n
@@ -528,18 +530,19 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
             if interval_end:
                 frame(step, t)
             if stop is not None and stop.requested:
-                raise StopIteration
-    except StopIteration:
-        solver.check()
-        final = save_checkpoint(step, t)
-        wall = wallclock.perf_counter() - t0
-        if rank == 0:
-            set_status("stopped", checkpoint_step=step)
-            for writer in writers:
-                writer.close(complete=False)
-        if stop is not None and stop.requested:
-            raise Interrupted(results_of(final, complete=False)) from None
-        return results_of(final, complete=False)
+                stopped = True
+                break
+        if stopped:
+            solver.check()
+            final = save_checkpoint(step, t)
+            wall = wallclock.perf_counter() - t0
+            if rank == 0:
+                set_status("stopped", checkpoint_step=step)
+                for writer in writers:
+                    writer.close(complete=False)
+            if stop is not None and stop.requested:
+                raise Interrupted(results_of(final, complete=False))
+            return results_of(final, complete=False)
     except InstabilityError as exc:
         if rank == 0:
             for writer in writers:

@@ -8,10 +8,10 @@ from typing import Callable
 
 import numpy as np
 
+from warpsph.domain import Domain
 from warpsph.geometry import fill
 from warpsph.model import Fluid, Model
 from warpsph.params import ParameterError
-from warpsph.solver import Domain
 
 
 @dataclass

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from warpsph.domain import Domain
 from warpsph.engine import kernels_of
 from warpsph.kernels.integrate import FAULT_LEFT_DOMAIN, FAULT_NAMES
 from warpsph.kernels.passes import SEARCHES
@@ -40,15 +41,6 @@ SKIN = 0.1  # Verlet skin / support radius: the lists' radius is r_c (1 + SKIN)
 
 class InstabilityError(RuntimeError):
     """A run broke a stability criterion; the message names it, the step and the particle."""
-
-
-@dataclass(frozen=True)
-class Domain:
-    """Box corners [m] and which axes are periodic."""
-
-    lo: tuple
-    hi: tuple
-    periodic: tuple
 
 
 def sorted_by_id(host: dict) -> dict:

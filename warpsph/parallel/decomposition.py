@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
+from warpsph.domain import Domain
 from warpsph.params import ParameterError
-from warpsph.solver import Domain
 from warpsph.state import NUMPY
 
 SKIN = 0.1  # Verlet skin / support radius (the Solver's default)
