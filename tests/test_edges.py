@@ -16,7 +16,7 @@ import pytest
 import warp as wp
 
 from warpsph.cli import main
-from warpsph.run import CompileNotice
+from warpsph.progress import CompileNotice
 
 QUICK = ["--set", "n_side=16", "--set", "t_out=0.01", "--device", "cpu", "--quiet"]  # a box of 256 particles, 1 step
 

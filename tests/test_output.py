@@ -16,7 +16,8 @@ from warpsph.cli import main
 from warpsph.info import describe
 from warpsph.render import RenderError, render
 from warpsph.params import ParameterError, resolve
-from warpsph.run import Progress, run, stored_fields
+from warpsph.progress import Progress
+from warpsph.run import run, stored_fields
 from warpsph.scenarios import get_scenario
 
 QUIET = {"device": "cpu", "quiet": True, "log": lambda *_: None}

@@ -331,7 +331,7 @@ def main(argv=None) -> int:
         return exc.code
     args.argv = argv
     start_warp(args.verbose)
-    from warpsph.run import Interrupted
+    from warpsph.progress import Interrupted
 
     try:
         check_device(getattr(args, "device", None))

@@ -149,13 +149,71 @@ def make_types(model, hooks) -> Types:
 
 
 def make_kernels(model, module: str, search: str = "lists") -> Kernels:
+    """The struct types and kernels of ``model`` in the Warp module ``module`` (the functions of
+    each pass made in the order below: Warp's module hash and the generated code follow it)."""
     hooks = [t.hooks(model) for t in model.terms]
-    views = [h.view for h in hooks if h.view is not None]  # one at most (warpsph.plan)
     types = make_types(model, hooks)
-    Sums, Pair = types.Sums, types.Pair
-    view = views[0] if views else fluid_view
     noise = any(t.pair_noise for t in model.terms)
-    batched = model.batched
+    noise_of_pair, flag_moved, density_select = per_particle_functions(module, model.batched)
+    chains = {kind: chain([getattr(h, kind) for h in hooks if getattr(h, kind) is not None], module=module,
+                          name=f"{kind}_hooks") for kind in ("begin", "prepare", "pair", "finish", "virial")}
+    views = [h.view for h in hooks if h.view is not None]  # one at most (warpsph.plan)
+    force = force_functions(module, types, views[0] if views else fluid_view, noise, model.batched, chains,
+                            noise_of_pair)
+    virial = virial_functions(module, chains["virial"], force.pair_of)
+    boundary = model.boundary  # the term of the solid bodies (warpsph.terms.Boundary), or None
+    solid = solid_force_functions(module, boundary.reaction() if boundary is not None else None, force)
+    density = density_functions(module, model.equation_of_state())
+
+    def neighbours(name, select, begin, pair, finish, out_dtype=float, **options):
+        return neighbour_pass(module=module, name=name, types=types, select=select, begin=begin, pair=pair,
+                              finish=finish, out_dtype=out_dtype, search=search, **options)
+
+    def particles(name, update):
+        return particle_pass(module=module, name=name, types=types, update=update)
+
+    first, second = half_steps(model.plan, flag_moved, density.state_from_n)
+    stages = []
+    for ts in (*model.plan.alone, *model.plan.build, *model.plan.calibrate):
+        st, kernel = ts.stage, None
+        if st.kind == "neighbours":
+            kernel = neighbours(ts.kernel, *st.hooks, out_dtype=st.out_dtype)
+        elif st.kind == "particles":
+            kernel = particles(ts.kernel, st.hooks[0])
+        stages.append((ts, kernel))
+    # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
+    # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4. The
+    # deterministic force pass loads its next list entry ahead; the noisy one, bound by issue, does
+    # not, nor the density pass (bench/NOTES.md: the measurements)
+    return Kernels(types=types,
+                   density=neighbours("number_density", density_select, density.begin, density.pair, density.finish),
+                   state_from_n=particles("state_from_n", density.state_from_n),
+                   force=neighbours("force", fluid_particles, force.begin, force.pair, force.finish, max_registers=64,
+                                    index_ahead=not noise),
+                   virial=neighbours("virial", fluid_particles, force.begin, virial.pair, virial.finish,
+                                     out_dtype=wp.vec3),
+                   first_half=particles("first_half", sequence(first, module=module, name="first_half")),
+                   second_half=particles("second_half", sequence(second, module=module, name="second_half")),
+                   joined_halves=particles("joined_halves", sequence(second + first, module=module,
+                                                                     name="joined_halves")),
+                   clock=particles("clock", integrate.next_step), stages=tuple(stages),
+                   solid_force=neighbours("solid_force", solid_particles, solid.begin, solid.pair, solid.finish)
+                   if boundary is not None else None)
+
+
+@dataclass(frozen=True)
+class PassFunctions:
+    """The ``begin``, ``pair`` and ``finish`` of a neighbour pass (kernels.passes.neighbour_pass)."""
+
+    begin: Any
+    pair: Any
+    finish: Any
+    pair_of: Any = None  # the force pass's: a pair's core quantities (j, r_ij, r, W, grad W)
+
+
+def per_particle_functions(module: str, batched: bool) -> tuple:
+    """(noise_of_pair, flag_moved, density_select): the pair noise, the drift's list flag and the
+    density pass's selection."""
 
     @wp.func(module=module, name="noise_of_pair")
     def noise_of_pair(p: Any, o: Any, s: Any, m: Any):
@@ -187,13 +245,14 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
             return fluid_particles(i, s, m) and m.member_built[s.member[i]] != 0
         return fluid_particles(i, s, m)
 
-    def hooks_of(kind):
-        return chain([getattr(h, kind) for h in hooks if getattr(h, kind) is not None], module=module,
-                     name=f"{kind}_hooks")
+    return noise_of_pair, flag_moved, density_select
 
-    begins, prepares, pairs, finishes, virials = (hooks_of(kind) for kind in ("begin", "prepare", "pair", "finish",
-                                                                              "virial"))
-    state_of_n = model.equation_of_state()
+
+def force_functions(module: str, types, view, noise: bool, batched: bool, chains: dict, noise_of_pair) -> PassFunctions:
+    """The force pass: particle i's sums, each pair seen through ``view`` with its noise and the terms'
+    hooks (``chains``, by kind), and the finish that stores a_i."""
+    Sums, Pair = types.Sums, types.Pair
+    begins, prepares, pairs, finishes = (chains[kind] for kind in ("begin", "prepare", "pair", "finish"))
 
     @wp.func(module=module, name="force_begin")
     def force_begin(i: int, s: Any, m: Any, c: Any):
@@ -237,6 +296,12 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         o = wp.static(finishes)(o, i, s, m, c)
         s.a[i] = o.acc
 
+    return PassFunctions(begin=force_begin, pair=force_pair, finish=force_finish, pair_of=pair_of)
+
+
+def virial_functions(module: str, virials, pair_of) -> PassFunctions:
+    """The stress pass: (1/2) sum_j r_ij (x) F_ij over the terms' pair forces with a virial."""
+
     @wp.func(module=module, name="virial_pair")
     def virial_pair(o: Any, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
         # seed, slide 20 (Hardy/Irving-Kirkwood): (1/2) sum_j r_ij (x) F_ij over the pair forces between fluid particles
@@ -250,8 +315,13 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     def virial_finish(o: Any, i: int, s: Any, m: Any, c: Any, out: Any):
         out[i] = o.virial
 
-    boundary = model.boundary  # the term of the solid bodies (warpsph.terms.Boundary), or None
-    reaction = boundary.reaction() if boundary is not None else None
+    return PassFunctions(begin=None, pair=virial_pair, finish=virial_finish)
+
+
+def solid_force_functions(module: str, reaction, force: PassFunctions) -> PassFunctions:
+    """The force on each solid particle: minus the force pass's pair force on each fluid neighbour,
+    and the boundary's ``reaction`` beyond it (warpsph.terms.Boundary)."""
+    force_begin, force_pair = force.begin, force.pair
 
     @wp.func(module=module, name="solid_force_begin")
     def solid_force_begin(i: int, s: Any, m: Any, c: Any):
@@ -272,6 +342,17 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
     def solid_force_finish(o: wp.vec3, i: int, s: Any, m: Any, c: Any, out: Any):
         s.solid_force[i] = o
 
+    return PassFunctions(begin=solid_force_begin, pair=solid_force_pair, finish=solid_force_finish)
+
+
+@dataclass(frozen=True)
+class DensityFunctions(PassFunctions):
+    state_from_n: Any = None  # rho and P from n of a fluid particle
+
+
+def density_functions(module: str, state_of_n) -> DensityFunctions:
+    """The density summation n_i = sum_j W_ij with rho and P by ``state_of_n``, and rho and P from n alone."""
+
     @wp.func(module=module, name="density_begin")
     def density_begin(i: int, s: Any, m: Any, c: Any):
         return kernel_value(0.0, m.kernel)  # self
@@ -291,13 +372,11 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         if m.phase_solid[s.phase[i]] == 0:
             wp.static(state_of_n)(i, s, m)
 
-    def neighbours(name, select, begin, pair, finish, out_dtype=float, **options):
-        return neighbour_pass(module=module, name=name, types=types, select=select, begin=begin, pair=pair,
-                              finish=finish, out_dtype=out_dtype, search=search, **options)
+    return DensityFunctions(begin=density_begin, pair=density_pair, finish=density_finish, state_from_n=state_from_n)
 
-    def particles(name, update):
-        return particle_pass(module=module, name=name, types=types, update=update)
 
+def half_steps(plan, flag_moved, state_from_n) -> tuple:
+    """(first, second): the per-particle updates of the plan's first and second half steps, in order."""
     core_updates = {"state_from_n": state_from_n}  # the engine's kernels that act on each particle alone
 
     def update_of(ts):
@@ -305,34 +384,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
         st = ts.stage
         return st.hooks[0] if st.kind == "particles" else core_updates[st.hooks[0]]
 
-    plan = model.plan
     first = [update_of(ts) for ts in plan.start] + [integrate.kick, update_of(plan.drift) if plan.drift else
                                                     integrate.drift, flag_moved] \
         + [update_of(ts) for ts in plan.density]
-    second = [integrate.closing_kick] + [update_of(ts) for ts in plan.end]
-    stages = []
-    for ts in (*plan.alone, *plan.build, *plan.calibrate):
-        st, kernel = ts.stage, None
-        if st.kind == "neighbours":
-            kernel = neighbours(ts.kernel, *st.hooks, out_dtype=st.out_dtype)
-        elif st.kind == "particles":
-            kernel = particles(ts.kernel, st.hooks[0])
-        stages.append((ts, kernel))
-    # at most 64 registers: with the random stress and two phases the force pass needs 79-82 (sm_90),
-    # which leaves 2-3 blocks of 256 threads per SM; at 64 it keeps the deterministic pass's 4. The
-    # deterministic force pass loads its next list entry ahead; the noisy one, bound by issue, does
-    # not, nor the density pass (bench/NOTES.md: the measurements)
-    return Kernels(types=types,
-                   density=neighbours("number_density", density_select, density_begin, density_pair, density_finish),
-                   state_from_n=particles("state_from_n", state_from_n),
-                   force=neighbours("force", fluid_particles, force_begin, force_pair, force_finish, max_registers=64,
-                                    index_ahead=not noise),
-                   virial=neighbours("virial", fluid_particles, force_begin, virial_pair, virial_finish,
-                                     out_dtype=wp.vec3),
-                   first_half=particles("first_half", sequence(first, module=module, name="first_half")),
-                   second_half=particles("second_half", sequence(second, module=module, name="second_half")),
-                   joined_halves=particles("joined_halves", sequence(second + first, module=module,
-                                                                     name="joined_halves")),
-                   clock=particles("clock", integrate.next_step), stages=tuple(stages),
-                   solid_force=neighbours("solid_force", solid_particles, solid_force_begin, solid_force_pair,
-                                          solid_force_finish) if boundary is not None else None)
+    return first, [integrate.closing_kick] + [update_of(ts) for ts in plan.end]
