@@ -27,7 +27,7 @@ def worker(args):
     from warpsph.domain import Domain
     from warpsph.parallel.launch import world
     from warpsph.params import resolve
-    from warpsph.run import start
+    from warpsph.startup import start
     from warpsph.schedule import choose_dt
     from warpsph.scenarios import get_scenario
 

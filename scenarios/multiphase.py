@@ -36,8 +36,8 @@ from warpsph.measure import block_mean, contact_angle, laplace_jump
 from warpsph.model import Fluid, Model, Phase
 from warpsph.multiphase import pairwise_strengths
 from warpsph.params import Param, ParameterError, output_times
-from warpsph.run import start
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
+from warpsph.startup import start
 from warpsph.terms.body_force import BodyForce
 from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.terms.pairwise import Pairwise

@@ -225,14 +225,8 @@ def stopped(interrupted) -> str:
     return f"warpsph: stopped by Ctrl-C at step {first.steps}, checkpoint {first.checkpoint}; continue: {how}"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The command line: its subcommands, each option with its kind (warpsph.options)."""
-    from warpsph.render import CAMERAS, COLOURS
-
-    parser = Parser(prog="warpsph", description="stochastic SPH for multiphase flow, in Warp")
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--verbose", action="store_true", help="also show Warp's line for every module it loads")
-    sub = parser.add_subparsers(dest="command", required=True)
+def add_run(sub, common):
+    """The ``run`` subcommand and its options."""
     p = sub.add_parser("run", help="run a scenario", parents=[common])
     p.add_argument("scenario", help="a scenario's name, or a TOML set-up file (NAME.toml, as every run writes)")
     p.add_argument("--device", type=Device(), default=None,
@@ -260,6 +254,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="neighbour search: Verlet lists (default), or cells, list-free (the same numbers bit for "
                         "bit, about a seventh of the memory; one device)")
     p.set_defaults(func=cmd_run)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line: its subcommands, each option with its kind (warpsph.options)."""
+    from warpsph.render import CAMERAS, COLOURS
+
+    parser = Parser(prog="warpsph", description="stochastic SPH for multiphase flow, in Warp")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--verbose", action="store_true", help="also show Warp's line for every module it loads")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_run(sub, common)
     p = sub.add_parser("plan", parents=[common], help="the kernels of one step of a scenario, in order, with the "
                        "terms in each")
     p.add_argument("scenario", help="a scenario's name")

@@ -6,6 +6,7 @@ git, whether the code behind a result has changed since it was made (``changed``
 """
 
 import hashlib
+import importlib.util
 import os
 import subprocess
 import sys
@@ -47,11 +48,9 @@ def package_folders() -> list:
     """[(folder, its repository path)] of the installed package: ``warpsph.kernels`` is the
     repository's ``kernels/`` and ``warpsph.scenarios`` its ``scenarios/``, inside ``warpsph/`` or
     beside it (an editable install); nested folders first."""
-    import warpsph.kernels
-    import warpsph.scenarios
-
-    folders = [(os.path.dirname(os.path.abspath(m.__file__)), name)
-               for m, name in ((warpsph.kernels, "kernels"), (warpsph.scenarios, "scenarios"))]
+    # found, not imported: the provenance of a result sits below the scenarios it records
+    folders = [(os.path.dirname(os.path.abspath(importlib.util.find_spec(f"warpsph.{name}").origin)), name)
+               for name in ("kernels", "scenarios")]
     return folders + [(os.path.dirname(os.path.abspath(__file__)), "warpsph")]
 
 

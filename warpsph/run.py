@@ -20,6 +20,7 @@ from warpsph.params import ParameterError, resolve
 from warpsph.progress import CompileNotice, Interrupted, Progress, StopRequest
 from warpsph.schedule import choose_dt, schedule, step_chunks
 from warpsph.solver import SKIN, InstabilityError, Solver
+from warpsph.startup import start
 from warpsph.state import State
 
 def check_initial_state(particles: dict):
@@ -65,43 +66,6 @@ def solver_for(scenario, overrides=None, device="cpu", **options) -> tuple:
                     domain=setup.domain, device=device, **options)
     solver.calibrate(solver.lattice_calibration(), setup.density)
     return solver, p, setup
-
-
-def start(setup, device, *, comm=None, split_axis=None, checkpoint=None, search: str = "lists") -> Solver:
-    """A solver on the set-up's particles, calibrated on the initial lattice, with the Verlet list
-    built: on one device, or on this rank's slab of ``comm`` (rank 0 calibrates on the global
-    lattice and broadcasts: the same values as one rank, bit for bit). ``checkpoint``: arrays of a
-    restart, which replace the initial state; ``search``: the neighbour search (Solver)."""
-    model = setup.model
-    if comm is None:
-        device = str(wp.get_device(device))
-        solver = Solver(model=model, state=State.from_numpy(model.fields, setup.particles, device),
-                        domain=setup.domain, device=device, search=search)
-        solver.calibrate(solver.lattice_calibration(), setup.density)
-        if checkpoint is not None:
-            for name in solver.state.primary():
-                getattr(solver.state, name).assign(checkpoint[name])
-            solver.build_neighbours(sort=solver.reorder, from_built=True)  # the order and list the run had
-        return solver
-    from warpsph.parallel.decomposition import plan_slabs
-    from warpsph.parallel.halo import SlabHalo
-    from warpsph.parallel.launch import rank_device
-
-    slabs = plan_slabs(setup.domain, model.fluid.dim, model.fluid.support, comm.Get_size(), split_axis)
-    device = rank_device(comm, device)
-    part = SlabHalo(comm, slabs, model.fields, setup.domain, device)
-    values = None
-    if part.rank == 0:
-        values = Solver(model=model, state=State.from_numpy(model.fields, setup.particles, device), domain=setup.domain,
-                        device=device, graph=False).lattice_calibration()
-    values = part.broadcast(values)
-    initial = State.from_numpy(model.fields, setup.particles, "cpu")
-    host = checkpoint if checkpoint is not None else initial.to_numpy(initial.primary())
-    solver = Solver(model=model, state=part.distribute(host, "x" if checkpoint is None else "x_built"),
-                    domain=setup.domain, device=device, decomposition=part, search=search)
-    solver.calibrate(values, setup.density)
-    solver.build_neighbours(sort=False, from_built=checkpoint is not None)
-    return solver
 
 
 def check_search(search: str, ranks: int):

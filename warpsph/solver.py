@@ -28,60 +28,16 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from warpsph.diagnostics import Diagnostics, InstabilityError  # noqa: F401 (Solver.check raises it)
 from warpsph.domain import Domain
 from warpsph.engine import kernels_of
-from warpsph.kernels.integrate import FAULT_LEFT_DOMAIN, FAULT_NAMES
 from warpsph.kernels.passes import SEARCHES
 from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
+from warpsph.parallel.whole import WholeDomain
 from warpsph.params import ParameterError
 from warpsph.plan import Launch
 
 SKIN = 0.1  # Verlet skin / support radius: the lists' radius is r_c (1 + SKIN)
-
-
-class InstabilityError(RuntimeError):
-    """A run broke a stability criterion; the message names it, the step and the particle."""
-
-
-def sorted_by_id(host: dict) -> dict:
-    """Host arrays reordered by particle id (by member, then id, where they hold ``member``)."""
-    order = np.lexsort((host["pid"], host["member"])) if "member" in host else np.argsort(host["pid"], kind="stable")
-    return {k: v[order] for k, v in host.items()}
-
-
-class WholeDomain:
-    """Every particle on one device: nothing to exchange (the decomposition of a one-rank run)."""
-
-    rank = 0
-    sorts = False  # particles are sorted into cell order by the solver's grid
-    exchanges = False  # no halo
-
-    def local_domain(self, domain: Domain) -> Domain:
-        return domain
-
-    def owned(self, solver) -> int:
-        return solver.state.count
-
-    def exchange(self, solver, names):
-        pass
-
-    def any(self, flag: bool) -> bool:
-        return flag
-
-    def redistribute(self, solver) -> bool:
-        return False
-
-    def faults(self, fault: np.ndarray) -> np.ndarray:
-        return fault[None]
-
-    def gather(self, solver, names, wrap: bool = False) -> dict:
-        return sorted_by_id(solver.state.to_numpy(names))
-
-    def broadcast(self, values: dict) -> dict:
-        return values
-
-    def migrations(self) -> int:
-        return 0
 
 
 @dataclass(frozen=True)
@@ -91,7 +47,7 @@ class Exchange:
     names: tuple
 
 
-class Solver:
+class Solver(Diagnostics):
     """Kick-drift-kick integrator (keyword arguments only).
 
     ``model``: warpsph.model.Model; ``state``: its warpsph.state.State; ``domain``: the box;
@@ -433,74 +389,4 @@ class Solver:
     def step(self, dt: float, step: int):
         """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
         self.advance(dt, step, 1)
-
-    def check(self):
-        """Raise ``InstabilityError`` if a kernel (on any rank) recorded a fault since the start."""
-        faults = self.part.faults(self.control.fault.numpy())
-        bad = np.nonzero(faults[:, 0])[0]
-        if len(bad):
-            _, step, pid, code, index = faults[bad[0]]
-            if self.member is not None:
-                k = int(self.member.numpy()[index])
-                pid = f"{pid} of member {k} (seed {self.model.seeds[k]})"
-            boundary = self.model.boundary
-            if code == FAULT_LEFT_DOMAIN and boundary is not None:
-                host = self.part.gather(self, ["pid", "body"])
-                body = host["body"][host["pid"] == pid][0] if host is not None else -1
-                if body >= 0:
-                    raise InstabilityError(f"unstable at step {step}: body {boundary.body_name(body)!r} left the "
-                                           "domain along a non-periodic axis")
-            raise InstabilityError(f"unstable at step {step}: particle {pid}: {FAULT_NAMES[code]}")
-
-    # --- diagnostics ------------------------------------------------------------------------------
-
-    def particle_stress(self) -> np.ndarray:
-        """Per fluid particle, the diagonal of m v v + (1/2) sum_j r_ij F_ij over the terms' pair forces
-        with a virial (pressure, pairwise; Irving-Kirkwood; zero on solid particles) [J]; divided by a
-        volume, a pressure."""
-        s = self.state
-        virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
-        self._launch(self.kernels.virial, neighbours=True, out=virial)
-        v = s.v.numpy().astype(np.float64)
-        fluid = self.model.fluid.solid()[s.phase.numpy()] == 0
-        kinetic = np.where(fluid[:, None], s.mass.numpy()[:, None] * v**2, 0.0)
-        return (kinetic + virial.numpy().astype(np.float64))[:, :self.model.fluid.dim]
-
-    def body_forces(self) -> list | None:
-        """The force [N] and torque [N m] the fluid exerts on each body (a model with a boundary), from the
-        pair forces of the last step's force pass (its noise included) at the current state: per
-        member (one for a run alone), {"force": (bodies, 3), "torque": (bodies, 3)}, the torque
-        about the centroid of the body's particles (minimum images about its first particle).
-        None on ranks other than 0."""
-        bodies = len(self.model.boundary.bodies)
-        dt, step = self._clock
-        self.set_clock(dt or 0.0, (step or 0) - 1)
-        self._launch(self.kernels.solid_force, neighbours=True)
-        self.set_clock(dt or 0.0, step or 0)
-        host = self.part.gather(self, ["pid", "x", "body", "solid_force"] + (["member"] if self.member is not None else []))
-        if host is None:
-            return None
-        member = host.get("member", np.zeros(len(host["pid"]), dtype=np.int32))
-        period = np.where(self.domain.periodic, np.asarray(self.domain.hi) - np.asarray(self.domain.lo), 0.0)
-        out = []
-        for k in range(self.model.members):
-            force, torque = np.zeros((bodies, 3)), np.zeros((bodies, 3))
-            for b in range(bodies):
-                mine = (host["body"] == b) & (member == k)
-                if not mine.any():
-                    continue
-                x, f = host["x"][mine].astype(np.float64), host["solid_force"][mine].astype(np.float64)
-                r = x - x[0]
-                r -= np.where(period > 0, np.round(r / np.where(period > 0, period, 1.0)) * period, 0.0)
-                force[b] = f.sum(axis=0)
-                torque[b] = np.cross(r - r.mean(axis=0), f).sum(axis=0)
-            out.append({"force": force, "torque": torque})
-        return out
-
-    def pressure_tensor(self) -> np.ndarray:
-        """Diagonal of the virial pressure tensor of the fluid [Pa]: the sum of ``particle_stress``
-        over the box volume V (area in 2D)."""
-        length = np.asarray(self.domain.hi) - np.asarray(self.domain.lo)
-        volume = float(np.prod(length[:self.model.fluid.dim]))
-        return self.particle_stress().sum(axis=0) / volume
 

@@ -25,7 +25,7 @@ import warp as wp
 
 from warpsph.neighbours import gather
 from warpsph.parallel.decomposition import concat, pack, position_columns, unpack, width_of
-from warpsph.solver import sorted_by_id
+from warpsph.parallel.whole import sorted_by_id
 from warpsph.state import State
 
 

@@ -11,7 +11,7 @@ from warpsph.measure import convergence_order
 from warpsph.params import resolve
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
-from warpsph.studies import register
+from warpsph.studies.registry import register
 
 
 def channel_convergence(table: dict, device: str, log=print, resolutions=(20, 40, 80), profile_at: int = 40):

@@ -9,7 +9,7 @@ measured quantity, the reference, the bound, PASS or FAIL) are kept with its wal
 import numpy as np
 
 from warpsph.scenarios import SCENARIOS
-from warpsph.studies import register, run_case
+from warpsph.studies.registry import register, run_case
 
 
 def defaults(table: dict, device: str, log=print, scenarios: str = ""):

@@ -5,7 +5,7 @@ import numpy as np
 
 from warpsph.measure import convergence_order
 from warpsph.params import resolve
-from warpsph.studies import register
+from warpsph.studies.registry import register
 
 CASES = (("dirichlet", "square", "o-"), ("dirichlet", "strip", "s-"), ("neumann", "strip", "^-"),
          ("neumann", "square", "^--"), ("mixed", "strip", "v-"))

@@ -9,7 +9,7 @@ from warpsph.measure import kinetic_temperature
 from warpsph.run import run, solver_for
 from warpsph.scenarios import get_scenario
 from warpsph.solver import InstabilityError
-from warpsph.studies import register
+from warpsph.studies.registry import register
 
 
 def fdt_timestep(table: dict, device: str, log=print, n_side: int = 16, seed: int = 3,

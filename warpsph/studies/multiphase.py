@@ -11,7 +11,7 @@ import numpy as np
 from warpsph.measure import contact_angle, laplace_jump
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
-from warpsph.studies import register
+from warpsph.studies.registry import register
 from warpsph.run import solver_for
 from warpsph.studies.relax import NU, relax
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from warpsph.measure import convergence_order
 from warpsph.scenarios import get_scenario
-from warpsph.studies import register, run_case
+from warpsph.studies.registry import register, run_case
 
 CYLINDERS_T_END = 6000.0  # [s]: U steady to < 1e-3 over the last tenth at 80 per diameter
 # the cylinders' Mach number: at 0.1 (the porous flows' default) U drifts by 0.69% and 0.37% over the

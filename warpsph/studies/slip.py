@@ -15,7 +15,7 @@ from warpsph.analytic import kuwabara_slip_drag, robin_roots
 from warpsph.measure import convergence_order
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
-from warpsph.studies import register, run_case
+from warpsph.studies.registry import register, run_case
 
 STEADY_E_FOLDS = 12.0  # a steady run lasts this many decay times of the slowest mode (its part: e^-12 = 6e-6)
 

@@ -16,7 +16,7 @@ from warpsph.measure import convergence_order
 from warpsph.run import solver_for
 from warpsph.scenarios.taylor_green import mode_amplitude
 from warpsph.solver import InstabilityError
-from warpsph.studies import register, run_case
+from warpsph.studies.registry import register, run_case
 
 # the kernel and start of the regularised runs: Wendland C2 with support 4.5 dx (h = 2.25 dx, the
 # smallest L2 error of the taylor-green-smoothing study; delta+-SPH takes 4 dx), and the lattice

@@ -8,7 +8,7 @@ import math
 import warp as wp
 
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 
 CFL_FORCE = 0.25  # dt <= 0.25 sqrt(h / |g|) (Monaghan 1992)
 

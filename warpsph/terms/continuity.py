@@ -9,7 +9,7 @@ from typing import Any
 import warp as wp
 
 from warpsph.kernels.integrate import euler
-from warpsph.terms import At, Field, Hooks, Stage, Term, register
+from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, shift_begin
 
 

@@ -21,7 +21,7 @@ import warp as wp
 from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.fluid import density_diffusion_rate
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 
 
 @wp.struct

@@ -12,7 +12,7 @@ import warp as wp
 from warpsph.kernels.fluid import pair_conductance
 from warpsph.kernels.integrate import euler
 from warpsph.params import ParameterError
-from warpsph.terms import At, Field, Hooks, Stage, Term, register
+from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.viscosity import CFL_VISCOUS, ETA2
 
 

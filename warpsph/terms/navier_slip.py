@@ -40,7 +40,7 @@ import warp as wp
 from warpsph.kernels.arithmetic import root
 from warpsph.kernels.fluid import (NAVIER_INVERSE_SLIP_MAX, ghost_friction_ratio, navier_curvature_flow,
                                    navier_friction_ratio, navier_inverse_slip)
-from warpsph.terms import Field
+from warpsph.terms.base import Field
 
 # the solid particles' fields of a model with slip (warpsph.geometry.surface_curvature)
 SLIP_FIELDS = (Field("wall_tangent", wp.vec3, "", "a solid particle's first principal direction of its body's surface"),

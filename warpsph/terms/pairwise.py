@@ -12,7 +12,7 @@ import warp as wp
 
 from warpsph.kernels.multiphase import SHAPES, pairwise_force
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 from warpsph.terms.pressure import CFL_ACOUSTIC
 
 

@@ -10,7 +10,7 @@ import warp as wp
 
 from warpsph.kernels.fluid import linear_pressure, pressure_acceleration, pressure_per_n2m, tait_pressure
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 
 CFL_ACOUSTIC = 0.25  # dt <= 0.25 h / (c + v_max) (Morris et al. 1997)
 

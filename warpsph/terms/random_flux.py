@@ -10,7 +10,7 @@ import warp as wp
 
 from warpsph.kernels.fluid import random_diffusion_flux
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 
 
 @wp.struct

@@ -11,7 +11,7 @@ import warp as wp
 
 from warpsph.kernels.fluid import random_pair_force
 from warpsph.params import ParameterError
-from warpsph.terms import Hooks, Term, register
+from warpsph.terms.base import Hooks, Term, register
 
 
 @wp.struct

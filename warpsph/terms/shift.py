@@ -10,7 +10,7 @@ import warp as wp
 from warpsph.kernels.fluid import shift_stress_weights
 from warpsph.kernels.integrate import move
 from warpsph.kernels.passes import neighbour_v
-from warpsph.terms import Field
+from warpsph.terms.base import Field
 
 # du of the fluid's drift, v~ - v, set by the drift and read by the next force pass (0 for solids);
 # checkpointed, so that a restart continues bit for bit

@@ -29,7 +29,7 @@ import warp as wp
 from warpsph.kernels.fluid import shifting_weight
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
-from warpsph.terms import At, Field, Hooks, Stage, Term, register
+from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 SURFACE_COMPLETENESS = 0.97  # below this kernel sum a particle is within about r_c of a free surface

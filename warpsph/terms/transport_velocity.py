@@ -21,7 +21,7 @@ import math
 import warp as wp
 
 from warpsph.params import ParameterError
-from warpsph.terms import At, Field, Hooks, Stage, Term, register
+from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
 from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 

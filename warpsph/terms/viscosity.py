@@ -18,7 +18,7 @@ from warpsph.kernels.fluid import pair_friction, pair_viscosity
 from warpsph.kernels.passes import fluid_particles, neighbour_n
 from warpsph.kernels.smoothing import kernel_gradient
 from warpsph.params import ParameterError
-from warpsph.terms import At, Hooks, Stage, Term, register
+from warpsph.terms.base import At, Hooks, Stage, Term, register
 
 CFL_VISCOUS = 0.125  # dt <= 0.125 h^2 / nu (Morris et al. 1997)
 ETA2 = 1e-4  # regulariser of 1 / r_ij^2: eta^2 = 1e-4 h^2 (eta = 0.01 h)

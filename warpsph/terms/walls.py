@@ -38,7 +38,7 @@ from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
 from warpsph.kernels.passes import neighbour_p, neighbour_v, solid_particles
 from warpsph.kernels.smoothing import kernel_value
-from warpsph.terms import BODY, SOLID_FORCE, At, Boundary, Field, Hooks, Stage, register
+from warpsph.terms.base import BODY, SOLID_FORCE, At, Boundary, Field, Hooks, Stage, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
 
 WALL_DMIN = 0.01  # the smallest fluid-wall distance d_i of the ghost, in particle spacings (a floor against 1/0)
@@ -56,11 +56,8 @@ class WallConstants:
     kT: float  # thermal energy kB T [J] of the friction's noise (the random stress's; 0 without it)
 
 
-@cache
-def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
-    """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
-    the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
-    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip)."""
+def friction_fields(thermal: bool, slip: bool) -> tuple:
+    """(sums, pair fields) of the wall friction's hooks (warpsph.terms.Hooks)."""
     sums = {"wall_rate": wp.mat33 if slip else float,  # sum_j of the pair frictions [kg/s] (with slip: normal)
             "wall_flow": wp.vec3}  # ... times v_ref,ij [kg m/s^2]
     if thermal:
@@ -75,6 +72,15 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                            wall_t1=wp.vec3, wall_kappa=wp.vec2)
     else:
         pair_fields.update(wall_ratio=float, wall_reference=wp.vec3)
+    return sums, pair_fields
+
+
+@cache
+def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
+    """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
+    the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
+    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip)."""
+    sums, pair_fields = friction_fields(thermal, slip)
     slip_pair = navier_pair(thermal) if slip else None
     tag = f"{int(moving)}{int(thermal)}{int(slip)}"
 
