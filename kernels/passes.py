@@ -8,7 +8,7 @@ Every kernel takes the same four structs: where the neighbours are (``NeighbourL
 ``NeighbourCells``), the particle arrays (``s``), the model's constants (``m``) and the step's
 control (``c``); their struct types are made per model (``structure``), so the hooks are generic
 (``typing.Any``) and read the fields they need by name (``s.rho[j]``, ``m.viscosity.mu``), a
-neighbour's x, n, v and P from its record (``neighbour_v(s, j)``, ``Near``).
+neighbour's x, n, v and P from its record (``neighbour_v(s, j)``, ``NeighbourRecord``).
 """
 
 from dataclasses import dataclass
@@ -44,7 +44,7 @@ class NeighbourCells:
 
 
 @wp.struct
-class Near:
+class NeighbourRecord:
     """What a pass reads of a neighbour j, in one 32-byte record per particle: the state's x, n, v
     and P are strided views into an array of these (warpsph.state), so that a pass reads them at
     one address in two 16-byte loads (``neighbour_x``, ``neighbour_n``, ``neighbour_v``,
@@ -70,16 +70,16 @@ return wp::vec4(f[0], f[1], f[2], f[3]);
 """
 
 
-assert [getattr(Near.ctype, f).offset for f in ("x", "n", "v", "p")] == [0, 12, 16, 28]  # the halves' layout
+assert [getattr(NeighbourRecord.ctype, f).offset for f in ("x", "n", "v", "p")] == [0, 12, 16, 28]  # the halves' layout
 
 
 @wp.func_native(_RECORD_HALF.format(first=0))
-def position_and_density(near: wp.array(dtype=Near), j: int) -> wp.vec4:
+def position_and_density(near: wp.array(dtype=NeighbourRecord), j: int) -> wp.vec4:
     """(x, n) of record j in one load."""
 
 
 @wp.func_native(_RECORD_HALF.format(first=4))
-def velocity_and_pressure(near: wp.array(dtype=Near), j: int) -> wp.vec4:
+def velocity_and_pressure(near: wp.array(dtype=NeighbourRecord), j: int) -> wp.vec4:
     """(v, P) of record j in one load."""
 
 
@@ -96,12 +96,12 @@ f[0] = q[0]; f[1] = q[1]; f[2] = q[2]; f[3] = q[3];
 
 
 @wp.func_native(_STORE_RECORD_HALF.format(first=0))
-def store_position_and_density(near: wp.array(dtype=Near), i: int, q: wp.vec4):
+def store_position_and_density(near: wp.array(dtype=NeighbourRecord), i: int, q: wp.vec4):
     """(x, n) of record i set to q in one store."""
 
 
 @wp.func_native(_STORE_RECORD_HALF.format(first=4))
-def store_velocity_and_pressure(near: wp.array(dtype=Near), i: int, q: wp.vec4):
+def store_velocity_and_pressure(near: wp.array(dtype=NeighbourRecord), i: int, q: wp.vec4):
     """(v, P) of record i set to q in one store."""
 
 
@@ -218,7 +218,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
             o = pair(o, i, j, r_ij, r, s, m, c)
         finish(o, i, s, m, c, out)
 
-    A particle struct with a ``near`` record array (``Near``) gives the candidates' positions from it.
+    A particle struct with a ``near`` record array (``NeighbourRecord``) gives the candidates' positions from it.
     ``search``: the candidates j are i's Verlet list ("lists"), or the particles of the cells that
     come within the search radius of i's position at the last build ("cells": no list in memory;
     a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
@@ -232,7 +232,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     if search not in SEARCHES:
         raise ValueError(f"neighbour search {search!r}: must be one of {tuple(SEARCHES)}")
     Neighbours = SEARCHES[search]
-    packed = "near" in Particles.vars  # j's position from its record (Near)
+    packed = "near" in Particles.vars  # j's position from its record (NeighbourRecord)
 
     @wp.func(module=module, name=f"{name}_position")
     def position(s: Particles, j: int) -> wp.vec3:

@@ -22,7 +22,7 @@ import numpy as np
 from warpsph.analytic import relative_l2
 from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR, NEUMANN
 from warpsph.kernels.smoothing import get_kernel
-from warpsph.diffusion import DiffusionProblem, solve
+from warpsph.nonlocal_diffusion import DiffusionProblem, solve
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario
 

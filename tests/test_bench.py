@@ -11,7 +11,7 @@ import pytest
 import warp as wp
 
 from warpsph.bench import box_on_device, held_bytes, time_warpsph
-from warpsph.kernels.passes import Near, position_and_density, velocity_and_pressure
+from warpsph.kernels.passes import NeighbourRecord, position_and_density, velocity_and_pressure
 from warpsph.kernels.philox import seed_key
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
@@ -68,7 +68,7 @@ def test_x_n_v_and_p_are_one_record_per_particle_and_held_once(device):
 
 
 @wp.kernel
-def read_records(near: wp.array(dtype=Near), order: wp.array(dtype=wp.int32), xn: wp.array(dtype=wp.vec4),
+def read_records(near: wp.array(dtype=NeighbourRecord), order: wp.array(dtype=wp.int32), xn: wp.array(dtype=wp.vec4),
                  vp: wp.array(dtype=wp.vec4)):
     i = wp.tid()
     xn[i] = position_and_density(near, order[i])

@@ -144,7 +144,7 @@ def test_steps_taken_in_one_advance_are_those_taken_one_at_a_time_bit_for_bit(sc
             for step in range(100):
                 solver.step(dt, step)
         builds.append(solver.builds - before)
-        finals.append(solver.part.gather(solver, [f.name for f in setup.model.fields]))
+        finals.append(solver.decomposition.gather(solver, [f.name for f in setup.model.fields]))
     assert builds[0] == builds[1] and (builds[0] > 0 or scenario != "box")
     assert all(np.array_equal(finals[0][name], finals[1][name]) for name in finals[0])
 

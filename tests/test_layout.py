@@ -17,7 +17,7 @@ LAYERS = [
      "warpsph.plots", "warpsph.progress", "warpsph.schedule", "warpsph.members", "warpsph.multiphase",
      "warpsph.geometry", "warpsph.parallel.launch"],
     ["warpsph.engine", "warpsph.terms", "warpsph.plan", "warpsph.model", "warpsph.state", "warpsph.neighbours",
-     "warpsph.diffusion", "warpsph.parallel.decomposition", "warpsph.parallel.whole", "warpsph.memory"],
+     "warpsph.nonlocal_diffusion", "warpsph.parallel.decomposition", "warpsph.parallel.whole", "warpsph.memory"],
     ["warpsph.solver", "warpsph.diagnostics", "warpsph.parallel.halo", "warpsph.startup"],
     ["warpsph.scenario", "warpsph.scenarios"],
     ["warpsph.provenance", "warpsph.output", "warpsph.run"],

@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from warpsph.diffusion import solve
+from warpsph.nonlocal_diffusion import solve
 from warpsph.params import ParameterError, resolve
 from warpsph.scenarios.nonlocal_diffusion import PARAMS, build, error
 

@@ -18,7 +18,7 @@ class Diagnostics:
 
     def check(self):
         """Raise ``InstabilityError`` if a kernel (on any rank) recorded a fault since the start."""
-        faults = self.part.faults(self.control.fault.numpy())
+        faults = self.decomposition.faults(self.control.fault.numpy())
         bad = np.nonzero(faults[:, 0])[0]
         if len(bad):
             _, step, pid, code, index = faults[bad[0]]
@@ -27,7 +27,7 @@ class Diagnostics:
                 pid = f"{pid} of member {k} (seed {self.model.seeds[k]})"
             boundary = self.model.boundary
             if code == FAULT_LEFT_DOMAIN and boundary is not None:
-                host = self.part.gather(self, ["pid", "body"])
+                host = self.decomposition.gather(self, ["pid", "body"])
                 body = host["body"][host["pid"] == pid][0] if host is not None else -1
                 if body >= 0:
                     raise InstabilityError(f"unstable at step {step}: body {boundary.body_name(body)!r} left the "
@@ -57,7 +57,7 @@ class Diagnostics:
         self.set_clock(dt or 0.0, (step or 0) - 1)
         self._launch(self.kernels.solid_force, neighbours=True)
         self.set_clock(dt or 0.0, step or 0)
-        host = self.part.gather(self, ["pid", "x", "body", "solid_force"] + (["member"] if self.member is not None else []))
+        host = self.decomposition.gather(self, ["pid", "x", "body", "solid_force"] + (["member"] if self.member is not None else []))
         if host is None:
             return None
         member = host.get("member", np.zeros(len(host["pid"]), dtype=np.int32))

@@ -29,7 +29,7 @@ import warp as wp
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
 from warpsph.kernels.geometry import Box, farther_than
-from warpsph.kernels.passes import (Near, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
+from warpsph.kernels.passes import (NeighbourRecord, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
                                     particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import RoundKeys, pair_noise, round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel, gradient_of, kernel_shape, kernel_value, value_of
@@ -142,7 +142,7 @@ def make_types(model, hooks) -> Types:
                  "phase_rho0": wp.array(dtype=float)}  # per phase: reference density [kg/m^d]
     constants.update({t.name: t.Constants for t in model.terms if t.Constants is not None})
     particles = {f.name: wp.array(dtype=f.dtype) for f in model.fields}
-    particles["near"] = wp.array(dtype=Near)  # x, n, v, P of each particle in one record (warpsph.state)
+    particles["near"] = wp.array(dtype=NeighbourRecord)  # x, n, v, P of each particle in one record (warpsph.state)
     return Types(Particles=structure("Particles", particles),
                  Constants=structure("Constants", constants), Control=structure("Control", CONTROL),
                  Sums=structure("Sums", sums), Pair=structure("Pair", pair))

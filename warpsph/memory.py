@@ -20,7 +20,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.io import BUFFER_FRAMES
-from warpsph.kernels.passes import Near
+from warpsph.kernels.passes import NeighbourRecord
 from warpsph.neighbours import CELLS_PER_RADIUS, LIST_HEADROOM
 from warpsph.params import ParameterError
 from warpsph.state import NUMPY
@@ -81,8 +81,8 @@ def estimate(*, count: int, dim: int, radius: float, fields, frames: int, stored
     (warpsph.terms.Field), a search radius of ``radius`` lattice spacings (support (1 + skin) /
     dx), ``frames`` output frames of ``stored`` bytes a particle each, and set-up arrays of
     ``setup_bytes``; ``search``: "lists" or "cells"."""
-    near = {name for name in Near.vars}
-    state = ctypes.sizeof(Near.ctype) + sum(field_bytes(f) for f in fields if f.name not in near)
+    near = {name for name in NeighbourRecord.vars}
+    state = ctypes.sizeof(NeighbourRecord.ctype) + sum(field_bytes(f) for f in fields if f.name not in near)
     scratch = sum({(NUMPY[f.dtype]): field_bytes(f) for f in fields}.values())  # one array per element type
     cells = 4 * (CELLS_PER_RADIUS / radius) ** dim  # the cells' first places, about
     device = {"state": state * count, "sort": scratch * count, "cells": int(cells * count)}

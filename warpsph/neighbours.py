@@ -370,7 +370,7 @@ class NeighbourGrid:
             wp.launch(assign, dim=n, inputs=[scratch, a], device=self.device)
 
 
-class Builds:
+class BuildTrigger:
     """What a list build redoes (``rebuild``: 1 for each member to rebuild) and the checks that
     ask for one: ``moved`` at once, or ``start_read`` and ``finish_read`` of the flags that the
     drift sets (``flags``, per member: the step's ``Control.moved``) while the rest of the step runs."""
@@ -412,7 +412,7 @@ class Builds:
         return self._flags_host.numpy().copy()
 
 
-class VerletList(Builds):
+class VerletList(BuildTrigger):
     """Neighbours within ``radius`` of every particle, one list per cluster of ``cluster``
     consecutive particles (the union of its members' neighbours; a pass skips j == i). With
     particles sorted into cells the K threads of a cluster share their index and position
@@ -463,7 +463,7 @@ class VerletList(Builds):
         return nl
 
 
-class CellList(Builds):
+class CellList(BuildTrigger):
     """The list-free search: the particles sorted by (member, cell) at each build (``sort_by_cell``)
     and the first place of each cell, ``start``; a pass visits the particles of the cells that
     come within the search radius of a particle's position at the build, a range of places per

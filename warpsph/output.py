@@ -105,7 +105,7 @@ class RunFiles:
         """Each member's host arrays of ``names`` in id order (rank 0; None elsewhere): the ids
         travel whether or not a frame stores them."""
         ids = [] if "pid" in names else ["pid"]
-        host = self.solver.part.gather(self.solver, names + ids + self.with_member, wrap=wrap)
+        host = self.solver.decomposition.gather(self.solver, names + ids + self.with_member, wrap=wrap)
         return None if host is None else split_members(host, len(self.paths))
 
     def checkpoint(self, step: int, t: float):

@@ -205,12 +205,12 @@ def advance_runs(scenario, overrides, seeds, *, out_dir, device, first=0, restar
             stop.restore()
     progress.done()
     wall = wallclock.perf_counter() - t0
-    results = files.finish(step, t, wall, start_step, migrated=solver.part.migrations() if comm is not None else None)
+    results = files.finish(step, t, wall, start_step, migrated=solver.decomposition.migrations() if comm is not None else None)
     taken = step - start_step
     log(f"{scenario.name}: {taken} steps"
         + (f" (steps {start_step} to {step}, from the checkpoint)" if start_step else "")
         + f" in {wall:.2f} s ({taken * len(setup.particles['x']) / max(wall, 1e-9):.3g} particle-steps/s)"
-        + (f", {solver.part.migrations()} particle migrations" if comm is not None else ""))
+        + (f", {solver.decomposition.migrations()} particle migrations" if comm is not None else ""))
     return results
 
 
@@ -304,14 +304,14 @@ def run_meta(scenario, params: dict, setup, solver, comm) -> dict:
     if setup.porosity:
         meta.update(porosity=setup.porosity[0], geometric_porosity=setup.porosity[1])
     if comm is not None:
-        meta.update(ranks=comm.Get_size(), split_axis="xyz"[solver.part.slabs.axis])
+        meta.update(ranks=comm.Get_size(), split_axis="xyz"[solver.decomposition.slabs.axis])
     return meta
 
 
 def announcement(scenario, setup, solver, comm, plan, dt_max: float, limit: str, members: int) -> str:
     """The run's first line: particles, dt and its limit, steps, where, terms."""
     count, model = len(setup.particles["x"]), setup.model
-    where = f"{comm.Get_size()} ranks (slabs along {'xyz'[solver.part.slabs.axis]})" if comm is not None else "device"
+    where = f"{comm.Get_size()} ranks (slabs along {'xyz'[solver.decomposition.slabs.axis]})" if comm is not None else "device"
     return (f"{scenario.name}: {count} particles" + (f" ({members} members of {count // members})" if members > 1 else "")
             + f", dt = {plan[0][1]:.4g} s (set by the {limit} limit {dt_max:.4g} s), "
             f"{sum(n for _, _, n in plan)} steps, {where} {solver.device}; terms: {', '.join(t.name for t in model.terms)}"

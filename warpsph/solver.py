@@ -85,13 +85,13 @@ class Solver(Diagnostics):
             raise ParameterError(f"a batched ensemble ({model.members} members) runs on one device with cluster = 1; "
                                  f"got cluster = {cluster!r}" + (" over MPI ranks" if decomposition is not None else ""))
         self.model, self.domain, self.device = model, domain, str(device)
-        self.part = decomposition or WholeDomain()
-        self.reorder = reorder and not self.part.sorts
+        self.decomposition = decomposition or WholeDomain()
+        self.reorder = reorder and not self.decomposition.sorts
         self.graph = graph and wp.get_device(self.device).is_cuda
         self.skin, self.cluster, self.search = skin, cluster, search
         self.kernels = kernels_of(model, search)
         self.types = self.kernels.types
-        self.local = self.part.local_domain(domain)  # this solver's box (a rank's: its slab and halo)
+        self.local = self.decomposition.local_domain(domain)  # this solver's box (a rank's: its slab and halo)
         self.box = make_box(self.local.lo, self.local.hi, self.local.periodic)
         self.constants = model.constants(self.types, box=self.box, half_skin=0.5 * skin * model.fluid.support,
                                          device=self.device)
@@ -132,7 +132,7 @@ class Solver(Diagnostics):
         inputs = [self.particles, self.constants, self.control]
         if neighbours:
             inputs = [self.neighbour_list(), *inputs, self._no_out if out is None else out]
-        return wp.launch(kernel, dim=self.part.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
+        return wp.launch(kernel, dim=self.decomposition.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
                          record_cmd=record)
 
     def _run(self, launch, record: bool = False, out=None):
@@ -144,7 +144,7 @@ class Solver(Diagnostics):
         """Launch each term stage of ``stages`` (warpsph.plan.TermStage) and refresh its halo fields."""
         for ts in stages:
             self._run(Launch(ts.kernel, (), neighbours=ts.neighbours))
-            self.part.exchange(self, ts.stage.halo)
+            self.decomposition.exchange(self, ts.stage.halo)
 
     def plan(self, joined: bool = False) -> list:
         """The launches of one step (the model's plan, warpsph.plan.StepPlan.step), recorded
@@ -169,7 +169,7 @@ class Solver(Diagnostics):
         segments, current = [], []
         for item in plan[1:]:
             if isinstance(item, Exchange):
-                if item.names and self.part.exchanges:
+                if item.names and self.decomposition.exchanges:
                     segments += [current, item]
                     current = []
             else:
@@ -191,12 +191,12 @@ class Solver(Diagnostics):
     def _run_step(self, read_flags: bool = False, joined: bool = False):
         """One step's segments, its first half alone or ``joined`` to the second half of the step
         before; ``read_flags``: the drift's list flags copied to the host after the first half
-        (``Builds.start_read``), before the rest runs."""
+        (``BuildTrigger.start_read``), before the rest runs."""
         for index, seg in enumerate([self._segments["joined" if joined else "first"], *self._segments["rest"]]):
             if index == 1 and read_flags:
                 self.neighbours.start_read()
             if isinstance(seg, Exchange):
-                self.part.exchange(self, seg.names)
+                self.decomposition.exchange(self, seg.names)
             else:
                 self._launch_segment(seg)
 
@@ -226,7 +226,7 @@ class Solver(Diagnostics):
     def number_density(self):
         """n, rho and P of the fluid particles at the current positions and Verlet list, copied to halos."""
         self._launch(self.kernels.density, neighbours=True)
-        self.part.exchange(self, tuple(f.name for f in self.model.fields if f.halo == "density"))
+        self.decomposition.exchange(self, tuple(f.name for f in self.model.fields if f.halo == "density"))
 
     def after_density(self):
         """The terms' stages after the density (the walls' pressure)."""
@@ -237,7 +237,7 @@ class Solver(Diagnostics):
         checkpoint when a density stage (the continuity equation) carries it."""
         if not self.model.plan.summation:
             self._launch(self.kernels.state_from_n, neighbours=False)
-            self.part.exchange(self, ("n", "rho", "p"))
+            self.decomposition.exchange(self, ("n", "rho", "p"))
         else:
             self.number_density()
         self.after_density()
@@ -252,7 +252,7 @@ class Solver(Diagnostics):
         ts = next(ts for ts in self.model.plan.calibrate if ts.term == term.name and ts.stage.name == name)
         out = wp.zeros(self.state.count, dtype=out_dtype, device=self.device)
         self._run(Launch(ts.kernel, (), neighbours=ts.neighbours), out=out)
-        return out.numpy()[:self.part.owned(self)]
+        return out.numpy()[:self.decomposition.owned(self)]
 
     # --- neighbour lists --------------------------------------------------------------------------
 
@@ -277,7 +277,7 @@ class Solver(Diagnostics):
         the list is rebuilt, and the terms' build stages run (the continuity equation re-sums n);
         ``members``: those of a batched ensemble to rebuild (build_neighbours)."""
         self._ahead = None
-        if self.part.redistribute(self):
+        if self.decomposition.redistribute(self):
             self._segments = None
         self.build_neighbours(sort=self.reorder, members=members)
         built = self.constants.member_built
@@ -292,7 +292,7 @@ class Solver(Diagnostics):
     def fluid_mask(self) -> np.ndarray:
         """True for each owned fluid particle (of member 0 in a batched ensemble, whose members
         share its calibration: they start from one lattice)."""
-        owned = self.part.owned(self)
+        owned = self.decomposition.owned(self)
         mask = self.model.fluid.solid()[self.state.phase.numpy()[:owned]] == 0
         return mask & (self.member.numpy() == 0) if self.member is not None else mask
 
@@ -301,7 +301,7 @@ class Solver(Diagnostics):
         each term's own values (the viscosity's second moment)."""
         self.build_neighbours(sort=self.reorder)
         self.number_density()
-        values = {"n0": float(np.median(self.state.n.numpy()[:self.part.owned(self)][self.fluid_mask()]))}
+        values = {"n0": float(np.median(self.state.n.numpy()[:self.decomposition.owned(self)][self.fluid_mask()]))}
         for t in self.model.terms:
             values.update(t.measure(self))
         return values
@@ -366,8 +366,8 @@ class Solver(Diagnostics):
                     moved = ahead[1]  # read while the step before ran
                 else:
                     s = self.state
-                    moved = self.neighbours.moved(s.x, s.x_built, trigger, self.part.owned(self), self.member)
-                if self.part.any(bool(moved.any())):
+                    moved = self.neighbours.moved(s.x, s.x_built, trigger, self.decomposition.owned(self), self.member)
+                if self.decomposition.any(bool(moved.any())):
                     if joined:
                         self._close()
                         joined = False

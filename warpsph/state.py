@@ -1,6 +1,6 @@
 """Particle state: one ``wp.array`` per field of the model (warpsph.model), one entry per particle
 (fluid and solid), on one device. x, n, v and P are strided views into one array of 32-byte
-records (``near``, kernels.passes.Near), which the passes read of a neighbour at one address.
+records (``near``, kernels.passes.NeighbourRecord), which the passes read of a neighbour at one address.
 
 Positions are float32 vec3 in every dimension (2D runs keep z = 0). ``pid`` is a persistent
 particle id kept through any reordering; random numbers are keyed by it. ``phase`` indexes the
@@ -12,7 +12,7 @@ import ctypes
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.passes import Near
+from warpsph.kernels.passes import NeighbourRecord
 
 NUMPY = {wp.vec3: (np.float32, 3), wp.vec2: (np.float32, 2), float: (np.float32, 1), wp.float32: (np.float32, 1), wp.int32: (np.int32, 1)}
 
@@ -23,14 +23,14 @@ def host_shape(field, count: int) -> tuple:
 
 
 def allocate(fields, count: int, device) -> tuple:
-    """(arrays, near): a zero array of ``count`` per field, those of ``Near``'s fields (core fields
+    """(arrays, near): a zero array of ``count`` per field, those of ``NeighbourRecord``'s fields (core fields
     of every model, warpsph.model) strided views into ``near``, one record per particle."""
-    near = wp.zeros(count, dtype=Near, device=device)
+    near = wp.zeros(count, dtype=NeighbourRecord, device=device)
     arrays = {}
     for f in fields:
-        if f.name in Near.vars and count > 0:  # (an empty array has no address: a rank with no particles)
-            arrays[f.name] = view = wp.array(ptr=near.ptr + getattr(Near.ctype, f.name).offset, dtype=f.dtype,
-                                             shape=(count,), strides=(ctypes.sizeof(Near.ctype),), device=device)
+        if f.name in NeighbourRecord.vars and count > 0:  # (an empty array has no address: a rank with no particles)
+            arrays[f.name] = view = wp.array(ptr=near.ptr + getattr(NeighbourRecord.ctype, f.name).offset, dtype=f.dtype,
+                                             shape=(count,), strides=(ctypes.sizeof(NeighbourRecord.ctype),), device=device)
             view._ref = near  # the view keeps the records alive, as Warp's own views do
         else:
             arrays[f.name] = wp.zeros(count, dtype=f.dtype, device=device)
@@ -87,7 +87,7 @@ class State:
     def storage(self) -> dict:
         """The arrays that hold the state's memory (what warpsph.bench counts): ``near`` and each
         field that is not a view into it."""
-        return {"near": self.near, **{name: a for name, a in self.arrays.items() if name not in Near.vars}}
+        return {"near": self.near, **{name: a for name, a in self.arrays.items() if name not in NeighbourRecord.vars}}
 
     def primary(self) -> list:
         """Names of the fields that define a run (checkpointed)."""

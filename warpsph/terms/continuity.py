@@ -10,7 +10,7 @@ import warp as wp
 
 from warpsph.kernels.integrate import euler
 from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
-from warpsph.terms.shift import SHIFT_SUMS, shift_begin
+from warpsph.terms.shifted_drift import SHIFT_SUMS, shift_begin
 
 
 def shifted(model) -> bool:

@@ -7,7 +7,7 @@ the descent of the particle concentration's gradient with Monaghan's anti-clumpi
 so a particle moves per step by A h v_max dt |grad C| (Lind et al. take A from 1 to 6; Sun et
 al.'s CFL Ma (2h)^2 is such a coefficient). |du| is capped at v_max / 2. The
 momentum equation takes the extra stress of the shift, (1/rho) div(rho v (x) du), as the
-transport velocity does (warpsph.terms.shift).
+transport velocity does (warpsph.terms.shifted_drift).
 
 Every neighbour counts, fluid of either phase and solid (a filled wall looks like fluid at rest,
 so a particle next to a wall shifts only to even out its spacing). Two kinds of surface keep only
@@ -30,7 +30,7 @@ from warpsph.kernels.fluid import shifting_weight
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
 from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
-from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
+from warpsph.terms.shifted_drift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 SURFACE_COMPLETENESS = 0.97  # below this kernel sum a particle is within about r_c of a free surface
 SHIFT_CAP = 0.5  # |du| <= SHIFT_CAP v_max (the Verlet list allows particles up to 1.5 v_max)

@@ -4,7 +4,7 @@ m_i) sum_j (V_i^2 + V_j^2) grad W_ij (V = 1/n) is the acceleration a uniform bac
 p_b would give. It vanishes on a uniform particle distribution and pushes a disordered one back
 toward uniformity, next to walls too (solid neighbours count with V_j = V_i), so that particles
 keep the lattice-like order the operators are accurate on. With ``stress`` the momentum equation
-takes the extra stress of drifting at v + du, (1/rho) div(rho v (x) du) (warpsph.terms.shift,
+takes the extra stress of drifting at v + du, (1/rho) div(rho v (x) du) (warpsph.terms.shifted_drift,
 which particle shifting shares); without it, as in creeping flow, it is left out (it is of order
 v du).
 
@@ -22,7 +22,7 @@ import warp as wp
 
 from warpsph.params import ParameterError
 from warpsph.terms.base import At, Field, Hooks, Stage, Term, register
-from warpsph.terms.shift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
+from warpsph.terms.shifted_drift import SHIFT_SUMS, SHIFT_VELOCITY, shift_begin, shift_stress, shifted_drift
 
 
 @wp.struct
