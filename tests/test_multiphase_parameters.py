@@ -1,5 +1,6 @@
 """PF-SPH parameterisation: lambda integrals, s_ab from sigma and theta0, Young's law (issue 5, part)."""
 
+import functools
 import math
 
 import numpy as np
@@ -15,6 +16,12 @@ def test_cosine_moments_match_the_references():
     for p, ref in ((2, -0.193095), (3, -0.142703), (4, -0.107862)):
         assert abs(shape_moment("cosine", p, 1.0) - ref) < 2e-6
         assert abs(shape_moment("cosine", p, 2.0) / 2.0 ** (p + 1) - ref) < 2e-6  # scales as h^(p+1)
+
+
+@functools.cache
+def gauss_legendre(n: int) -> tuple:
+    """Gauss-Legendre nodes and weights on [-1, 1], computed once (an eigenvalue problem of order n)."""
+    return np.polynomial.legendre.leggauss(n)
 
 
 def contact_energy(s_ab: float, n_a: float, n_b: float, h: float, dim: int, shape: str) -> float:
@@ -33,7 +40,7 @@ def contact_energy(s_ab: float, n_a: float, n_b: float, h: float, dim: int, shap
     def U(r):
         return np.interp(r, z, potential, right=0.0)
 
-    nodes, weights = np.polynomial.legendre.leggauss(400)
+    nodes, weights = gauss_legendre(400)
     u, wu = 0.5 * h * (nodes + 1), 0.5 * h * weights  # distance from the plane, 0 ... h
     t, wt = 0.5 * h * (nodes + 1), 0.5 * h * weights  # in-plane distance, 0 ... h (both sides in 2D)
     r = np.sqrt(u[:, None] ** 2 + t[None, :] ** 2)
