@@ -25,7 +25,7 @@ CASES = {
 
 
 @pytest.mark.parametrize("search", ["lists", "cells"])  # the batch's search; its members alone walk lists
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n == "wall_drop" else n for n in CASES])
+@pytest.mark.parametrize("name", CASES)
 def test_batched_members_give_the_numbers_of_their_runs_alone(name, search, device, tmp_path, monkeypatch):
     builds = []
     rebuild = Solver.rebuild

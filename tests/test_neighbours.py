@@ -187,8 +187,7 @@ CELL_CASES = {
 }
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n == "wall_drop" else n
-                                  for n in CELL_CASES])
+@pytest.mark.parametrize("name", CELL_CASES)
 def test_the_cell_pass_gives_the_numbers_of_the_lists(name, device, tmp_path):
     # The passes over cells visit the candidates of the list's query in its order (the grid's
     # cells z, y, x, each cell's particles in their sorted order) and keep the same pairs, so every
