@@ -4,7 +4,7 @@ import warp as wp
 
 
 @wp.struct
-class Box:
+class PeriodicBox:
     """Axis-aligned box [lo, hi) [m]; ``period`` is hi - lo on periodic axes and 0 elsewhere."""
 
     lo: wp.vec3
@@ -14,7 +14,7 @@ class Box:
 
 
 @wp.func
-def minimum_image(d: wp.vec3, box: Box) -> wp.vec3:
+def minimum_image(d: wp.vec3, box: PeriodicBox) -> wp.vec3:
     """Shortest periodic image of the separation d = x_i - x_j [m]. Rounded half to even (one
     instruction; half away from zero takes four): the two differ only for |d_a| = L_a / 2, where
     both images lie beyond every search radius (L_a >= 2 radii), so no pair changes."""
@@ -24,13 +24,13 @@ def minimum_image(d: wp.vec3, box: Box) -> wp.vec3:
 
 
 @wp.func
-def farther_than(x: wp.vec3, x_ref: wp.vec3, length: float, box: Box) -> bool:
+def farther_than(x: wp.vec3, x_ref: wp.vec3, length: float, box: PeriodicBox) -> bool:
     """|x - x_ref| (minimum image) > length [m]: a particle past the Verlet list's trigger."""
     return wp.length_sq(minimum_image(x - x_ref, box)) > length * length
 
 
 @wp.func
-def wrap_periodic(x: wp.vec3, box: Box) -> wp.vec3:
+def wrap_periodic(x: wp.vec3, box: PeriodicBox) -> wp.vec3:
     """Map x back into [lo, hi) along the periodic axes."""
     s = x - box.lo
     n = wp.vec3(wp.floor(s[0] * box.inv_period[0]), wp.floor(s[1] * box.inv_period[1]),
@@ -39,7 +39,7 @@ def wrap_periodic(x: wp.vec3, box: Box) -> wp.vec3:
 
 
 @wp.func
-def outside_box(x: wp.vec3, box: Box) -> bool:
+def outside_box(x: wp.vec3, box: PeriodicBox) -> bool:
     """True when x lies outside [lo, hi] along a non-periodic axis (or is not finite)."""
     for a in range(3):
         if box.period[a] == 0.0:

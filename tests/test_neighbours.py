@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from warpsph.kernels.geometry import Box, minimum_image
+from warpsph.kernels.geometry import PeriodicBox, minimum_image
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError, resolve
 from warpsph.run import run, solver_for
@@ -20,7 +20,7 @@ MAX_NEIGHBOURS = 256
 
 @wp.kernel
 def hash_grid_neighbours(grid: wp.uint64, lo: wp.vec3, inv_width: wp.vec3, query: float,
-                         x: wp.array(dtype=wp.vec3), box: Box, radius: float, out: wp.array2d(dtype=wp.int32),
+                         x: wp.array(dtype=wp.vec3), box: PeriodicBox, radius: float, out: wp.array2d(dtype=wp.int32),
                          count: wp.array(dtype=wp.int32)):
     """Every j != i within radius of x_i in the order of a HashGrid query over the cells."""
     i = wp.tid()
@@ -33,7 +33,7 @@ def hash_grid_neighbours(grid: wp.uint64, lo: wp.vec3, inv_width: wp.vec3, query
     count[i] = c
 
 
-def hash_grid_lists(grid: NeighbourGrid, x: wp.array, box: Box) -> tuple:
+def hash_grid_lists(grid: NeighbourGrid, x: wp.array, box: PeriodicBox) -> tuple:
     """(nbr, count) of a HashGrid query over the grid's cells, ``nbr`` column-major as the lists':
     the order of every sum over neighbours."""
     c = grid.cells

@@ -28,7 +28,7 @@ import warp as wp
 
 from warpsph.kernels import integrate
 from warpsph.kernels.arithmetic import divide
-from warpsph.kernels.geometry import Box, farther_than
+from warpsph.kernels.geometry import PeriodicBox, farther_than
 from warpsph.kernels.passes import (NeighbourRecord, chain, fluid_particles, neighbour_n, neighbour_p, neighbour_pass, neighbour_v,
                                     particle_pass, sequence, solid_particles, structure)
 from warpsph.kernels.philox import RoundKeys, pair_noise, round_keys, vec2u
@@ -132,7 +132,7 @@ def make_types(model, hooks) -> Types:
     for h in hooks:
         sums.update(h.sums)
         pair.update(h.pair_fields)
-    constants = {"kernel": get_kernel(model.fluid.kernel).Constants, "box": Box,
+    constants = {"kernel": get_kernel(model.fluid.kernel).Constants, "box": PeriodicBox,
                  "half_skin": float,  # half the Verlet skin [m]: the drift's limit
                  "axes": wp.vec3,  # 1 on the dim active axes, 0 on the others (2D: z)
                  "round_keys": RoundKeys,  # Philox round keys of the run seed's key

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.geometry import Box
+from warpsph.kernels.geometry import PeriodicBox
 from warpsph.kernels.philox import seed_key, seed_round_keys, vec2u
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.params import ParameterError
@@ -191,7 +191,7 @@ class Model:
         return (self.fluid.kernel, tuple((f.name, str(f.dtype)) for f in self.fields),
                 tuple((t.name, type(t).__qualname__, t.key(self)) for t in self.terms), self.batched)
 
-    def constants(self, types, *, box: Box, half_skin: float, device):
+    def constants(self, types, *, box: PeriodicBox, half_skin: float, device):
         """The device constants (``types.Constants``, warpsph.engine): the kernel, the box, the
         phase tables and each term's ``Constants`` under its name."""
         f = self.fluid

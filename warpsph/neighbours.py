@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.geometry import Box, Cells, cell_index, cell_of, farther_than, minimum_image
+from warpsph.kernels.geometry import PeriodicBox, Cells, cell_index, cell_of, farther_than, minimum_image
 from warpsph.kernels.passes import NeighbourCells, NeighbourList, load_vec4, row_of_cells, search_start
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: faster compilation
@@ -170,7 +170,7 @@ def candidate_positions(x_sorted: wp.array(dtype=wp.vec4), k: int, end: int) -> 
 
 @wp.func
 def listed_before(x: wp.array(dtype=wp.vec3), first: int, m: int, xj: wp.vec3, j: int, radius2: float,
-                  box: Box) -> bool:
+                  box: PeriodicBox) -> bool:
     """True where a member of the cluster before m (first .. m - 1) other than j has j within the
     radius (radius2: its square): that member's list entry is j's."""
     for e in range(first, m):
@@ -180,7 +180,7 @@ def listed_before(x: wp.array(dtype=wp.vec3), first: int, m: int, xj: wp.vec3, j
 
 
 @wp.func
-def list_candidate(p: wp.vec4, k: int, xm: wp.vec3, m: int, first: int, c: int, radius2: float, box: Box,
+def list_candidate(p: wp.vec4, k: int, xm: wp.vec3, m: int, first: int, c: int, radius2: float, box: PeriodicBox,
                    places: wp.array(dtype=wp.int32), x: wp.array(dtype=wp.vec3), nbr: wp.array2d(dtype=wp.int32),
                    count: int) -> int:
     """The count of list c after candidate place k (position p): one more where it is within the
@@ -201,7 +201,7 @@ def verlet_list_kernel(clustered: bool):
 
     @wp.kernel(name="build_verlet_list_of_clusters" if clustered else "build_verlet_list")
     def build_verlet_list(start: wp.array(dtype=wp.int32), places: wp.array(dtype=wp.int32),
-                          x_sorted: wp.array(dtype=wp.vec4), cells: Cells, x: wp.array(dtype=wp.vec3), box: Box,
+                          x_sorted: wp.array(dtype=wp.vec4), cells: Cells, x: wp.array(dtype=wp.vec3), box: PeriodicBox,
                           radius: float, cluster: int, member: wp.array(dtype=wp.int32),
                           rebuild: wp.array(dtype=wp.int32), nbr: wp.array2d(dtype=wp.int32),
                           nbr_count: wp.array(dtype=wp.int32), x_built: wp.array(dtype=wp.vec3),
@@ -264,7 +264,7 @@ BUILD_VERLET_LIST = {clustered: verlet_list_kernel(clustered) for clustered in (
 
 
 @wp.kernel
-def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), box: Box, length: float,
+def moved_beyond(x: wp.array(dtype=wp.vec3), x_built: wp.array(dtype=wp.vec3), box: PeriodicBox, length: float,
                  member: wp.array(dtype=wp.int32), flag: wp.array(dtype=wp.int32)):
     """flag[g] = 1 when |x_i - x_built_i| (minimum image) > length [m], g the member of i (0 where
     ``member`` is empty; a plain store: all writers store 1)."""
@@ -375,7 +375,7 @@ class BuildTrigger:
     ask for one: ``moved`` at once, or ``start_read`` and ``finish_read`` of the flags that the
     drift sets (``flags``, per member: the step's ``Control.moved``) while the rest of the step runs."""
 
-    def __init__(self, box: Box, device, members: int):
+    def __init__(self, box: PeriodicBox, device, members: int):
         self.box, self.device = box, device
         self.flags = wp.zeros(members, dtype=wp.int32, device=device)  # set by ``moved_beyond`` or the drift
         self.rebuild = wp.ones(members, dtype=wp.int32, device=device)
@@ -420,7 +420,7 @@ class VerletList(BuildTrigger):
     and takes 0.39 (0.22) of the memory, for 1.7x (2.3x) the time on an H200 (bench/NOTES.md):
     a memory option. A list that does not fit grows to ``LIST_HEADROOM`` times the longest."""
 
-    def __init__(self, grid: NeighbourGrid, box: Box, count: int, capacity: int = 32, cluster: int = 1,
+    def __init__(self, grid: NeighbourGrid, box: PeriodicBox, count: int, capacity: int = 32, cluster: int = 1,
                  members: int = 1):
         super().__init__(box, grid.device, members)
         self.grid, self.cluster = grid, int(cluster)
@@ -471,7 +471,7 @@ class CellList(BuildTrigger):
     memory (a cell of half the search radius holds about 4.5 particles in 3D: one int32 per
     cell); the candidates are about 3.4 times the neighbours in 3D, against a list's 1.3."""
 
-    def __init__(self, grid: NeighbourGrid, box: Box, count: int, members: int = 1):
+    def __init__(self, grid: NeighbourGrid, box: PeriodicBox, count: int, members: int = 1):
         super().__init__(box, grid.device, members)
         self.grid = grid
         self.start = wp.zeros(members * math.prod(grid.dims) + 1, dtype=wp.int32, device=self.device)
@@ -494,9 +494,9 @@ class CellList(BuildTrigger):
         return nl
 
 
-def make_box(lo, hi, periodic) -> Box:
-    """A ``Box`` struct for the kernels."""
-    box = Box()
+def make_box(lo, hi, periodic) -> PeriodicBox:
+    """A ``PeriodicBox`` struct for the kernels."""
+    box = PeriodicBox()
     lo = np.asarray(lo, dtype=np.float64)
     hi = np.asarray(hi, dtype=np.float64)
     period = np.where(periodic, hi - lo, 0.0)

@@ -16,7 +16,7 @@ import numpy as np
 import warp as wp
 
 from warpsph.kernels import nonlocal_diffusion as nd
-from warpsph.kernels.geometry import Box
+from warpsph.kernels.geometry import PeriodicBox
 from warpsph.kernels.integrate import advance_clock
 from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR
 from warpsph.kernels.passes import PassTypes, neighbour_pass, particle_pass, structure
@@ -75,7 +75,7 @@ def kernels(kernel: str) -> tuple:
     module = f"warpsph_nonlocal_{kernel}"
     types = PassTypes(Particles=structure("DiffusionParticles", {k: wp.array(dtype=t) for k, t in ARRAYS.items()}),
                       Constants=structure("DiffusionConstants", {
-                          "kernel": get_kernel(kernel).Constants, "box": Box,
+                          "kernel": get_kernel(kernel).Constants, "box": PeriodicBox,
                           "volume": float,  # particle volume Delta^d [m^d]
                           "scale": float,  # renormalisation of the operator
                           "dim": float, "decay_rate": float}),  # lambda [1/s] of the Dirichlet data
