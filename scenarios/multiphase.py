@@ -2,7 +2,7 @@
 
 ``slab``: a periodic 2D/3D box with a band of fluid a across the middle (|y - L_y/2| < L_y/4) in
 fluid b: two flat interfaces normal to y, the Kirkwood-Buff set-up sigma = (L_y/2)<P_yy - P_xx>.
-Strengths s_ab come from sigma and theta0 (warpsph.multiphase); the equation of state carries a
+Strengths s_ab come from sigma and theta0 (warpsph.pairwise_parameters); the equation of state carries a
 background pressure equal and opposite to the bulk pressure of the pairwise force, so the
 initial lattice starts near equilibrium. The pressure tensor of a stored frame is the virial of
 a solver set to that frame's particles (``frame_stresses``).
@@ -34,7 +34,7 @@ from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace, lattice
 from warpsph.measure import block_mean, contact_angle, laplace_jump
 from warpsph.model import Fluid, Model, Phase
-from warpsph.multiphase import pairwise_strengths
+from warpsph.pairwise_parameters import pairwise_strengths
 from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
 from warpsph.startup import start

@@ -14,7 +14,7 @@ FUNCTION_LINES, MODULE_LINES = 80, 400
 LAYERS = [
     ["warpsph.kernels"],
     ["warpsph.params", "warpsph.domain", "warpsph.analytic", "warpsph.io", "warpsph.options", "warpsph.measure",
-     "warpsph.plots", "warpsph.progress", "warpsph.schedule", "warpsph.members", "warpsph.multiphase",
+     "warpsph.plots", "warpsph.progress", "warpsph.schedule", "warpsph.members", "warpsph.pairwise_parameters",
      "warpsph.geometry", "warpsph.parallel.launch"],
     ["warpsph.engine", "warpsph.terms", "warpsph.plan", "warpsph.model", "warpsph.state", "warpsph.neighbours",
      "warpsph.nonlocal_diffusion", "warpsph.parallel.decomposition", "warpsph.parallel.whole", "warpsph.memory"],

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from warpsph.measure import contact_angle
-from warpsph.multiphase import interfacial_tension, pairwise_strengths, shape_moment, shape_values
+from warpsph.pairwise_parameters import interfacial_tension, pairwise_strengths, shape_moment, shape_values
 from warpsph.params import ParameterError
 
 
@@ -31,7 +31,7 @@ def contact_energy(s_ab: float, n_a: float, n_b: float, h: float, dim: int, shap
     integral of U over the plane at distance u (2D: a line, Gauss-Legendre in x; 3D: a plane,
     Gauss-Legendre in the in-plane radius with weight 2 pi rho). The specific interfacial energy
     is T_ab = -E_ab / 2 (separating a uniform phase across a plane costs -E_aa and makes two
-    surfaces). Nothing here uses the lambda moments or the T_ab formula of warpsph.multiphase."""
+    surfaces). Nothing here uses the lambda moments or the T_ab formula of warpsph.pairwise_parameters."""
     z = np.linspace(0.0, h, 40001)
     phi = shape_values(shape, z, h)
     cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (phi[1:] + phi[:-1]) * np.diff(z))])
@@ -52,7 +52,7 @@ def contact_energy(s_ab: float, n_a: float, n_b: float, h: float, dim: int, shap
 @pytest.mark.parametrize("shape", ["cosine", "gaussian"])
 @pytest.mark.parametrize("theta0", [30.0, 90.0, 150.0])
 def test_strengths_reproduce_sigma_and_youngs_law(dim, shape, theta0):
-    # s_ab from sigma and theta0 (warpsph.multiphase), checked against the interfacial energies of
+    # s_ab from sigma and theta0 (warpsph.pairwise_parameters), checked against the interfacial energies of
     # the pair potential itself by direct quadrature (contact_energy): sigma_ab = T_aa + T_bb - 2 T_ab
     # and Young's law sigma_ab cos(theta0) = sigma_sb - sigma_sa. The quadrature's own error (400 x
     # 400 Gauss points over the kink of U at r = h_int): sigma within 5e-8 (measured), so 1e-6; a

@@ -1,6 +1,6 @@
 """Pairwise forces between phases (PF-SPH, Tartakovsky and Meakin 2005; seed, slide 18):
-F_ij = s_ab phi(r_ij / h_int) r_ij / r_ij for r_ij < h_int, phi a shape of kernels.multiphase;
-s_ab from the surface tension and the static contact angle (warpsph.multiphase)."""
+F_ij = s_ab phi(r_ij / h_int) r_ij / r_ij for r_ij < h_int, phi a shape of kernels.pairwise_force;
+s_ab from the surface tension and the static contact angle (warpsph.pairwise_parameters)."""
 
 from dataclasses import dataclass
 from functools import cache
@@ -10,7 +10,7 @@ import math
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.multiphase import SHAPES, pairwise_force
+from warpsph.kernels.pairwise_force import SHAPES, pairwise_force
 from warpsph.params import ParameterError
 from warpsph.terms.base import Hooks, Term, register
 from warpsph.terms.pressure import CFL_ACOUSTIC

@@ -20,7 +20,7 @@ p_int = n^2/(2 d) integral r F(r) d^d r = (2 pi / 3) n^2 s lambda_3 (3D), (pi / 
 (2D). (The seed's 2D slide has the opposite sign: its convention counts attraction positive.)
 
 The lambda integrals are computed here by Gauss-Legendre quadrature of the device's own shape
-functions (kernels.multiphase), not typed in. Measurements of interfaces (contact angle, Laplace
+functions (kernels.pairwise_force), not typed in. Measurements of interfaces (contact angle, Laplace
 jump) are in warpsph.measure.
 """
 
@@ -30,12 +30,12 @@ import math
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.multiphase import SHAPES, evaluate_shape
+from warpsph.kernels.pairwise_force import SHAPES, evaluate_shape
 from warpsph.params import ParameterError
 
 
 def shape_values(shape: str, z, h_int: float) -> np.ndarray:
-    """phi(z / h_int) of the pairwise shape ``shape`` (kernels.multiphase, evaluated by Warp in
+    """phi(z / h_int) of the pairwise shape ``shape`` (kernels.pairwise_force, evaluated by Warp in
     float32 on its preferred device, as the solver does), 0 beyond h_int."""
     if shape not in SHAPES:
         raise ParameterError(f"parameter 'shape' = {shape!r} is not allowed: must be one of {', '.join(SHAPES)}")

@@ -2,7 +2,7 @@
 
 F_ij = s_ab phi(r_ij) r_ij / r_ij between particles of phases a and b closer than h_int
 (phi > 0 repulsive). These are the only definitions of the shapes: the host evaluates the same
-functions through ``evaluate_shape`` (warpsph.multiphase: the lambda integrals, s_ab).
+functions through ``evaluate_shape`` (warpsph.pairwise_parameters: the lambda integrals, s_ab).
 """
 
 from functools import cache
