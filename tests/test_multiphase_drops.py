@@ -12,25 +12,32 @@ from warpsph.studies.multiphase import depinning_kT, drop_laplace, drop_override
 from warpsph.studies.relax import relax
 
 
-def settled_angle(theta0: float, start: str, slip_length: float = 0.0) -> float:
+def settled_angle(theta0: float, start: str, slip_length: float = 0.0, steps: int = 6000) -> float:
     """Contact angle [degrees] of a drop (R = 12 dx) relaxed from ``start`` with the random stress
-    that frees the contact line, mean of the last fifth; the walls' Navier slip length [m]."""
+    that frees the contact line for ``steps`` steps, sampled every 200, mean of the last fifth; the
+    walls' Navier slip length [m]."""
     over = {"shape": "gaussian", "theta0": theta0, "n_x": 64, "n_y": 28, "drop_radius": 1.2e-4, "start": start,
             "seed": 1, "slip_length": slip_length}
     over["kT"] = depinning_kT(over, 0.1)
-    run = relax("wall_drop", over, "cpu", 6000, 30, wall_angle)
+    run = relax("wall_drop", over, "cpu", steps, steps // 200, wall_angle)
     assert not run["failure"], run["failure"]
-    return sum(run["values"][-6:]) / 6
+    last = run["values"][-(steps // 1000):]
+    return sum(last) / len(last)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("theta0, slip_length", [(120.0, 0.0), (60.0, 2e-5)], ids=["120", "60-navier-slip-2dx"])
-def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length):
+@pytest.mark.parametrize("theta0, slip_length, steps", [(120.0, 0.0, 6000), (60.0, 2e-5, 4000)],
+                         ids=["120", "60-navier-slip-2dx"])
+def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length, steps):
     # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
     # both sides of 90, with the contact line moving outward and inward. The spreading block at 60
     # on no-slip walls is the wall_drop scenario's default run (R = 12 dx, 72 across, 4000 steps),
     # which tests/test_defaults.py runs against the same bound (this test ran it too, 64 across and
-    # 6000 steps: 59.7 on 23 Dec 2026, when the two cases here gave 124.6 and 57.9). Without thermal motion
+    # 6000 steps: 59.7 on 23 Dec 2026, when the two cases here gave 124.6 and 57.9). Beading up to
+    # 120 the angle overshoots to 127 at step 2400 and swings back (119.9 at 3600, 125.6 at 6000):
+    # it takes the 6000 steps. On the slip walls the line slides to 57 by step 2000 and stays within
+    # 54.3 ... 59.4 after: 57.4 over steps 3400-4000, 57.9 over 5000-6000, so 4000 steps (the
+    # wall_drop default's) settle it as well as 6000 did. Without thermal motion
     # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
     # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 62.1 and 121.5 (60.0
     # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit reads
@@ -39,7 +46,7 @@ def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length):
     # wall) the block gave 70.5 at 60. On Navier walls of slip length 2 dx (the contact line
     # slides; warpsph.terms.navier_slip, with its noise) the same holds; without thermal motion a
     # block spreads there to 65.3 (66.0 with no slip, 63.4 with free slip).
-    theta = settled_angle(theta0, "block", slip_length)
+    theta = settled_angle(theta0, "block", slip_length, steps)
     print(f"\ntheta0 = {theta0:g} with thermal motion, from a block, slip length {slip_length:g} m: {theta:.1f}")
     assert abs(theta - theta0) < 5.0
 
@@ -47,9 +54,12 @@ def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length):
 @pytest.mark.slow
 def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():
     # density ratio 1:10 (fluid b ten times lighter, its sound speed sqrt(10) higher, the time step
-    # smaller): the drop stays stable and its pressure jump stays within 25% of sigma / R after
-    # 4000 steps (measured 0.84: the drop still rings and creeps; the converged slope is in the young-laplace study)
-    run = relax("drop", drop_overrides(10, density_ratio=0.1), "cpu", 4000, 10, drop_laplace)
+    # smaller): the drop stays stable and its pressure jump, the mean over the second half of 4000
+    # steps, stays within 25% of sigma / R. The jump still rings with the box's sound waves, between
+    # -1.0 and 2.2 sigma / R with a period of about 300 steps, and creeps (the converged slope is in
+    # the young-laplace study): sampled every 100 steps it reads 0.92 (every 400 steps, as this test
+    # did, 0.83: five samples of the ringing)
+    run = relax("drop", drop_overrides(10, density_ratio=0.1), "cpu", 4000, 40, drop_laplace)
     assert not run["failure"], run["failure"]
     ratio = laplace_summary(run, 1e-5)["ratio"]
     print(f"\ndensity ratio 0.1, R = 10 dx: dp R / sigma = {ratio:.3f}")
