@@ -181,6 +181,7 @@ def test_compiling_is_announced(tmp_path, monkeypatch):
     assert len(lines) == 1 and lines[0].startswith("compiling Warp kernels for this model on cpu")
 
 
+@pytest.mark.mpi
 @pytest.mark.skipif(shutil.which("mpirun") is None or importlib.util.find_spec("mpi4py") is None,
                     reason="needs MPI (mpirun) and mpi4py")
 def test_mpi_ranks_refuse_once_and_exit_cleanly(tmp_path):
