@@ -37,3 +37,15 @@ def test_run_takes_a_scenarios_name(tmp_path):
     result = run("poiseuille", {"n_across": 10, "t_out": (0.0225,)}, out_dir=str(tmp_path), device="cpu", quiet=True,
                  log=lambda *_: None)
     assert os.path.exists(result.path) and result.steps > 0
+
+
+def test_numpy_scalars_are_parameters_like_python_numbers():
+    import numpy as np
+
+    from warpsph.params import resolve
+    from warpsph.scenarios import get_scenario
+
+    values = resolve(get_scenario("poiseuille").params, {"n_across": np.int64(20), "width": np.float32(2e-3),
+                                                         "t_out": (np.float64(0.1), np.int64(1))})
+    assert values["n_across"] == 20 and type(values["n_across"]) is int
+    assert type(values["width"]) is float and values["t_out"] == (0.1, 1.0)

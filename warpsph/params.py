@@ -17,11 +17,24 @@ and every run writes the TOML of its full set-up beside its output (``to_toml``)
 from dataclasses import dataclass
 import json
 import math
+import numbers
 import tomllib
 
 
 class ParameterError(ValueError):
     """A parameter that is unknown, unparsable or out of its allowed range."""
+
+
+def plain(value):
+    """``value`` with numpy's scalars as Python's (an np.int64 from np.arange as an int, an
+    np.float32 as a float), element by element in a tuple; anything else as it is."""
+    if isinstance(value, tuple):
+        return tuple(plain(v) for v in value)
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        return int(value)
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return float(value)
+    return value
 
 
 def number(value) -> bool:
@@ -106,7 +119,7 @@ def resolve(spec: dict, overrides: dict | None = None) -> dict:
     for name, value in (overrides or {}).items():
         if name not in spec:
             raise ParameterError(f"unknown parameter {name!r}; allowed: {', '.join(sorted(spec))}")
-        value = spec[name].parse(name, value) if isinstance(value, str) else value
+        value = spec[name].parse(name, value) if isinstance(value, str) else plain(value)
         default = spec[name].default
         if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)  # a whole number where a float belongs (a TOML 1 for 1.0)
