@@ -32,51 +32,51 @@ def record_fault(fault: wp.array(dtype=wp.int32), step: int, index: int, particl
 
 
 @wp.func
-def half_kick(i: int, s: Any, m: Any, c: Any, step: int):
+def half_kick(i: int, particles: Any, constants: Any, control: Any, step: int):
     """Velocity Verlet half kick v += dt/2 a of a fluid particle in step ``step``, with compensated
     (Kahan) summation: ``v_carry`` keeps the rounding error of float32 v, which would otherwise
     bias slow viscous transients made of many small increments."""
-    if m.phase_solid[s.phase[i]] == 0:
-        vp = velocity_and_pressure(s.near, i)  # v and P of i's record, read and written in one access each
+    if constants.phase_solid[particles.phase[i]] == 0:
+        vp = velocity_and_pressure(particles.near, i)  # v and P of i's record, read and written in one access each
         v = wp.vec3(vp[0], vp[1], vp[2])
-        dv = 0.5 * c.dt[0] * s.a[i] - s.v_carry[i]
+        dv = 0.5 * control.dt[0] * particles.a[i] - particles.v_carry[i]
         vi = v + dv
         if not (wp.isfinite(vi[0]) and wp.isfinite(vi[1]) and wp.isfinite(vi[2])):
-            record_fault(c.fault, step, i, s.pid[i], FAULT_NAN)
-        s.v_carry[i] = (vi - v) - dv
-        store_velocity_and_pressure(s.near, i, wp.vec4(vi[0], vi[1], vi[2], vp[3]))
+            record_fault(control.fault, step, i, particles.pid[i], FAULT_NAN)
+        particles.v_carry[i] = (vi - v) - dv
+        store_velocity_and_pressure(particles.near, i, wp.vec4(vi[0], vi[1], vi[2], vp[3]))
 
 
 @wp.func
-def kick(i: int, s: Any, m: Any, c: Any):
+def kick(i: int, particles: Any, constants: Any, control: Any):
     """The first half kick of the step."""
-    half_kick(i, s, m, c, c.step[0])
+    half_kick(i, particles, constants, control, control.step[0])
 
 
 @wp.func
-def closing_kick(i: int, s: Any, m: Any, c: Any):
+def closing_kick(i: int, particles: Any, constants: Any, control: Any):
     """The second half kick, which runs after the clock has moved on: its faults name the step before."""
-    half_kick(i, s, m, c, c.step[0] - 1)
+    half_kick(i, particles, constants, control, control.step[0] - 1)
 
 
 @wp.func
-def move(i: int, s: Any, m: Any, c: Any, velocity: wp.vec3):
+def move(i: int, particles: Any, constants: Any, control: Any, velocity: wp.vec3):
     """x_i += dt velocity, periodic wrap; the Verlet list stays valid while no particle has moved
     half the skin since it was built."""
-    xn = position_and_density(s.near, i)  # x and n of i's record, read and written in one access each
-    xi = wp.vec3(xn[0], xn[1], xn[2]) + c.dt[0] * velocity
-    if outside_box(xi, m.box):
-        record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_LEFT_DOMAIN)
-    xi = wrap_periodic(xi, m.box)
-    if farther_than(xi, s.x_built[i], m.half_skin, m.box):
-        record_fault(c.fault, c.step[0], i, s.pid[i], FAULT_STALE_LIST)
-    store_position_and_density(s.near, i, wp.vec4(xi[0], xi[1], xi[2], xn[3]))
+    xn = position_and_density(particles.near, i)  # x and n of i's record, read and written in one access each
+    xi = wp.vec3(xn[0], xn[1], xn[2]) + control.dt[0] * velocity
+    if outside_box(xi, constants.box):
+        record_fault(control.fault, control.step[0], i, particles.pid[i], FAULT_LEFT_DOMAIN)
+    xi = wrap_periodic(xi, constants.box)
+    if farther_than(xi, particles.x_built[i], constants.half_skin, constants.box):
+        record_fault(control.fault, control.step[0], i, particles.pid[i], FAULT_STALE_LIST)
+    store_position_and_density(particles.near, i, wp.vec4(xi[0], xi[1], xi[2], xn[3]))
 
 
 @wp.func
-def drift(i: int, s: Any, m: Any, c: Any):
+def drift(i: int, particles: Any, constants: Any, control: Any):
     """Velocity Verlet drift x += dt v (solid particles move with their prescribed velocity)."""
-    move(i, s, m, c, s.v[i])
+    move(i, particles, constants, control, particles.v[i])
 
 
 @wp.func
@@ -86,15 +86,15 @@ def euler(y: float, rate: float, dt: float) -> float:
 
 
 @wp.func
-def advance_clock(i: int, s: Any, m: Any, c: Any):
+def advance_clock(i: int, particles: Any, constants: Any, control: Any):
     """The step counter (the noise's counter) moves on by one (a launch of one thread)."""
-    c.step[0] = c.step[0] + 1
+    control.step[0] = control.step[0] + 1
 
 
 @wp.func
-def next_step(i: int, s: Any, m: Any, c: Any):
+def next_step(i: int, particles: Any, constants: Any, control: Any):
     """The end of a step (a launch of one thread per ensemble member g = i): the step counter moves
     on, and member g's flag of a particle past the list's trigger (``flag_moved``) is cleared."""
     if i == 0:
-        advance_clock(i, s, m, c)
-    c.moved[i] = 0
+        advance_clock(i, particles, constants, control)
+    control.moved[i] = 0

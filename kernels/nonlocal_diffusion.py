@@ -15,8 +15,8 @@ from the mirror image across the face (x_m), c_j = c(x_m) + f n . (x_j - x_m): a
 reflection, second order along and across the face. With f = 0 on a lattice aligned with the
 face the mirror is a particle; with disorder it is the particle of the mirrored lattice site.
 
-The hooks below make the passes of kernels.passes over a problem's particles (``s``: x, kind, k,
-c, mirror, offset, source, dcdt, g_steady, g_decay) and constants (``m``: kernel, box, volume,
+The hooks below make the passes of kernels.passes over a problem's particles (``particles``: x, kind, k,
+c, mirror, offset, source, dcdt, g_steady, g_decay) and constants (``constants``: kernel, box, volume,
 scale, dim, decay_rate).
 """
 
@@ -41,52 +41,54 @@ def nonlocal_pair_weight(r_ij: wp.vec3, grad_w: wp.vec3, k_i: float, k_j: float,
 
 
 @wp.func
-def interior(i: int, s: Any, m: Any) -> bool:
-    return s.kind[i] == INTERIOR
+def interior(i: int, particles: Any, constants: Any) -> bool:
+    return particles.kind[i] == INTERIOR
 
 
 @wp.func
-def rate_begin(i: int, s: Any, m: Any, c: Any):
-    return s.source[i]
+def rate_begin(i: int, particles: Any, constants: Any, control: Any):
+    return particles.source[i]
 
 
 @wp.func
-def rate_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+def rate_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
     # seed, nonlocal boundary-value problem: dc/dt = L c + f (Neumann source) + s(x)
-    w = m.scale * nonlocal_pair_weight(r_ij, kernel_gradient(r_ij, r, m.kernel), s.k[i], s.k[j], m.volume)
-    c_j = s.c[j]
-    if s.kind[j] == NEUMANN:  # mirror ghost: c_j = c(mirror of x_j across the face) + f (x_j - x_mirror) . n
-        c_j = s.c[s.mirror[j]] + s.offset[j]
-    return o + w * (s.c[i] - c_j)
+    grad_w = kernel_gradient(r_ij, r, constants.kernel)
+    w = constants.scale * nonlocal_pair_weight(r_ij, grad_w, particles.k[i], particles.k[j], constants.volume)
+    c_j = particles.c[j]
+    if particles.kind[j] == NEUMANN:  # mirror ghost: c_j = c(mirror of x_j across the face) + f (x_j - x_mirror) . n
+        c_j = particles.c[particles.mirror[j]] + particles.offset[j]
+    return sums + w * (particles.c[i] - c_j)
 
 
 @wp.func
-def rate_finish(o: float, i: int, s: Any, m: Any, c: Any, out: Any):
-    s.dcdt[i] = o
+def rate_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
+    particles.dcdt[i] = sums
 
 
 @wp.func
-def moment_begin(i: int, s: Any, m: Any, c: Any):
+def moment_begin(i: int, particles: Any, constants: Any, control: Any):
     return float(0.0)
 
 
 @wp.func
-def moment_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
     # -(1/(2d)) sum_j V_j 2 (r_ij . grad W_ij) r_ij^2 / r_ij^2: 1 when the quadrature of the
     # operator's second moment is exact (the seed's quadrature error C2 (Delta/h) on a lattice)
-    return o - m.volume * wp.dot(r_ij, kernel_gradient(r_ij, r, m.kernel))
+    return sums - constants.volume * wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel))
 
 
 @wp.func
-def moment_finish(o: float, i: int, s: Any, m: Any, c: Any, out: Any):
-    out[i] = o / m.dim
+def moment_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
+    out[i] = sums / constants.dim
 
 
 @wp.func
-def update(i: int, s: Any, m: Any, c: Any):
+def update(i: int, particles: Any, constants: Any, control: Any):
     """Interior: c += dt dc/dt; Dirichlet layer: c = g(x, t) = g_steady + exp(-lambda t) g_decay at
     the new time t = step dt (the clock has advanced)."""
-    if s.kind[i] == INTERIOR:
-        s.c[i] = euler(s.c[i], s.dcdt[i], c.dt[0])
-    elif s.kind[i] == DIRICHLET:
-        s.c[i] = s.g_steady[i] + wp.exp(-m.decay_rate * (float(c.step[0]) * c.dt[0])) * s.g_decay[i]
+    if particles.kind[i] == INTERIOR:
+        particles.c[i] = euler(particles.c[i], particles.dcdt[i], control.dt[0])
+    elif particles.kind[i] == DIRICHLET:
+        t = float(control.step[0]) * control.dt[0]
+        particles.c[i] = particles.g_steady[i] + wp.exp(-constants.decay_rate * t) * particles.g_decay[i]

@@ -5,10 +5,10 @@ kernel with ``wp.static``, so that a pass is one fused loop and a hook that is n
 nothing.
 
 Every kernel takes the same four structs: where the neighbours are (``NeighbourList`` or
-``NeighbourCells``), the particle arrays (``s``), the model's constants (``m``) and the step's
-control (``c``); their struct types are made per model (``structure``), so the hooks are generic
-(``typing.Any``) and read the fields they need by name (``s.rho[j]``, ``m.viscosity.mu``), a
-neighbour's x, n, v and P from its record (``neighbour_v(s, j)``, ``NeighbourRecord``).
+``NeighbourCells``), the particle arrays (``particles``), the model's constants (``constants``) and
+the step's ``control``; their struct types are made per model (``structure``), so the hooks are generic
+(``typing.Any``) and read the fields they need by name (``particles.rho[j]``, ``constants.viscosity.mu``), a
+neighbour's x, n, v and P from its record (``neighbour_v(particles, j)``, ``NeighbourRecord``).
 """
 
 from dataclasses import dataclass
@@ -118,29 +118,29 @@ def load_vec4(a: wp.array(dtype=wp.vec4), k: int) -> wp.vec4:
 
 
 @wp.func
-def neighbour_x(s: Any, j: int) -> wp.vec3:
+def neighbour_x(particles: Any, j: int) -> wp.vec3:
     """Neighbour j's position [m]."""
-    q = position_and_density(s.near, j)
+    q = position_and_density(particles.near, j)
     return wp.vec3(q[0], q[1], q[2])
 
 
 @wp.func
-def neighbour_n(s: Any, j: int) -> float:
+def neighbour_n(particles: Any, j: int) -> float:
     """Neighbour j's number density [1/m^d]."""
-    return position_and_density(s.near, j)[3]
+    return position_and_density(particles.near, j)[3]
 
 
 @wp.func
-def neighbour_v(s: Any, j: int) -> wp.vec3:
+def neighbour_v(particles: Any, j: int) -> wp.vec3:
     """Neighbour j's velocity [m/s]."""
-    q = velocity_and_pressure(s.near, j)
+    q = velocity_and_pressure(particles.near, j)
     return wp.vec3(q[0], q[1], q[2])
 
 
 @wp.func
-def neighbour_p(s: Any, j: int) -> float:
+def neighbour_p(particles: Any, j: int) -> float:
     """Neighbour j's pressure."""
-    return velocity_and_pressure(s.near, j)[3]
+    return velocity_and_pressure(particles.near, j)[3]
 
 
 @dataclass(frozen=True)
@@ -211,12 +211,12 @@ def row_of_cells(start: wp.array(dtype=wp.int32), first: int, q: wp.vec3, low: w
 
 def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish, out_dtype=float,
                    max_registers=None, search: str = "lists", index_ahead: bool = False):
-    """A kernel over particles i (those ``select(i, s, m)`` accepts) that visits i's neighbours:
+    """A kernel over particles i (those ``select(i, particles, constants)`` accepts) that visits i's neighbours:
 
-        o = begin(i, s, m, c)
-        for each neighbour j != i with r_ij = |x_i - x_j| (minimum image) < m.kernel.support:
-            o = pair(o, i, j, r_ij, r, s, m, c)
-        finish(o, i, s, m, c, out)
+        sums = begin(i, particles, constants, control)
+        for each neighbour j != i with r_ij = |x_i - x_j| (minimum image) < constants.kernel.support:
+            sums = pair(sums, i, j, r_ij, r, particles, constants, control)
+        finish(sums, i, particles, constants, control, out)
 
     A particle struct with a ``near`` record array (``NeighbourRecord``) gives the candidates' positions from it.
     ``search``: the candidates j are i's Verlet list ("lists"), or the particles of the cells that
@@ -235,17 +235,18 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     packed = "near" in Particles.vars  # j's position from its record (NeighbourRecord)
 
     @wp.func(module=module, name=f"{name}_position")
-    def position(s: Particles, j: int) -> wp.vec3:
+    def position(particles: Particles, j: int) -> wp.vec3:
         if wp.static(packed):
-            return neighbour_x(s, j)
-        return s.x[j]
+            return neighbour_x(particles, j)
+        return particles.x[j]
 
     @wp.kernel(module=module, name=name, enable_backward=False, cuda_max_registers=max_registers)
-    def kernel(nl: Neighbours, s: Particles, m: Constants, c: Control, out: wp.array(dtype=out_dtype)):
+    def kernel(nl: Neighbours, particles: Particles, constants: Constants, control: Control,
+               out: wp.array(dtype=out_dtype)):
         i = wp.tid()
-        if wp.static(select)(i, s, m):
-            o = wp.static(begin)(i, s, m, c)
-            xi = s.x[i]
+        if wp.static(select)(i, particles, constants):
+            sums = wp.static(begin)(i, particles, constants, control)
+            xi = particles.x[i]
             if wp.static(search == "lists"):
                 cl = i // nl.cluster
                 entries = nl.count[cl]
@@ -260,14 +261,14 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                         j = nl.nbr[k, cl] & 0x7FFFFFFF
                     if j == i:  # a cluster's list holds its own members
                         continue
-                    r_ij = minimum_image(xi - position(s, j), m.box)
+                    r_ij = minimum_image(xi - position(particles, j), constants.box)
                     r = root(wp.dot(r_ij, r_ij))
-                    if r >= m.kernel.support:
+                    if r >= constants.kernel.support:
                         continue
-                    o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
+                    sums = wp.static(pair)(sums, i, j, r_ij, r, particles, constants, control)
             else:
                 g = nl.cells
-                q = wp.cw_mul(s.x_built[i] - g.lo, g.inv_width)  # i's place at the build, in cells
+                q = wp.cw_mul(particles.x_built[i] - g.lo, g.inv_width)  # i's place at the build, in cells
                 low = search_start(q, g)
                 first = int(0)  # the member's first cell
                 if nl.member.shape[0] > 0:
@@ -284,29 +285,29 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
                                 j = place & 0x7FFFFFFF  # as the list's j: the mask spares the negative-index wrap
                                 if j == i:
                                     continue
-                                r_ij = minimum_image(xi - position(s, j), m.box)
+                                r_ij = minimum_image(xi - position(particles, j), constants.box)
                                 r = root(wp.dot(r_ij, r_ij))
-                                if r >= m.kernel.support:
+                                if r >= constants.kernel.support:
                                     continue
-                                o = wp.static(pair)(o, i, j, r_ij, r, s, m, c)
-            wp.static(finish)(o, i, s, m, c, out)
+                                sums = wp.static(pair)(sums, i, j, r_ij, r, particles, constants, control)
+            wp.static(finish)(sums, i, particles, constants, control, out)
 
     return kernel
 
 
 def particle_pass(*, module: str, name: str, types, update):
-    """A kernel that calls ``update(i, s, m, c)`` for every particle i of the launch."""
+    """A kernel that calls ``update(i, particles, constants, control)`` for every particle i of the launch."""
     Particles, Constants, Control = types.Particles, types.Constants, types.Control
 
     @wp.kernel(module=module, name=name, enable_backward=False)
-    def kernel(s: Particles, m: Constants, c: Control):
-        wp.static(update)(wp.tid(), s, m, c)
+    def kernel(particles: Particles, constants: Constants, control: Control):
+        wp.static(update)(wp.tid(), particles, constants, control)
 
     return kernel
 
 
 def sequence(updates, *, module: str, name: str):
-    """One ``@wp.func`` update(i, s, m, c) that applies ``updates`` to particle i in turn: the
+    """One ``@wp.func`` update(i, particles, constants, control) that applies ``updates`` to particle i in turn: the
     per-particle stages that follow one another in a step, as one kernel (``particle_pass``), read
     and write each particle's fields once, where a kernel each read them again. Each link names the
     next by ``wp.static``, as ``chain``'s do."""
@@ -316,9 +317,9 @@ def sequence(updates, *, module: str, name: str):
     tail = sequence(updates[1:], module=module, name=name + "_")
 
     @wp.func(module=module, name=name)
-    def both(i: int, s: Any, m: Any, c: Any):
-        wp.static(head)(i, s, m, c)
-        wp.static(tail)(i, s, m, c)
+    def both(i: int, particles: Any, constants: Any, control: Any):
+        wp.static(head)(i, particles, constants, control)
+        wp.static(tail)(i, particles, constants, control)
 
     return both
 
@@ -345,12 +346,12 @@ def chain(funcs, *, module: str, name: str):
 
 
 @wp.func
-def fluid_particles(i: int, s: Any, m: Any) -> bool:
+def fluid_particles(i: int, particles: Any, constants: Any) -> bool:
     """``select`` of the passes over fluid particles."""
-    return m.phase_solid[s.phase[i]] == 0
+    return constants.phase_solid[particles.phase[i]] == 0
 
 
 @wp.func
-def solid_particles(i: int, s: Any, m: Any) -> bool:
+def solid_particles(i: int, particles: Any, constants: Any) -> bool:
     """``select`` of the passes over solid particles."""
-    return m.phase_solid[s.phase[i]] != 0
+    return constants.phase_solid[particles.phase[i]] != 0

@@ -278,8 +278,9 @@ def layers_analyse(p, frames) -> dict:
     return {"time": times[times > 0], "gradient_over_rho_g": ratios, "mean_gradient_over_rho_g": ratios.mean(axis=0)}
 
 
-HYDROSTATIC_BOUND = 0.01  # tests/test_multiphase_drops.py: 1% at every output; a body force missing from the
-# walls' pressure, or the wrong density in it, is off by 10% or more
+HYDROSTATIC_BOUND = 0.01  # 1% at every output once the layers' ringing has died out (tests/test_defaults.py;
+# the default gave 0.9994 ... 1.0002 / 1.0034 at 4, 5 and 6 ms, the cosine shape 1.0003 / 0.9991 ... 1.002); a
+# body force missing from the walls' pressure, or the wrong density in it, is off by 10% or more
 
 
 def layers_check(p, results):

@@ -89,27 +89,27 @@ class MembraneConstants:
 
 
 @wp.func
-def membrane_view(p: Any, o: Any, s: Any, m: Any):
+def membrane_view(pair: Any, sums: Any, particles: Any, constants: Any):
     """A membrane particle j is seen at i's number density, with its own pressure and velocity."""
-    j = p.j
-    if m.phase_solid[s.phase[j]] != 0:
-        p.inv_nj = o.inv_ni
-        p.p_j = neighbour_p(s, j)
-        p.v_ij = o.vi - neighbour_v(s, j)
-        p.solid = True
+    j = pair.j
+    if constants.phase_solid[particles.phase[j]] != 0:
+        pair.inv_nj = sums.inv_ni
+        pair.p_j = neighbour_p(particles, j)
+        pair.v_ij = sums.vi - neighbour_v(particles, j)
+        pair.solid = True
     else:
-        p = fluid_view(p, o, s, m)
-    return p
+        pair = fluid_view(pair, sums, particles, constants)
+    return pair
 
 
 @wp.func
-def membrane_drag(o: Any, p: Any, s: Any, m: Any, c: Any):
+def membrane_drag(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
     # dv_i/dt += -k (v_i - V_j) W_ij / n_i over the membrane particles j within one support of i:
     # -k (v_i - V) times the membrane's share of i's kernel sum; a pair force, so its reaction is
     # the engine's minus the pair force on each fluid neighbour
-    if p.solid:
-        o.acc -= (m.membrane.k * p.w * o.inv_ni) * p.v_ij
-    return o
+    if pair.solid:
+        sums.acc -= (constants.membrane.k * pair.w * sums.inv_ni) * pair.v_ij
+    return sums
 
 
 @dataclass(frozen=True)

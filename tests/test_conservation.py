@@ -20,7 +20,7 @@ def test_momentum_conserved_over_1000_steps(dim, n_side, device):
     p0 = momentum()
     v0 = state.v.numpy().copy()
     for step in range(1000):
-        solver.step(dt, step)
+        solver.advance(dt, step, 1)
     solver.check()
     drift = np.linalg.norm(momentum() - p0) / scale
     # pair forces are antisymmetric bit for bit; what is left is the rounding of the per-particle

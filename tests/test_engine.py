@@ -30,10 +30,10 @@ class DragConstants:
 
 
 @wp.func
-def uniform_drag(o: Any, i: int, s: Any, m: Any, c: Any):
+def uniform_drag(sums: Any, i: int, particles: Any, constants: Any, control: Any):
     # dv_i/dt += -k v_i
-    o.acc -= m.drag.k * o.vi
-    return o
+    sums.acc -= constants.drag.k * sums.vi
+    return sums
 
 
 @register
@@ -142,7 +142,7 @@ def test_steps_taken_in_one_advance_are_those_taken_one_at_a_time_bit_for_bit(sc
             solver.advance(dt, 0, 100)
         else:
             for step in range(100):
-                solver.step(dt, step)
+                solver.advance(dt, step, 1)
         builds.append(solver.builds - before)
         finals.append(solver.decomposition.gather(solver, [f.name for f in setup.model.fields]))
     assert builds[0] == builds[1] and (builds[0] > 0 or scenario != "box")
@@ -162,14 +162,14 @@ class Variant(Term):
 
 
 @wp.func
-def keep_acceleration(o: Any, i: int, s: Any, m: Any, c: Any):
-    return o
+def keep_acceleration(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    return sums
 
 
 @wp.func
-def double_acceleration(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.acc = 2.0 * o.acc
-    return o
+def double_acceleration(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.acc = 2.0 * sums.acc
+    return sums
 
 
 register(Variant)

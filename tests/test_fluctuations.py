@@ -23,7 +23,7 @@ def test_noise_conserves_momentum_and_solute_mass(device):
     m = state.mass.numpy().astype(np.float64)
     solute0 = m @ state.conc.numpy()
     for step in range(1000):
-        solver.step(dt, step)
+        solver.advance(dt, step, 1)
     solver.check()
     v = state.v.numpy().astype(np.float64)
     momentum = np.linalg.norm(m @ v) / (m @ np.linalg.norm(v, axis=1))

@@ -99,12 +99,12 @@ def test_a_particle_past_half_the_skin_is_caught(device):
     state = solver.state
     dt = min(setup.model.dt_limits().values())
     solver.initialise(dt)
-    solver.step(dt, 0)
+    solver.advance(dt, 0, 1)
     solver.check()  # the step at rest is good
     v = state.v.numpy()
     v[state.pid.numpy() == 7, 0] = 3.0 * solver.constants.half_skin / dt
     state.v.assign(v)
-    solver.step(dt, 1)
+    solver.advance(dt, 1, 1)
     with pytest.raises(InstabilityError, match=r"unstable at step 1: particle 7: a particle moved more than half "
                                                r"the Verlet skin between list builds"):
         solver.check()
@@ -114,11 +114,11 @@ def test_nan_during_a_run_is_caught(device):
     solver, _, _ = solver_for("poiseuille", {"n_across": 20}, device)
     state = solver.state
     solver.initialise(1e-5)
-    solver.step(1e-5, 0)
+    solver.advance(1e-5, 0, 1)
     a = state.a.numpy()
     a[state.pid.numpy() == 7, 0] = np.inf  # as an overflowing force would leave it
     state.a.assign(a)
-    solver.step(1e-5, 1)
+    solver.advance(1e-5, 1, 1)
     with pytest.raises(InstabilityError, match=r"unstable at step 1: particle 7: a position, velocity or "
                                                r"acceleration is not finite"):
         solver.check()

@@ -2,11 +2,9 @@
 bad input. The full studies (R/dx 10-30, five angles, 3D) are ``warpsph validate young-laplace |
 contact-angles``."""
 
-import numpy as np
 import pytest
 
 from warpsph.params import ParameterError, resolve
-from warpsph.run import run
 from warpsph.scenarios import get_scenario
 from warpsph.studies.multiphase import depinning_kT, drop_laplace, drop_overrides, laplace_summary, wall_angle
 from warpsph.studies.relax import relax
@@ -14,14 +12,14 @@ from warpsph.studies.relax import relax
 
 def settled_angle(theta0: float, start: str, slip_length: float = 0.0, steps: int = 6000) -> float:
     """Contact angle [degrees] of a drop (R = 12 dx) relaxed from ``start`` with the random stress
-    that frees the contact line for ``steps`` steps, sampled every 200, mean of the last fifth; the
-    walls' Navier slip length [m]."""
+    that frees the contact line for ``steps`` steps, sampled every 200, mean of the last three
+    fifths (after the overshoot); the walls' Navier slip length [m]."""
     over = {"shape": "gaussian", "theta0": theta0, "n_x": 64, "n_y": 28, "drop_radius": 1.2e-4, "start": start,
             "seed": 1, "slip_length": slip_length}
     over["kT"] = depinning_kT(over, 0.1)
     run = relax("wall_drop", over, "cpu", steps, steps // 200, wall_angle)
     assert not run["failure"], run["failure"]
-    last = run["values"][-(steps // 1000):]
+    last = run["values"][-(3 * steps // 1000):]
     return sum(last) / len(last)
 
 
@@ -32,16 +30,15 @@ def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length, steps):
     # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
     # both sides of 90, with the contact line moving outward and inward. The spreading block at 60
     # on no-slip walls is the wall_drop scenario's default run (R = 12 dx, 72 across, 4000 steps),
-    # which tests/test_defaults.py runs against the same bound (this test ran it too, 64 across and
-    # 6000 steps: 59.7 on 23 Dec 2026, when the two cases here gave 124.6 and 57.9). Beading up to
-    # 120 the angle overshoots to 127 at step 2400 and swings back (119.9 at 3600, 125.6 at 6000):
-    # it takes the 6000 steps. On the slip walls the line slides to 57 by step 2000 and stays within
-    # 54.3 ... 59.4 after: 57.4 over steps 3400-4000, 57.9 over 5000-6000, so 4000 steps (the
-    # wall_drop default's) settle it as well as 6000 did. Without thermal motion
-    # the particle wall pins the line (at 60 a receding film stopped at 53.3, a spreading block at
-    # 71.8); a thermal speed of 0.1 the capillary speed frees it. Measured 62.1 and 121.5 (60.0
-    # and 121.9 with seed 0: the noise moves the angle by about 2 degrees; the circle fit reads
-    # ideal lattice caps of this size within 1.5); the issue's tolerance is 5. With the wall's
+    # which tests/test_defaults.py runs against the same bound. Beading up to 120 the angle
+    # overshoots to 125-127 by step 2400, then wanders with the noise over thousands of steps
+    # (seed 1: 119.9 at 3600, 125.6 at 6000, 117.4 at 8200), so the mean is taken from step 2600:
+    # 123.5, 121.4 and 123.0 with seeds 1, 0 and 2 (over steps 2600-9000: 121.7, 120.5, 121.3; over
+    # the last fifth only, 124.5, 121.7, 123.2). On the slip walls the line slides to 57 by step 2000
+    # and stays within 54.3 ... 59.4 after, so 4000 steps (the wall_drop default's) settle it.
+    # Without thermal motion the particle wall pins the line (at 60 a receding film stopped at
+    # 53.3, a spreading block at 71.8); a thermal speed of 0.1 the capillary speed frees it. The
+    # circle fit reads ideal lattice caps of this size within 1.5; the issue's tolerance is 5. With the wall's
     # pressure mirrored from each fluid particle (no tangential pressure gradient next to the
     # wall) the block gave 70.5 at 60. On Navier walls of slip length 2 dx (the contact line
     # slides; warpsph.terms.navier_slip, with its noise) the same holds; without thermal motion a
@@ -86,16 +83,3 @@ def test_relaxation_stops_at_its_wall_clock_limit():
     assert run["failure"].startswith("stopped at the wall-clock limit of 1 s after")
     assert run["steps"][-1] == 10 * len(run["values"])
 
-
-@pytest.mark.slow
-def test_two_fluid_layers_under_gravity_stay_hydrostatic(tmp_path):
-    # fluid a (rho0) below fluid b (rho0 / 2) between walls, g = 10 m/s^2 along -y, each particle
-    # starting at the density of the continuum hydrostatic pressure: the pressure gradient in each
-    # layer (a least-squares line away from the walls and the interface, against its mean density)
-    # stays within 1% of rho g at every output once the layers' ringing has died out (measured
-    # 0.9994 ... 1.0002 / 1.0034 at 4, 5 and 6 ms; the cosine shape: 1.0003 / 0.9991 ... 1.002).
-    # A body force missing from the wall pressure, or the wrong density in it, is off by 10% or more
-    res = run(get_scenario("layers"), {}, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
-    ratio = res.results["gradient_over_rho_g"]
-    print(f"\nlayers under gravity, dP/dy / (-rho g) in layer a, b at t = {res.results['time']}: {ratio.tolist()}")
-    assert ratio.shape == (3, 2) and np.all(np.abs(ratio - 1.0) < 0.01)

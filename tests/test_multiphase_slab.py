@@ -19,7 +19,7 @@ def slab_sigma(shape: str):
     side_y = p["n_y"] * p["dx"]
     samples = []
     for step in range(4000):
-        solver.step(dt, step)
+        solver.advance(dt, step, 1)
         if step >= 2500 and step % 50 == 0:  # after the interfaces and the mean pressure settle
             pn, pt = solver.pressure_tensor()[[1, 0]]
             samples.append(0.5 * side_y * (pn - pt))  # two interfaces: sigma = (L_y / 2) <P_N - P_T>

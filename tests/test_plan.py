@@ -1,6 +1,7 @@
 """The step plan (warpsph.plan): a stage at a mistyped step point, a missing requirement and a
 declared conflict each fail when the model is made, naming the terms; the printed plan of a
-scenario lists the kernels that a step launches, in the order it launches them."""
+scenario lists the kernels that a step, a list build and the calibration launch, in the order they
+launch them."""
 
 from dataclasses import dataclass
 import re
@@ -18,7 +19,7 @@ from warpsph.terms import At, Stage, Term, register
 
 
 @wp.func
-def nothing(i: int, s: Any, m: Any, c: Any):  # a stage that does nothing
+def nothing(i: int, particles: Any, constants: Any, control: Any):  # a stage that does nothing
     pass
 
 
@@ -116,20 +117,39 @@ class Launches:
 
 
 CASES = [("poiseuille", {"n_across": 10}),
+         ("poiseuille", {"n_across": 10, "density": "continuity"}),  # a BUILD stage: n re-summed at each list build
          ("wall_drop", {"shape": "gaussian", "n_x": 32, "n_y": 16, "drop_radius": 8e-5, "kT": 1e-19, "nu": 1e-7}),
          ("taylor_green", {"n_side": 12, "method": "shifting"})]
+
+
+def printed_kernels(printed: str, heading: str, solver_steps: bool = True) -> list:
+    """The kernels listed under ``heading`` in a printed plan (without the solver's own steps)."""
+    section = printed.split(f"\n{heading}:\n")[1].splitlines()
+    names = []
+    for line in section:
+        found = re.match(r"  \d+\. (\w+) +(\w+)", line)
+        if not found and not line.startswith("  "):
+            break
+        if found and (solver_steps or found.group(2) != "solver"):
+            names.append(found.group(1))
+    return names
 
 
 @pytest.mark.parametrize("scenario, over", CASES)
 def test_the_printed_plan_is_the_kernels_a_step_launches_in_order(scenario, over, capsys, monkeypatch):
     assert main(["plan", scenario, *[a for k, v in over.items() for a in ("--set", f"{k}={v}")]]) == 0
     printed = capsys.readouterr().out
-    kernels = re.findall(r"^  \d+\. (\w+)", printed, flags=re.M)
+    kernels = printed_kernels(printed, "one step")
     joined = re.search(r"one kernel: (\w+)$", printed, flags=re.M).group(1)
+    launches = Launches(monkeypatch)
     solver, _, setup = solver_for(scenario, over, device="cpu")
+    assert launches.names == printed_kernels(printed, "calibration on the initial lattice", solver_steps=False)
+    launches.names.clear()
+    solver.rebuild()
+    assert launches.names == printed_kernels(printed, "list build", solver_steps=False)
     dt = min(setup.model.dt_limits().values())
     solver.initialise(dt)
-    launches = Launches(monkeypatch)
+    launches.names.clear()
     solver.advance(dt, 0, 1, time=0.0)
     one = list(launches.names)
     launches.names.clear()

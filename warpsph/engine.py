@@ -102,13 +102,13 @@ class Kernels:
 
 
 @wp.func
-def fluid_view(p: Any, o: Any, s: Any, m: Any):
+def fluid_view(pair: Any, sums: Any, particles: Any, constants: Any):
     """Neighbour j as it is, a fluid particle."""
-    j = p.j
-    p.inv_nj = divide(1.0, neighbour_n(s, j))
-    p.p_j = neighbour_p(s, j)
-    p.v_ij = o.vi - neighbour_v(s, j)
-    return p
+    j = pair.j
+    pair.inv_nj = divide(1.0, neighbour_n(particles, j))
+    pair.p_j = neighbour_p(particles, j)
+    pair.v_ij = sums.vi - neighbour_v(particles, j)
+    return pair
 
 
 _CACHE = {}
@@ -216,34 +216,34 @@ def per_particle_functions(module: str, batched: bool) -> tuple:
     density pass's selection."""
 
     @wp.func(module=module, name="noise_of_pair")
-    def noise_of_pair(p: Any, o: Any, s: Any, m: Any):
+    def noise_of_pair(pair: Any, sums: Any, particles: Any, constants: Any):
         """The pair's noise xi_ij, shared by both particles (kernels.philox: keyed by the run seed, or
         by i's member's in a batched ensemble, and counted by the ids and the step), and its sign for
         i; a solid neighbour's pair draws it too (the fluid-solid friction's random partner)."""
-        pid_j = s.pid[p.j]
+        pid_j = particles.pid[pair.j]
         if wp.static(batched):
-            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, round_keys(o.key))
+            pair.xi = pair_noise(sums.pid_i, pid_j, sums.step, 0, round_keys(sums.key))
         else:
-            p.xi = pair_noise(o.pid_i, pid_j, o.step, 0, m.round_keys)
-        p.sign = wp.where(o.pid_i < pid_j, 1.0, -1.0)
-        return p
+            pair.xi = pair_noise(sums.pid_i, pid_j, sums.step, 0, constants.round_keys)
+        pair.sign = wp.where(sums.pid_i < pid_j, 1.0, -1.0)
+        return pair
 
     @wp.func(module=module, name="flag_moved")
-    def flag_moved(i: int, s: Any, m: Any, c: Any):
+    def flag_moved(i: int, particles: Any, constants: Any, control: Any):
         """After the drift: flag i's member when |x_i - x_built_i| (minimum image) exceeds the
         trigger (``farther_than``, as neighbours.moved_beyond), the list check of the next step's start."""
-        if farther_than(s.x[i], s.x_built[i], c.trigger[0], m.box):
+        if farther_than(particles.x[i], particles.x_built[i], control.trigger[0], constants.box):
             if wp.static(batched):
-                c.moved[s.member[i]] = 1
+                control.moved[particles.member[i]] = 1
             else:
-                c.moved[0] = 1
+                control.moved[0] = 1
 
     @wp.func(module=module, name="density_select")
-    def density_select(i: int, s: Any, m: Any):
+    def density_select(i: int, particles: Any, constants: Any):
         # a batched ensemble's list build re-sums n (the continuity equation) of the members rebuilt only
         if wp.static(batched):
-            return fluid_particles(i, s, m) and m.member_built[s.member[i]] != 0
-        return fluid_particles(i, s, m)
+            return fluid_particles(i, particles, constants) and constants.member_built[particles.member[i]] != 0
+        return fluid_particles(i, particles, constants)
 
     return noise_of_pair, flag_moved, density_select
 
@@ -255,46 +255,46 @@ def force_functions(module: str, types, view, noise: bool, batched: bool, chains
     begins, prepares, pairs, finishes = (chains[kind] for kind in ("begin", "prepare", "pair", "finish"))
 
     @wp.func(module=module, name="force_begin")
-    def force_begin(i: int, s: Any, m: Any, c: Any):
-        o = Sums()
-        o.i = i
-        o.vi = s.v[i]
-        o.inv_ni = 1.0 / s.n[i]
-        o.inv_mi = 1.0 / s.mass[i]
-        o.rho_i = s.rho[i]
-        o.phase_i = s.phase[i]
+    def force_begin(i: int, particles: Any, constants: Any, control: Any):
+        sums = Sums()
+        sums.i = i
+        sums.vi = particles.v[i]
+        sums.inv_ni = 1.0 / particles.n[i]
+        sums.inv_mi = 1.0 / particles.mass[i]
+        sums.rho_i = particles.rho[i]
+        sums.phase_i = particles.phase[i]
         if wp.static(noise):
-            o.pid_i = s.pid[i]
-            o.step = c.step[0]
+            sums.pid_i = particles.pid[i]
+            sums.step = control.step[0]
             if wp.static(batched):
-                o.key = m.keys[s.member[i]]
-        return wp.static(begins)(o, i, s, m, c)
+                sums.key = constants.keys[particles.member[i]]
+        return wp.static(begins)(sums, i, particles, constants, control)
 
     @wp.func(module=module, name="pair_of")
-    def pair_of(j: int, r_ij: wp.vec3, r: float, m: Any):
-        p = Pair()
-        p.j = j
-        p.r_ij = r_ij
-        p.r = r
-        shape = kernel_shape(r, m.kernel)
-        p.w = value_of(shape, m.kernel)
-        p.grad_w = gradient_of(shape, r_ij, r, m.kernel)
-        return p
+    def pair_of(j: int, r_ij: wp.vec3, r: float, constants: Any):
+        pair = Pair()
+        pair.j = j
+        pair.r_ij = r_ij
+        pair.r = r
+        shape = kernel_shape(r, constants.kernel)
+        pair.w = value_of(shape, constants.kernel)
+        pair.grad_w = gradient_of(shape, r_ij, r, constants.kernel)
+        return pair
 
     @wp.func(module=module, name="force_pair")
-    def force_pair(o: Any, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+    def force_pair(sums: Any, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
         # seed, SPH discretization: dv_i/dt = -sum_j (T_j/n_j^2 + T_i/n_i^2) . grad W_ij / m_i, the terms' pair forces
-        p = wp.static(view)(pair_of(j, r_ij, r, m), o, s, m)
+        pair = wp.static(view)(pair_of(j, r_ij, r, constants), sums, particles, constants)
         if wp.static(noise):
-            p = noise_of_pair(p, o, s, m)
-        p = wp.static(prepares)(p, o, s, m, c)
-        return wp.static(pairs)(o, p, s, m, c)
+            pair = noise_of_pair(pair, sums, particles, constants)
+        pair = wp.static(prepares)(pair, sums, particles, constants, control)
+        return wp.static(pairs)(sums, pair, particles, constants, control)
 
     @wp.func(module=module, name="force_finish")
-    def force_finish(o: Any, i: int, s: Any, m: Any, c: Any, out: Any):
-        o.acc = o.acc + o.force * o.inv_mi
-        o = wp.static(finishes)(o, i, s, m, c)
-        s.a[i] = o.acc
+    def force_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any, out: Any):
+        sums.acc = sums.acc + sums.force * sums.inv_mi
+        sums = wp.static(finishes)(sums, i, particles, constants, control)
+        particles.a[i] = sums.acc
 
     return PassFunctions(begin=force_begin, pair=force_pair, finish=force_finish, pair_of=pair_of)
 
@@ -303,17 +303,17 @@ def virial_functions(module: str, virials, pair_of) -> PassFunctions:
     """The stress pass: (1/2) sum_j r_ij (x) F_ij over the terms' pair forces with a virial."""
 
     @wp.func(module=module, name="virial_pair")
-    def virial_pair(o: Any, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+    def virial_pair(sums: Any, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
         # seed, slide 20 (Hardy/Irving-Kirkwood): (1/2) sum_j r_ij (x) F_ij over the pair forces between fluid particles
-        if m.phase_solid[s.phase[j]] == 0:
-            p = fluid_view(pair_of(j, r_ij, r, m), o, s, m)
-            f = wp.static(virials)(wp.vec3(0.0), p, o, s, m)
-            o.virial += 0.5 * wp.cw_mul(r_ij, f)
-        return o
+        if constants.phase_solid[particles.phase[j]] == 0:
+            pair = fluid_view(pair_of(j, r_ij, r, constants), sums, particles, constants)
+            f = wp.static(virials)(wp.vec3(0.0), pair, sums, particles, constants)
+            sums.virial += 0.5 * wp.cw_mul(r_ij, f)
+        return sums
 
     @wp.func(module=module, name="virial_finish")
-    def virial_finish(o: Any, i: int, s: Any, m: Any, c: Any, out: Any):
-        out[i] = o.virial
+    def virial_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any, out: Any):
+        out[i] = sums.virial
 
     return PassFunctions(begin=None, pair=virial_pair, finish=virial_finish)
 
@@ -324,23 +324,25 @@ def solid_force_functions(module: str, reaction, force: PassFunctions) -> PassFu
     force_begin, force_pair = force.begin, force.pair
 
     @wp.func(module=module, name="solid_force_begin")
-    def solid_force_begin(i: int, s: Any, m: Any, c: Any):
+    def solid_force_begin(i: int, particles: Any, constants: Any, control: Any):
         return wp.vec3(0.0)
 
     @wp.func(module=module, name="solid_force_pair")
-    def solid_force_pair(o: wp.vec3, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+    def solid_force_pair(sums: wp.vec3, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any,
+                         control: Any):
         # the force on solid particle i: minus the force pass's pair force on each fluid neighbour j from i
-        if m.phase_solid[s.phase[j]] == 0:
-            before = force_begin(j, s, m, c)
-            f = force_pair(force_begin(j, s, m, c), j, i, -r_ij, r, s, m, c)
+        if constants.phase_solid[particles.phase[j]] == 0:
+            before = force_begin(j, particles, constants, control)
+            f = force_pair(force_begin(j, particles, constants, control), j, i, -r_ij, r, particles, constants, control)
             # its pair forces, and the boundary's reaction beyond them (the walls: its share of j's wall
             # friction, -gamma_ij (1 + d_j / d_i) (v_j - v_ref,ij) times the cap on j's rate)
-            o -= (f.acc - before.acc) * s.mass[j] + (f.force - before.force) + wp.static(reaction)(f, before, j, s)
-        return o
+            sums -= ((f.acc - before.acc) * particles.mass[j] + (f.force - before.force)
+                     + wp.static(reaction)(f, before, j, particles))
+        return sums
 
     @wp.func(module=module, name="solid_force_finish")
-    def solid_force_finish(o: wp.vec3, i: int, s: Any, m: Any, c: Any, out: Any):
-        s.solid_force[i] = o
+    def solid_force_finish(sums: wp.vec3, i: int, particles: Any, constants: Any, control: Any, out: Any):
+        particles.solid_force[i] = sums
 
     return PassFunctions(begin=solid_force_begin, pair=solid_force_pair, finish=solid_force_finish)
 
@@ -354,23 +356,24 @@ def density_functions(module: str, state_of_n) -> DensityFunctions:
     """The density summation n_i = sum_j W_ij with rho and P by ``state_of_n``, and rho and P from n alone."""
 
     @wp.func(module=module, name="density_begin")
-    def density_begin(i: int, s: Any, m: Any, c: Any):
-        return kernel_value(0.0, m.kernel)  # self
+    def density_begin(i: int, particles: Any, constants: Any, control: Any):
+        return kernel_value(0.0, constants.kernel)  # self
 
     @wp.func(module=module, name="density_pair")
-    def density_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
-        return o + kernel_value(r, m.kernel)
+    def density_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any,
+                     control: Any):
+        return sums + kernel_value(r, constants.kernel)
 
     @wp.func(module=module, name="density_finish")
-    def density_finish(o: float, i: int, s: Any, m: Any, c: Any, out: Any):
+    def density_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
         # seed, SPH discretization: n_i = sum_j W(r_i - r_j), rho_i = m_i n_i, P_i = P(rho_i)
-        s.n[i] = o
-        wp.static(state_of_n)(i, s, m)
+        particles.n[i] = sums
+        wp.static(state_of_n)(i, particles, constants)
 
     @wp.func(module=module, name="state_from_n")
-    def state_from_n(i: int, s: Any, m: Any, c: Any):
-        if m.phase_solid[s.phase[i]] == 0:
-            wp.static(state_of_n)(i, s, m)
+    def state_from_n(i: int, particles: Any, constants: Any, control: Any):
+        if constants.phase_solid[particles.phase[i]] == 0:
+            wp.static(state_of_n)(i, particles, constants)
 
     return DensityFunctions(begin=density_begin, pair=density_pair, finish=density_finish, state_from_n=state_from_n)
 

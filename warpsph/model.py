@@ -138,7 +138,7 @@ class Model:
         return self.term(name) is not None
 
     def equation_of_state(self):
-        """The ``@wp.func`` (i, s, m) that sets rho_i and P_i from n_i (``Term.equation_of_state``)."""
+        """The ``@wp.func`` (i, particles, constants) that sets rho_i and P_i from n_i (``Term.equation_of_state``)."""
         closing = [f for f in (t.equation_of_state() for t in self.terms) if f is not None]
         if len(closing) != 1:
             raise ParameterError(f"a fluid model needs one term with an equation of state (the pressure, "

@@ -14,10 +14,16 @@ fields that halo copies need after it (several ranks; on one device nothing):
 
 Between two steps of one ``Solver.advance`` the second half of the one and the first half of
 the next are one kernel (``joined_halves``): the same updates of each particle in the same order.
-A list build sorts the particles, builds the list and runs the BUILD stages; the calibration on
-the initial lattice builds the list, sums the density and runs the terms' measurements (their
-CALIBRATE stages, ``Term.measure``). ``StepPlan.describe`` prints it (``warpsph plan``); the
-engine compiles it (warpsph.engine) and the solver replays it (warpsph.solver).
+Two more sequences are plans of their own, which the solver replays as it does the step's:
+
+    list build      migrate (the particles to the MPI rank that owns them), neighbour_list (sort
+                    into cell order, the Verlet list), the BUILD stages (the continuity
+                    equation re-sums n)
+    calibration     on the initial lattice: neighbour_list, number_density, the CALIBRATE stages,
+                    whose results the terms measure (``Term.measure``)
+
+``StepPlan.describe`` prints all three (``warpsph plan``); the engine compiles them
+(warpsph.engine) and the solver replays them (warpsph.solver).
 """
 
 from dataclasses import dataclass
@@ -27,6 +33,9 @@ from warpsph.terms import At
 
 # the engine's kernels that a "core" stage may name, and how each runs
 CORE_KERNELS = {"number_density": "neighbours", "state_from_n": "particles"}
+# the solver's own steps of a plan (no model kernel): what each does
+HOST_STEPS = {"migrate": ("particles to the rank that owns them",),
+              "neighbour_list": ("sort into cell order", "Verlet list")}
 FIRST_HALF = ("kick", "drift", "flag_moved")  # the first half's own updates (kernels.integrate, warpsph.engine)
 SECOND_HALF = ("closing_kick",)
 
@@ -69,6 +78,15 @@ class Launch:
     neighbours: bool = False
     per_member: bool = False  # launched once per ensemble member (the clock), not per particle
     stage: TermStage | None = None  # the term's stage it runs alone
+    host: bool = False  # one of the solver's own steps (HOST_STEPS), not a model kernel
+
+    @classmethod
+    def of_stage(cls, ts: TermStage) -> "Launch":
+        return cls(ts.kernel, (ts.label,), halo=ts.stage.halo, neighbours=ts.neighbours, stage=ts)
+
+    @classmethod
+    def on_host(cls, name: str) -> "Launch":
+        return cls(name, HOST_STEPS[name], host=True)
 
 
 @dataclass(frozen=True)
@@ -150,8 +168,7 @@ class StepPlan:
         if self.summation:
             out.append(Launch("number_density", ("n = sum_j W_ij", "rho", "P"), halo=self.halo_density,
                               neighbours=True))
-        out += [Launch(ts.kernel, (ts.label,), halo=ts.stage.halo, neighbours=ts.neighbours, stage=ts)
-                for ts in self.alone]
+        out += [Launch.of_stage(ts) for ts in self.alone]
         out += [Launch("force", self.force_terms, neighbours=True), Launch("clock", ("step += 1",), per_member=True)]
         return tuple(out)
 
@@ -159,20 +176,35 @@ class StepPlan:
         """The second half of the last step of an ``advance``, alone."""
         return Launch("second_half", self.second_half_does())
 
+    def list_build(self) -> tuple:
+        """The launches of a list build (between two steps, when a particle has moved past the trigger)."""
+        return (Launch.on_host("migrate"), Launch.on_host("neighbour_list"), *map(Launch.of_stage, self.build))
+
+    def calibration(self) -> tuple:
+        """The launches of the calibration on the initial lattice; the CALIBRATE stages' results go to
+        the terms' ``measure``."""
+        return (Launch.on_host("neighbour_list"), Launch("number_density", ("n = sum_j W_ij", "rho", "P"),
+                                                         halo=self.halo_density, neighbours=True),
+                *map(Launch.of_stage, self.calibrate))
+
     def describe(self, title: str = "") -> str:
-        """The kernels of one step in the order they run, with what each computes and the terms in it."""
-        lines = [f"{title + ': ' if title else ''}one step, terms {', '.join(self.terms)}"]
-        launches = (*self.step(), self.closing())
-        width = max(len(k.kernel) for k in launches)
-        for index, k in enumerate(launches, 1):
-            kind = "neighbours" if k.neighbours else "per member" if k.per_member else "particles"
-            halo = f"  (halo: {', '.join(k.halo)})" if k.halo else ""
-            lines.append(f"  {index}. {k.kernel:<{width}}  {kind:<10}  {', '.join(k.does)}{halo}")
-        lines.append(f"  between two steps of one advance, {len(launches)} and the next 1 are one kernel: joined_halves")
-        lines.append("  list build: sort into cells, Verlet list" + "".join(f", {ts.label} ({ts.kernel})"
-                                                                          for ts in self.build))
-        lines.append("  calibration on the initial lattice: list, number_density"
-                     + "".join(f", {ts.label} ({ts.kernel})" for ts in self.calibrate) + ", each term's measure")
+        """The launches of one step, of a list build and of the calibration, in the order they run, with
+        what each computes and the terms in it."""
+        step = (*self.step(), self.closing())
+        sequences = (("one step", step), ("list build", self.list_build()),
+                     ("calibration on the initial lattice", self.calibration()))
+        width = max(len(k.kernel) for _, launches in sequences for k in launches)
+        lines = [f"{title + ': ' if title else ''}terms {', '.join(self.terms)}"]
+        for heading, launches in sequences:
+            lines.append(f"{heading}:")
+            for index, k in enumerate(launches, 1):
+                kind = ("solver" if k.host else "neighbours" if k.neighbours else "per member" if k.per_member
+                        else "particles")
+                halo = f"  (halo: {', '.join(k.halo)})" if k.halo else ""
+                lines.append(f"  {index}. {k.kernel:<{width}}  {kind:<10}  {', '.join(k.does)}{halo}")
+            if launches is step:
+                lines.append(f"  between two steps of one advance, {len(step)} and the next 1 are one kernel: "
+                             "joined_halves")
         return "\n".join(lines)
 
 

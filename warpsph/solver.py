@@ -3,9 +3,8 @@
 One step (the model's plan, warpsph.plan, replayed by ``Solver.plan``): v += dt/2 a; x += dt v;
 n, rho, P (density summation, or the terms' density stages); the terms' stages after the density
 (the walls' pressure); a from the force pass; v += dt/2 a; the terms' stages at the end (C += dt
-dC/dt). The per-particle updates before
-the first neighbour pass are one kernel, and those after the force pass another
-(warpsph.engine). Between two steps of one ``advance`` with no list build between them, the
+dC/dt). The per-particle updates before the first neighbour pass are one kernel, and those after
+the force pass another (warpsph.engine); list builds and the calibration are plans too. Between two steps of one ``advance`` with no list build between them, the
 second half of the one and the first half of the next are one kernel: the same operations on
 each particle in the same order, so the same numbers bit for bit, with one kernel's reads and
 writes fewer. The state is whole (both halves done) at every build and when ``advance`` returns.
@@ -36,6 +35,7 @@ from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
 from warpsph.parallel.whole import WholeDomain
 from warpsph.params import ParameterError
 from warpsph.plan import Launch
+from warpsph.terms import At
 
 SKIN = 0.1  # Verlet skin / support radius: the lists' radius is r_c (1 + SKIN)
 
@@ -124,14 +124,11 @@ class Solver(Diagnostics):
 
     # --- launches -----------------------------------------------------------------------------
 
-    def neighbour_list(self):
-        """The passes' view of the neighbours (kernels.passes.NeighbourList or NeighbourCells)."""
-        return self.neighbours.struct()
 
     def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False):
         inputs = [self.particles, self.constants, self.control]
         if neighbours:
-            inputs = [self.neighbour_list(), *inputs, self._no_out if out is None else out]
+            inputs = [self.neighbours.struct(), *inputs, self._no_out if out is None else out]
         return wp.launch(kernel, dim=self.decomposition.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
                          record_cmd=record)
 
@@ -140,11 +137,36 @@ class Solver(Diagnostics):
         return self._launch(self.kernels.named(launch.kernel), neighbours=launch.neighbours, out=out, record=record,
                             dim=self.model.members if launch.per_member else None)
 
-    def _run_stages(self, stages):
-        """Launch each term stage of ``stages`` (warpsph.plan.TermStage) and refresh its halo fields."""
-        for ts in stages:
-            self._run(Launch(ts.kernel, (), neighbours=ts.neighbours))
-            self.decomposition.exchange(self, ts.stage.halo)
+    def replay(self, launches, members=None) -> dict:
+        """Run a plan's ``launches`` in order (a list build, the calibration: warpsph.plan), each
+        followed by the refresh of its halo fields; the solver's own steps (``Launch.host``) are its
+        methods of that name. ``members``: of a batched ensemble, those whose list is rebuilt.
+        Returns the result arrays (host, owned particles) of the stages that fill one, by TermStage."""
+        results = {}
+        for launch in launches:
+            if launch.host:
+                getattr(self, launch.kernel)(members)
+                continue
+            out = None
+            if launch.stage is not None and launch.stage.stage.at is At.CALIBRATE:
+                out = wp.zeros(self.state.count, dtype=launch.stage.stage.out_dtype, device=self.device)
+            self._run(launch, out=out)
+            self.decomposition.exchange(self, launch.halo)
+            if out is not None:
+                results[launch.stage] = out.numpy()[:self.decomposition.owned(self)]
+        return results
+
+    def migrate(self, members=None):
+        """Particles to the rank that owns them (several ranks; on one device nothing)."""
+        if self.decomposition.redistribute(self):
+            self._segments = None
+
+    def neighbour_list(self, members=None):
+        """Sorted into cell order (``reorder``) and the Verlet list rebuilt at the current positions;
+        in a batched ensemble, of ``members`` only (default: all), whose BUILD stages then run."""
+        self.build_neighbours(sort=self.reorder, members=members)
+        if self.member is not None:
+            wp.copy(self.constants.member_built, self.neighbours.rebuild)
 
     def plan(self, joined: bool = False) -> list:
         """The launches of one step (the model's plan, warpsph.plan.StepPlan.step), recorded
@@ -230,7 +252,7 @@ class Solver(Diagnostics):
 
     def after_density(self):
         """The terms' stages after the density (the walls' pressure)."""
-        self._run_stages(self.model.plan.after_density)
+        self.replay(map(Launch.of_stage, self.model.plan.after_density))
 
     def derive_state(self):
         """rho and P (and, by summation, n) from the current state: on a restart, n comes from the
@@ -246,13 +268,6 @@ class Solver(Diagnostics):
         """a (and the terms' rates, dC/dt) of the fluid particles from the current state, with the
         noise of the clock's step scaled for its dt."""
         self._launch(self.kernels.force, neighbours=True)
-
-    def run_stage(self, term, name: str, out_dtype) -> np.ndarray:
-        """Launch the term's calibration stage ``name`` once and return its result array (host, owned particles)."""
-        ts = next(ts for ts in self.model.plan.calibrate if ts.term == term.name and ts.stage.name == name)
-        out = wp.zeros(self.state.count, dtype=out_dtype, device=self.device)
-        self._run(Launch(ts.kernel, (), neighbours=ts.neighbours), out=out)
-        return out.numpy()[:self.decomposition.owned(self)]
 
     # --- neighbour lists --------------------------------------------------------------------------
 
@@ -273,19 +288,12 @@ class Solver(Diagnostics):
         self.builds += 1
 
     def rebuild(self, members=None):
-        """The list build of a step: particles migrate between ranks (several ranks), are sorted,
-        the list is rebuilt, and the terms' build stages run (the continuity equation re-sums n);
-        ``members``: those of a batched ensemble to rebuild (build_neighbours)."""
+        """The list build of a step (the plan's ``list_build``); ``members``: those of a batched
+        ensemble to rebuild (build_neighbours)."""
         self._ahead = None
-        if self.decomposition.redistribute(self):
-            self._segments = None
-        self.build_neighbours(sort=self.reorder, members=members)
-        built = self.constants.member_built
+        self.replay(self.model.plan.list_build(), members)
         if self.member is not None:
-            wp.copy(built, self.neighbours.rebuild)
-        self._run_stages(self.model.plan.build)
-        if self.member is not None:
-            built.fill_(1)
+            self.constants.member_built.fill_(1)
 
     # --- calibration and start ------------------------------------------------------------------
 
@@ -297,13 +305,14 @@ class Solver(Diagnostics):
         return mask & (self.member.numpy() == 0) if self.member is not None else mask
 
     def lattice_calibration(self) -> dict:
-        """Measured on the current (initial) lattice: n0 [1/m^d], the median fluid number density, and
-        each term's own values (the viscosity's second moment)."""
-        self.build_neighbours(sort=self.reorder)
-        self.number_density()
-        values = {"n0": float(np.median(self.state.n.numpy()[:self.decomposition.owned(self)][self.fluid_mask()]))}
+        """Measured on the current (initial) lattice by the plan's ``calibration``: n0 [1/m^d], the
+        median fluid number density, and each term's own values from its CALIBRATE stages' results
+        (the viscosity's second moment)."""
+        results = self.replay(self.model.plan.calibration())
+        fluid = self.fluid_mask()
+        values = {"n0": float(np.median(self.state.n.numpy()[:self.decomposition.owned(self)][fluid]))}
         for t in self.model.terms:
-            values.update(t.measure(self))
+            values.update(t.measure({ts.stage.name: a for ts, a in results.items() if ts.term == t.name}, fluid))
         return values
 
     def calibrate(self, values: dict, density=None):
@@ -385,8 +394,4 @@ class Solver(Diagnostics):
         if joined:
             self._close()
         self._clock = (dt, first_step + count)
-
-    def step(self, dt: float, step: int):
-        """Advance one step of dt [s]; ``step`` is the index of the step being taken."""
-        self.advance(dt, step, 1)
 

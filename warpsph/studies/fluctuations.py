@@ -27,7 +27,7 @@ def fdt_timestep(table: dict, device: str, log=print, n_side: int = 16, seed: in
         temps, status = [], "stable"
         try:
             for step in range(equilibrate + samples * every):
-                solver.step(dt, step)
+                solver.advance(dt, step, 1)
                 if step >= equilibrate and (step - equilibrate) % every == 0:
                     temps.append(kinetic_temperature(state.mass.numpy(), state.v.numpy()[None], 2).mean() / p["kT"])
                 if step % 50 == 0:

@@ -200,7 +200,7 @@ def slab_shapes(table: dict, device: str, log=print, steps: int = 4000, every: i
         sampled, sigma = [], []
         t0 = time.perf_counter()
         for step in range(steps):
-            solver.step(dt, step)
+            solver.advance(dt, step, 1)
             if step % every == 0:
                 pn, pt = solver.pressure_tensor()[[1, 0]]
                 sampled.append(step)

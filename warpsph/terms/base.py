@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, ClassVar
 
+import numpy as np
 import warp as wp
 
 from warpsph.params import ParameterError
@@ -52,19 +53,19 @@ class Field:
 class Hooks:
     """What a term adds to the force pass, the fused loop over each fluid particle's neighbours.
 
-    The pass keeps, for particle i, a struct ``o`` of running sums (the fields of ``sums``, zero at
+    The pass keeps, for particle i, a struct ``sums`` of running sums (the fields of ``Hooks.sums``, zero at
     the start, with the core's: i, vi, inv_ni, inv_mi, phase_i, acc [m/s^2], force [N]) and, for
-    each neighbour j, a struct ``p`` of pair quantities (``pair_fields``, with the core's: j, r_ij,
+    each neighbour j, a struct ``pair`` of pair quantities (``pair_fields``, with the core's: j, r_ij,
     r, grad_w, and the view of j: v_ij, inv_nj, p_j, solid; xi, sign where a term draws pair
     noise). Hooks, each a ``@wp.func`` that returns its first argument, updated:
 
-    - ``begin(o, i, s, m, c) -> o``: quantities of particle i, before the loop;
-    - ``view(p, o, s, m) -> p``: how neighbour j is seen (a wall's ghost velocity); one term at most;
-    - ``prepare(p, o, s, m, c) -> p``: a pair quantity other terms use (the friction gamma_ij);
-    - ``pair(o, p, s, m, c) -> o``: the pair's contribution to the sums;
-    - ``finish(o, i, s, m, c) -> o``: after the loop, where o.acc is i's acceleration with every pair
+    - ``begin(sums, i, particles, constants, control) -> sums``: quantities of particle i, before the loop;
+    - ``view(pair, sums, particles, constants) -> pair``: how neighbour j is seen (a wall's ghost velocity); one term at most;
+    - ``prepare(pair, sums, particles, constants, control) -> pair``: a pair quantity other terms use (the friction gamma_ij);
+    - ``pair(sums, pair, particles, constants, control) -> sums``: the pair's contribution to the sums;
+    - ``finish(sums, i, particles, constants, control) -> sums``: after the loop, where sums.acc is i's acceleration with every pair
       force: the term adds its own acceleration (a body force) or writes its outputs (dC/dt);
-    - ``virial(f, p, o, s, m) -> f``: adds the pair force [N] for the stress (fluid pairs only).
+    - ``virial(f, pair, sums, particles, constants) -> f``: adds the pair force [N] for the stress (fluid pairs only).
     """
 
     sums: dict = field(default_factory=dict)
@@ -98,7 +99,7 @@ class Stage:
 
     ``at``: the step point where it runs (``At``). ``kind``: "neighbours" (``hooks`` = select,
     begin, pair, finish, as kernels.passes.neighbour_pass; ``out_dtype`` the element of its result
-    array), "particles" (``hooks`` = (update,): update(i, s, m, c) of particle i alone) or "core"
+    array), "particles" (``hooks`` = (update,): update(i, particles, constants, control) of particle i alone) or "core"
     (``hooks`` = (name,): the engine's kernel of that name, warpsph.plan.CORE_KERNELS). ``halo``:
     the fields refreshed on halo copies after it. Which stages join the step's per-particle
     kernels is the plan's (warpsph.plan)."""
@@ -151,12 +152,14 @@ class Term:
         return ()
 
     def equation_of_state(self):
-        """The ``@wp.func`` (i, s, m) that sets rho_i and P_i from n_i, of the one term that closes
+        """The ``@wp.func`` (i, particles, constants) that sets rho_i and P_i from n_i, of the one term that closes
         the fluid (the pressure); None for the others."""
         return None
 
-    def measure(self, solver) -> dict:
-        """Values measured on the initial lattice for ``calibrate`` (by name)."""
+    def measure(self, results: dict, fluid: np.ndarray) -> dict:
+        """Values measured on the initial lattice for ``calibrate`` (by name), from the results of this
+        term's CALIBRATE stages (by stage name: an array over the owned particles; ``fluid``, True for
+        the fluid ones)."""
         return {}
 
     def calibrate(self, constants, model, values: dict):
@@ -204,7 +207,7 @@ class Boundary(Term):
 
 
 @wp.func
-def no_reaction(after: Any, before: Any, j: int, s: Any):
+def no_reaction(after: Any, before: Any, j: int, particles: Any):
     """A boundary whose force on the fluid is all in the pair forces."""
     return wp.vec3(0.0)
 

@@ -19,9 +19,9 @@ class BodyForceConstants:
 
 
 @wp.func
-def body_acceleration(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.acc += m.body_force.g
-    return o
+def body_acceleration(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.acc += constants.body_force.g
+    return sums
 
 
 @register

@@ -19,29 +19,30 @@ def shifted(model) -> bool:
 
 
 @wp.func
-def continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    o.dn += wp.dot(p.v_ij, p.grad_w)
-    return o
+def continuity_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    sums.dn += wp.dot(pair.v_ij, pair.grad_w)
+    return sums
 
 
 @wp.func
-def shifted_continuity_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+def shifted_continuity_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
     # dn_i/dt = sum_j (v_i + du_i - v_j - du_j) . grad W_ij (du_j = 0 for a solid)
-    o.dn += wp.dot(p.v_ij, p.grad_w) + wp.dot(o.du_i, p.grad_w) - wp.dot(s.shift_velocity[p.j], p.grad_w)
-    return o
+    du_j = particles.shift_velocity[pair.j]
+    sums.dn += wp.dot(pair.v_ij, pair.grad_w) + wp.dot(sums.du_i, pair.grad_w) - wp.dot(du_j, pair.grad_w)
+    return sums
 
 
 @wp.func
-def continuity_euler(i: int, s: Any, m: Any, c: Any):
+def continuity_euler(i: int, particles: Any, constants: Any, control: Any):
     """n_i += dt dn_i/dt of a fluid particle, the rate of the last force pass."""
-    if m.phase_solid[s.phase[i]] == 0:
-        s.n[i] = euler(s.n[i], s.dndt[i], c.dt[0])
+    if constants.phase_solid[particles.phase[i]] == 0:
+        particles.n[i] = euler(particles.n[i], particles.dndt[i], control.dt[0])
 
 
 @wp.func
-def continuity_finish(o: Any, i: int, s: Any, m: Any, c: Any):
-    s.dndt[i] = o.dn
-    return o
+def continuity_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    particles.dndt[i] = sums.dn
+    return sums
 
 
 @register

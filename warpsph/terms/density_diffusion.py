@@ -31,12 +31,12 @@ class DensityDiffusionConstants:
 
 
 @wp.func
-def density_diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    if not p.solid:
-        k = m.density_diffusion
-        o.dn += density_diffusion_rate(k.coefficient, divide(1.0, o.inv_ni), divide(1.0, p.inv_nj), p.inv_nj, p.r_ij,
-                                       p.grad_w, k.eta2)
-    return o
+def density_diffusion_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    if not pair.solid:
+        k = constants.density_diffusion
+        sums.dn += density_diffusion_rate(k.coefficient, divide(1.0, sums.inv_ni), divide(1.0, pair.inv_nj), pair.inv_nj,
+                                          pair.r_ij, pair.grad_w, k.eta2)
+    return sums
 
 
 @register

@@ -23,37 +23,38 @@ class DiffusionConstants:
 
 
 @wp.func
-def diffusion_begin(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.c_i = s.conc[i]
-    return o
+def diffusion_begin(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.c_i = particles.conc[i]
+    return sums
 
 
 @wp.func
-def diffusion_conductance(p: Any, o: Any, s: Any, m: Any, c: Any):
-    if not p.solid:
-        p.kappa = pair_conductance(m.diffusion.diffusivity, o.rho_i, s.rho[p.j], o.inv_ni, p.inv_nj, p.r_ij, p.grad_w,
-                                   m.diffusion.eta2)
-    return p
+def diffusion_conductance(pair: Any, sums: Any, particles: Any, constants: Any, control: Any):
+    if not pair.solid:
+        k = constants.diffusion
+        pair.kappa = pair_conductance(k.diffusivity, sums.rho_i, particles.rho[pair.j], sums.inv_ni, pair.inv_nj,
+                                      pair.r_ij, pair.grad_w, k.eta2)
+    return pair
 
 
 @wp.func
-def diffusion_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    if not p.solid:
-        o.flux -= p.kappa * (o.c_i - s.conc[p.j])
-    return o
+def diffusion_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    if not pair.solid:
+        sums.flux -= pair.kappa * (sums.c_i - particles.conc[pair.j])
+    return sums
 
 
 @wp.func
-def diffusion_finish(o: Any, i: int, s: Any, m: Any, c: Any):
-    s.dcdt[i] = o.flux * o.inv_mi
-    return o
+def diffusion_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    particles.dcdt[i] = sums.flux * sums.inv_mi
+    return sums
 
 
 @wp.func
-def solute_euler(i: int, s: Any, m: Any, c: Any):
+def solute_euler(i: int, particles: Any, constants: Any, control: Any):
     """C_i += dt dC_i/dt of a fluid particle, after the force pass that gave the rate."""
-    if m.phase_solid[s.phase[i]] == 0:
-        s.conc[i] = euler(s.conc[i], s.dcdt[i], c.dt[0])
+    if constants.phase_solid[particles.phase[i]] == 0:
+        particles.conc[i] = euler(particles.conc[i], particles.dcdt[i], control.dt[0])
 
 
 @register

@@ -63,32 +63,32 @@ def navier_pair(thermal: bool):
     warpsph.terms.walls)."""
 
     @wp.func(name=f"navier_wall_pair_{int(thermal)}")
-    def pair(o: Any, p: Any, m: Any):
-        n = p.wall_n
-        gamma = p.wall_gamma
-        a = gamma * ghost_friction_ratio(p.wall_di, p.wall_dj)  # the normal part: the no-slip ghost
+    def pair(sums: Any, pair: Any, constants: Any):
+        n = pair.wall_n
+        gamma = pair.wall_gamma
+        a = gamma * ghost_friction_ratio(pair.wall_di, pair.wall_dj)  # the normal part: the no-slip ghost
         nn = wp.outer(n, n)
-        o.wall_rate += a * nn
-        v_body = o.vi - p.v_ij
-        o.wall_flow += (a * wp.dot(v_body, n)) * n
+        sums.wall_rate += a * nn
+        v_body = sums.vi - pair.v_ij
+        sums.wall_flow += (a * wp.dot(v_body, n)) * n
         # the tangential part along the principal directions t1, t2 of the surface at j (t2 = 0 in 2D)
-        t1 = p.wall_t1
-        t2 = wp.cw_mul(wp.cross(n, t1), m.axes)
-        s1 = navier_inverse_slip(p.wall_inv_slip, p.wall_kappa[0], p.wall_di)
-        s2 = navier_inverse_slip(p.wall_inv_slip, p.wall_kappa[1], p.wall_di)
-        b1 = gamma * navier_friction_ratio(p.wall_di, p.wall_dj, s1)
-        b2 = gamma * navier_friction_ratio(p.wall_di, p.wall_dj, s2)
-        o.wall_rate_t += b1 * wp.outer(t1, t1) + b2 * wp.outer(t2, t2)
-        nu = m.walls.nu
-        o.wall_flow_t += (b1 * wp.dot(v_body, t1)) * t1 + (b2 * wp.dot(v_body, t2)) * t2 + gamma * (
-            navier_curvature_flow(p.wall_di, p.wall_dj, s1, wp.dot(p.wall_drive, t1) * t1, nu)
-            + navier_curvature_flow(p.wall_di, p.wall_dj, s2, wp.dot(p.wall_drive, t2) * t2, nu))
+        t1 = pair.wall_t1
+        t2 = wp.cw_mul(wp.cross(n, t1), constants.axes)
+        s1 = navier_inverse_slip(pair.wall_inv_slip, pair.wall_kappa[0], pair.wall_di)
+        s2 = navier_inverse_slip(pair.wall_inv_slip, pair.wall_kappa[1], pair.wall_di)
+        b1 = gamma * navier_friction_ratio(pair.wall_di, pair.wall_dj, s1)
+        b2 = gamma * navier_friction_ratio(pair.wall_di, pair.wall_dj, s2)
+        sums.wall_rate_t += b1 * wp.outer(t1, t1) + b2 * wp.outer(t2, t2)
+        nu = constants.walls.nu
+        sums.wall_flow_t += (b1 * wp.dot(v_body, t1)) * t1 + (b2 * wp.dot(v_body, t2)) * t2 + gamma * (
+            navier_curvature_flow(pair.wall_di, pair.wall_dj, s1, wp.dot(pair.wall_drive, t1) * t1, nu)
+            + navier_curvature_flow(pair.wall_di, pair.wall_dj, s2, wp.dot(pair.wall_drive, t2) * t2, nu))
         if wp.static(thermal):
-            xi = wp.cw_mul(wp.vec3(p.xi[0], p.xi[1], p.xi[2]), m.axes)
-            o.wall_noise += (p.sign * root(a) * wp.dot(xi, n)) * n
+            xi = wp.cw_mul(wp.vec3(pair.xi[0], pair.xi[1], pair.xi[2]), constants.axes)
+            sums.wall_noise += (pair.sign * root(a) * wp.dot(xi, n)) * n
             # (a driving wall, b < 0, is not dissipative: it has no noise)
-            o.wall_noise_t += p.sign * ((root(wp.max(b1, 0.0)) * wp.dot(xi, t1)) * t1
+            sums.wall_noise_t += pair.sign * ((root(wp.max(b1, 0.0)) * wp.dot(xi, t1)) * t1
                                         + (root(wp.max(b2, 0.0)) * wp.dot(xi, t2)) * t2)
-        return o
+        return sums
 
     return pair

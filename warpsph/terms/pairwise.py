@@ -29,20 +29,21 @@ def pairwise_hook(shape: str):
     phi = SHAPES[shape]
 
     @wp.func(name=f"pairwise_{shape}")
-    def pairwise(p: Any, o: Any, s: Any, m: Any) -> wp.vec3:
-        return pairwise_force(m.pairwise.strength[o.phase_i, s.phase[p.j]], wp.static(phi)(p.r * m.pairwise.inv_h_int),
-                              p.r_ij, p.r)
+    def pairwise(pair: Any, sums: Any, particles: Any, constants: Any) -> wp.vec3:
+        k = constants.pairwise
+        return pairwise_force(k.strength[sums.phase_i, particles.phase[pair.j]], wp.static(phi)(pair.r * k.inv_h_int),
+                              pair.r_ij, pair.r)
 
     @wp.func(name=f"pairwise_pair_{shape}")
-    def pairwise_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-        if p.r < m.pairwise.h_int:
-            o.force += pairwise(p, o, s, m)
-        return o
+    def pairwise_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+        if pair.r < constants.pairwise.h_int:
+            sums.force += pairwise(pair, sums, particles, constants)
+        return sums
 
     @wp.func(name=f"pairwise_virial_{shape}")
-    def pairwise_virial(f: wp.vec3, p: Any, o: Any, s: Any, m: Any):
-        if p.r < m.pairwise.h_int:
-            f += pairwise(p, o, s, m)
+    def pairwise_virial(f: wp.vec3, pair: Any, sums: Any, particles: Any, constants: Any):
+        if pair.r < constants.pairwise.h_int:
+            f += pairwise(pair, sums, particles, constants)
         return f
 
     return pairwise_pair, pairwise_virial

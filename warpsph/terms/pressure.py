@@ -24,40 +24,42 @@ class PressureConstants:
 
 
 @wp.func
-def linear_state(i: int, s: Any, m: Any):
+def linear_state(i: int, particles: Any, constants: Any):
     """rho_i = m_i n_i and P_i = K (rho_i / rho0_k - 1) + P_b of particle i (phase k)."""
-    rho = s.mass[i] * s.n[i]
-    s.rho[i] = rho
-    s.p[i] = linear_pressure(rho / m.phase_rho0[s.phase[i]], m.pressure.rho0, m.pressure.c2, m.pressure.p_background)
+    rho = particles.mass[i] * particles.n[i]
+    particles.rho[i] = rho
+    k = constants.pressure
+    particles.p[i] = linear_pressure(rho / constants.phase_rho0[particles.phase[i]], k.rho0, k.c2, k.p_background)
 
 
 @wp.func
-def tait_state(i: int, s: Any, m: Any):
+def tait_state(i: int, particles: Any, constants: Any):
     """rho_i = m_i n_i and the Tait pressure of particle i."""
-    rho = s.mass[i] * s.n[i]
-    s.rho[i] = rho
-    s.p[i] = tait_pressure(rho / m.phase_rho0[s.phase[i]], m.pressure.rho0, m.pressure.c2, m.pressure.tait_gamma,
-                           m.pressure.p_background)
+    rho = particles.mass[i] * particles.n[i]
+    particles.rho[i] = rho
+    k = constants.pressure
+    particles.p[i] = tait_pressure(rho / constants.phase_rho0[particles.phase[i]], k.rho0, k.c2, k.tait_gamma, k.p_background)
 
 
 EQUATIONS_OF_STATE = {"linear": linear_state, "tait": tait_state}
 
 
 @wp.func
-def pressure_begin(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.coef_i = pressure_per_n2m(s.p[i], o.inv_ni, o.inv_mi)
-    return o
+def pressure_begin(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.coef_i = pressure_per_n2m(particles.p[i], sums.inv_ni, sums.inv_mi)
+    return sums
 
 
 @wp.func
-def pressure_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    o.acc += pressure_acceleration(o.coef_i, pressure_per_n2m(p.p_j, p.inv_nj, o.inv_mi), p.grad_w)
-    return o
+def pressure_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    sums.acc += pressure_acceleration(sums.coef_i, pressure_per_n2m(pair.p_j, pair.inv_nj, sums.inv_mi), pair.grad_w)
+    return sums
 
 
 @wp.func
-def pressure_virial(f: wp.vec3, p: Any, o: Any, s: Any, m: Any):
-    return f + s.mass[o.i] * pressure_acceleration(o.coef_i, pressure_per_n2m(p.p_j, p.inv_nj, o.inv_mi), p.grad_w)
+def pressure_virial(f: wp.vec3, pair: Any, sums: Any, particles: Any, constants: Any):
+    per_n2m = pressure_per_n2m(pair.p_j, pair.inv_nj, sums.inv_mi)
+    return f + particles.mass[sums.i] * pressure_acceleration(sums.coef_i, per_n2m, pair.grad_w)
 
 
 @register
@@ -99,7 +101,7 @@ class Pressure(Term):
         return Hooks(sums={"coef_i": float}, begin=pressure_begin, pair=pressure_pair, virial=pressure_virial)
 
     def equation_of_state(self):
-        """The ``@wp.func`` (i, s, m) that sets rho_i and P_i from n_i."""
+        """The ``@wp.func`` (i, particles, constants) that sets rho_i and P_i from n_i."""
         return EQUATIONS_OF_STATE[self.eos]
 
     def density(self, pressure, rho0_k, model):

@@ -19,16 +19,17 @@ class RandomFluxConstants:
 
 
 @wp.func
-def random_flux_begin(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.dt = c.dt[0]
-    return o
+def random_flux_begin(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.dt = control.dt[0]
+    return sums
 
 
 @wp.func
-def random_flux_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    if not p.solid:
-        o.flux += random_diffusion_flux(p.kappa, m.random_flux.solute_mass, o.c_i, s.conc[p.j], o.dt, p.xi[3], p.sign)
-    return o
+def random_flux_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    if not pair.solid:
+        sums.flux += random_diffusion_flux(pair.kappa, constants.random_flux.solute_mass, sums.c_i, particles.conc[pair.j],
+                                           sums.dt, pair.xi[3], pair.sign)
+    return sums
 
 
 @register

@@ -20,15 +20,15 @@ class RandomStressConstants:
 
 
 @wp.func
-def random_stress_begin(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.amplitude = wp.sqrt(2.0 * m.random_stress.kT / c.dt[0])
-    return o
+def random_stress_begin(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.amplitude = wp.sqrt(2.0 * constants.random_stress.kT / control.dt[0])
+    return sums
 
 
 @wp.func
-def random_stress_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    o.force += random_pair_force(p.gamma, o.amplitude, p.xi, p.sign, m.axes)
-    return o
+def random_stress_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    sums.force += random_pair_force(pair.gamma, sums.amplitude, pair.xi, pair.sign, constants.axes)
+    return sums
 
 
 @register

@@ -20,25 +20,26 @@ SHIFT_SUMS = {"du_i": wp.vec3}  # the force pass's du of particle i (set by shif
 
 
 @wp.func
-def shift_begin(o: Any, i: int, s: Any, m: Any, c: Any):
-    o.du_i = s.shift_velocity[i]
-    return o
+def shift_begin(sums: Any, i: int, particles: Any, constants: Any, control: Any):
+    sums.du_i = particles.shift_velocity[i]
+    return sums
 
 
 @wp.func
-def shift_stress(o: Any, p: Any, s: Any, m: Any, c: Any):
+def shift_stress(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
     # (1 / rho) div(rho v (x) du): Adami et al. 2013, eq. 18 (du_j = 0 for a solid)
-    weights = shift_stress_weights(o.rho_i * wp.dot(o.du_i, p.grad_w),
-                                   s.rho[p.j] * wp.dot(s.shift_velocity[p.j], p.grad_w), o.inv_ni, p.inv_nj, o.inv_mi)
-    o.acc += weights[0] * o.vi
-    o.acc += weights[1] * neighbour_v(s, p.j)
-    return o
+    weights = shift_stress_weights(sums.rho_i * wp.dot(sums.du_i, pair.grad_w),
+                                   particles.rho[pair.j] * wp.dot(particles.shift_velocity[pair.j], pair.grad_w),
+                                   sums.inv_ni, pair.inv_nj, sums.inv_mi)
+    sums.acc += weights[0] * sums.vi
+    sums.acc += weights[1] * neighbour_v(particles, pair.j)
+    return sums
 
 
 @wp.func
-def shifted_drift(i: int, s: Any, m: Any, c: Any, du: wp.vec3):
+def shifted_drift(i: int, particles: Any, constants: Any, control: Any, du: wp.vec3):
     """x += dt (v + du) of a fluid particle, keeping du for the next force pass; x += dt v of a solid."""
-    if m.phase_solid[s.phase[i]] != 0:
+    if constants.phase_solid[particles.phase[i]] != 0:
         du = wp.vec3(0.0)
-    s.shift_velocity[i] = du
-    move(i, s, m, c, s.v[i] + du)
+    particles.shift_velocity[i] = du
+    move(i, particles, constants, control, particles.v[i] + du)

@@ -61,15 +61,16 @@ def shifting_pair(interfaces: bool, free_surface: bool):
     interface."""
 
     @wp.func(name=f"shifting_pair_{int(interfaces)}{int(free_surface)}")
-    def pair(o: Any, p: Any, s: Any, m: Any, c: Any):
+    def pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
         if wp.static(free_surface):
-            o.completeness += p.w * p.inv_nj
-            o.surface_normal -= p.inv_nj * p.grad_w
-        o.concentration_gradient += (shifting_weight(p.w, m.shifting.inv_w_dx) * p.inv_nj) * p.grad_w
+            sums.completeness += pair.w * pair.inv_nj
+            sums.surface_normal -= pair.inv_nj * pair.grad_w
+        weight = shifting_weight(pair.w, constants.shifting.inv_w_dx)
+        sums.concentration_gradient += (weight * pair.inv_nj) * pair.grad_w
         if wp.static(interfaces):
-            if not p.solid and s.phase[p.j] != o.phase_i:
-                o.interface_normal -= p.inv_nj * p.grad_w
-        return shift_stress(o, p, s, m, c)
+            if not pair.solid and particles.phase[pair.j] != sums.phase_i:
+                sums.interface_normal -= pair.inv_nj * pair.grad_w
+        return shift_stress(sums, pair, particles, constants, control)
 
     return pair
 
@@ -80,25 +81,25 @@ def shifting_finish(free_surface: bool):
     ``free_surface``, near a free surface; capped."""
 
     @wp.func(name=f"shifting_finish_{int(free_surface)}")
-    def finish(o: Any, i: int, s: Any, m: Any, c: Any):
+    def finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
         # du_i = -A h v_max sum_j [1 + R (W_ij / W(dx))^4] grad W_ij V_j; tangential near a surface or an interface; capped
-        du = -m.shifting.diffusivity * o.concentration_gradient
-        du = without_normal(du, o.interface_normal)
+        du = -constants.shifting.diffusivity * sums.concentration_gradient
+        du = without_normal(du, sums.interface_normal)
         if wp.static(free_surface):
-            if o.completeness + m.shifting.w0 * o.inv_ni < wp.static(SURFACE_COMPLETENESS):
-                du = without_normal(du, o.surface_normal)
+            if sums.completeness + constants.shifting.w0 * sums.inv_ni < wp.static(SURFACE_COMPLETENESS):
+                du = without_normal(du, sums.surface_normal)
         speed = wp.length(du)
-        if speed > m.shifting.du_max:
-            du = du * (m.shifting.du_max / speed)
-        s.shift[i] = du
-        return o
+        if speed > constants.shifting.du_max:
+            du = du * (constants.shifting.du_max / speed)
+        particles.shift[i] = du
+        return sums
 
     return finish
 
 
 @wp.func
-def shifting_drift(i: int, s: Any, m: Any, c: Any):
-    shifted_drift(i, s, m, c, s.shift[i])
+def shifting_drift(i: int, particles: Any, constants: Any, control: Any):
+    shifted_drift(i, particles, constants, control, particles.shift[i])
 
 
 @register

@@ -31,26 +31,26 @@ class TransportConstants:
 
 
 @wp.func
-def background_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    o.background += (o.inv_ni * o.inv_ni + p.inv_nj * p.inv_nj) * p.grad_w
-    return o
+def background_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    sums.background += (sums.inv_ni * sums.inv_ni + pair.inv_nj * pair.inv_nj) * pair.grad_w
+    return sums
 
 
 @wp.func
-def background_and_stress_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    return shift_stress(background_pair(o, p, s, m, c), p, s, m, c)
+def background_and_stress_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    return shift_stress(background_pair(sums, pair, particles, constants, control), pair, particles, constants, control)
 
 
 @wp.func
-def background_finish(o: Any, i: int, s: Any, m: Any, c: Any):
+def background_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
     # a_b = -(p_b / m_i) sum_j (V_i^2 + V_j^2) grad W_ij
-    s.transport_acc[i] = -(m.transport_velocity.p_background * o.inv_mi) * o.background
-    return o
+    particles.transport_acc[i] = -(constants.transport_velocity.p_background * sums.inv_mi) * sums.background
+    return sums
 
 
 @wp.func
-def transport_drift(i: int, s: Any, m: Any, c: Any):
-    shifted_drift(i, s, m, c, 0.5 * c.dt[0] * s.transport_acc[i])
+def transport_drift(i: int, particles: Any, constants: Any, control: Any):
+    shifted_drift(i, particles, constants, control, 0.5 * control.dt[0] * particles.transport_acc[i])
 
 
 @register

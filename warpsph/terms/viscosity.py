@@ -38,43 +38,43 @@ def friction(phases: bool):
     """The ``prepare`` hook: gamma_ij, with one viscosity or with each phase's."""
 
     @wp.func(name=f"viscous_friction_{'phases' if phases else 'one'}")
-    def viscous_friction(p: Any, o: Any, s: Any, m: Any, c: Any):
-        mu = m.viscosity.mu
+    def viscous_friction(pair: Any, sums: Any, particles: Any, constants: Any, control: Any):
+        mu = constants.viscosity.mu
         if wp.static(phases):
-            mu = m.viscosity.phase_mu[o.phase_i]
-            if not p.solid:
-                mu = pair_viscosity(mu, m.viscosity.phase_mu[s.phase[p.j]])
-        p.gamma = pair_friction(mu, o.inv_ni, p.inv_nj, p.r_ij, p.grad_w, m.viscosity.eta2)
-        return p
+            mu = constants.viscosity.phase_mu[sums.phase_i]
+            if not pair.solid:
+                mu = pair_viscosity(mu, constants.viscosity.phase_mu[particles.phase[pair.j]])
+        pair.gamma = pair_friction(mu, sums.inv_ni, pair.inv_nj, pair.r_ij, pair.grad_w, constants.viscosity.eta2)
+        return pair
 
     return viscous_friction
 
 
 @wp.func
-def viscous_pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-    o.force -= p.gamma * p.v_ij
-    return o
+def viscous_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+    sums.force -= pair.gamma * pair.v_ij
+    return sums
 
 
 @wp.func
-def moment_begin(i: int, s: Any, m: Any, c: Any):
+def moment_begin(i: int, particles: Any, constants: Any, control: Any):
     return float(0.0)
 
 
 @wp.func
-def moment_pair(o: float, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
+def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
     # -(1/d) sum_j (r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2) n_j): 1 for exact quadrature, so that
     # the viscous operator's Laplacian is exact on quadratic fields (a wall particle has i's n)
     r2 = r * r
-    nj = s.n[i]
-    if m.phase_solid[s.phase[j]] == 0:
-        nj = neighbour_n(s, j)
-    return o - wp.dot(r_ij, kernel_gradient(r_ij, r, m.kernel)) * r2 / ((r2 + m.viscosity.eta2) * nj)
+    nj = particles.n[i]
+    if constants.phase_solid[particles.phase[j]] == 0:
+        nj = neighbour_n(particles, j)
+    return sums - wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel)) * r2 / ((r2 + constants.viscosity.eta2) * nj)
 
 
 @wp.func
-def moment_finish(o: float, i: int, s: Any, m: Any, c: Any, out: Any):
-    out[i] = o / m.viscosity.dim
+def moment_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
+    out[i] = sums / constants.viscosity.dim
 
 
 @register
@@ -113,16 +113,15 @@ class Viscosity(Term):
         return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model)), pair=viscous_pair)
 
     def stages(self, model) -> tuple:
+        if not self.renormalise:
+            return ()
         return (Stage(At.CALIBRATE, "moment", "neighbours", (fluid_particles, moment_begin, moment_pair, moment_finish)),)
 
-    def measure(self, solver) -> dict:
+    def measure(self, results: dict, fluid: np.ndarray) -> dict:
         """The median over fluid particles of the viscous operator's second moment on the current
         (initial) lattice: 1 when the particles' quadrature is exact (its error is the seed's
         C2 (Delta/h) term on a lattice)."""
-        if not self.renormalise:
-            return {}
-        moment = solver.run_stage(self, "moment", float)
-        return {"viscous_moment": float(np.median(moment[solver.fluid_mask()]))}
+        return {} if not self.renormalise else {"viscous_moment": float(np.median(results["moment"][fluid]))}
 
     def calibrate(self, k: ViscosityConstants, model, values: dict):
         """mu = rho0 nu / moment and mu_k = rho0_k nu / moment: the viscous Laplacian is exact on the

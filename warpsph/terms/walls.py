@@ -85,76 +85,77 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
     tag = f"{int(moving)}{int(thermal)}{int(slip)}"
 
     @wp.func(name=f"wall_view_{tag}")
-    def view(p: Any, o: Any, s: Any, m: Any):
+    def view(pair: Any, sums: Any, particles: Any, constants: Any):
         # a solid neighbour j: i's number density, j's extrapolated pressure, v_i - V_j, the ghost
-        j = p.j
-        if m.phase_solid[s.phase[j]] != 0:
-            normal = s.wall_normal[j]
-            d_j = s.wall_depth[j]
-            d_i = wp.max(wp.dot(p.r_ij, normal) - d_j, m.walls.dmin)
-            drive = m.walls.g
+        j = pair.j
+        if constants.phase_solid[particles.phase[j]] != 0:
+            normal = particles.wall_normal[j]
+            d_j = particles.wall_depth[j]
+            d_i = wp.max(wp.dot(pair.r_ij, normal) - d_j, constants.walls.dmin)
+            drive = constants.walls.g
             if wp.static(moving):
-                drive = drive - m.walls.body_motion[ACCELERATION, s.body[j]]
+                drive = drive - constants.walls.body_motion[ACCELERATION, particles.body[j]]
             if wp.static(not slip):
-                p.wall_ratio = ghost_friction_ratio(d_i, d_j)
-                p.wall_reference = wall_reference_velocity(neighbour_v(s, j), d_i, d_j, normal, drive, m.walls.nu)
+                pair.wall_ratio = ghost_friction_ratio(d_i, d_j)
+                v_j = neighbour_v(particles, j)
+                pair.wall_reference = wall_reference_velocity(v_j, d_i, d_j, normal, drive, constants.walls.nu)
             else:
-                p.wall_n = normal
-                p.wall_di = d_i
-                p.wall_dj = d_j
-                p.wall_inv_slip = m.walls.body_inv_slip[s.body[j]]
-                p.wall_t1 = s.wall_tangent[j]
-                p.wall_kappa = s.wall_curvature[j]
-                p.wall_drive = drive - wp.dot(drive, normal) * normal
-            p.inv_nj = o.inv_ni
-            p.p_j = neighbour_p(s, j)
-            p.v_ij = o.vi - neighbour_v(s, j)
-            p.solid = True
+                pair.wall_n = normal
+                pair.wall_di = d_i
+                pair.wall_dj = d_j
+                pair.wall_inv_slip = constants.walls.body_inv_slip[particles.body[j]]
+                pair.wall_t1 = particles.wall_tangent[j]
+                pair.wall_kappa = particles.wall_curvature[j]
+                pair.wall_drive = drive - wp.dot(drive, normal) * normal
+            pair.inv_nj = sums.inv_ni
+            pair.p_j = neighbour_p(particles, j)
+            pair.v_ij = sums.vi - neighbour_v(particles, j)
+            pair.solid = True
         else:
-            p = fluid_view(p, o, s, m)
-        return p
+            pair = fluid_view(pair, sums, particles, constants)
+        return pair
 
     @wp.func(name=f"wall_friction_{tag}")
-    def prepare(p: Any, o: Any, s: Any, m: Any, c: Any):
+    def prepare(pair: Any, sums: Any, particles: Any, constants: Any, control: Any):
         # after the viscosity's gamma_ij: the wall takes a solid pair's friction (and its noise) over
-        if p.solid:
-            p.wall_gamma = p.gamma
+        if pair.solid:
+            pair.wall_gamma = pair.gamma
             if wp.static(not slip):
-                p.wall_gamma = p.gamma * p.wall_ratio
-            p.gamma = 0.0
-        return p
+                pair.wall_gamma = pair.gamma * pair.wall_ratio
+            pair.gamma = 0.0
+        return pair
 
     @wp.func(name=f"wall_pair_{tag}")
-    def pair(o: Any, p: Any, s: Any, m: Any, c: Any):
-        if p.solid:
+    def pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+        if pair.solid:
             if wp.static(slip):
-                o = wp.static(slip_pair)(o, p, m)
+                sums = wp.static(slip_pair)(sums, pair, constants)
             else:
-                o.wall_rate += p.wall_gamma
-                o.wall_flow += p.wall_gamma * p.wall_reference
+                sums.wall_rate += pair.wall_gamma
+                sums.wall_flow += pair.wall_gamma * pair.wall_reference
                 if wp.static(thermal):
-                    xi = wp.cw_mul(wp.vec3(p.xi[0], p.xi[1], p.xi[2]), m.axes)
-                    o.wall_noise += (p.sign * wp.sqrt(p.wall_gamma)) * xi
-        return o
+                    xi = wp.cw_mul(wp.vec3(pair.xi[0], pair.xi[1], pair.xi[2]), constants.axes)
+                    sums.wall_noise += (pair.sign * wp.sqrt(pair.wall_gamma)) * xi
+        return sums
 
     @wp.func(name=f"wall_finish_{tag}")
-    def finish(o: Any, i: int, s: Any, m: Any, c: Any):
+    def finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
         # the friction -(R_i v_i - sum_j R_ij v_ref,ij) / m_i with R_i dt / m_i at most WALL_RATE_CAP, and its noise;
         # with slip, the normal and the tangential parts each with a cap of their own
-        dt = c.dt[0]
-        cap = rate_cap(o.wall_rate, o.inv_mi, dt)
-        o.acc -= (cap * o.inv_mi) * (o.wall_rate * o.vi - o.wall_flow)
+        dt = control.dt[0]
+        cap = rate_cap(sums.wall_rate, sums.inv_mi, dt)
+        sums.acc -= (cap * sums.inv_mi) * (sums.wall_rate * sums.vi - sums.wall_flow)
         cap_t = cap
         if wp.static(slip):
-            cap_t = rate_cap(o.wall_rate_t, o.inv_mi, dt)
-            o.acc -= (cap_t * o.inv_mi) * (o.wall_rate_t * o.vi - o.wall_flow_t)
-        s.wall_cap[i] = wp.vec2(cap, cap_t)
+            cap_t = rate_cap(sums.wall_rate_t, sums.inv_mi, dt)
+            sums.acc -= (cap_t * sums.inv_mi) * (sums.wall_rate_t * sums.vi - sums.wall_flow_t)
+        particles.wall_cap[i] = wp.vec2(cap, cap_t)
         if wp.static(thermal):
-            noise = wp.sqrt(cap) * o.wall_noise
+            noise = wp.sqrt(cap) * sums.wall_noise
             if wp.static(slip):
-                noise += wp.sqrt(cap_t) * o.wall_noise_t
-            o.acc += (wp.sqrt(2.0 * m.walls.kT / dt) * o.inv_mi) * noise
-        return o
+                noise += wp.sqrt(cap_t) * sums.wall_noise_t
+            sums.acc += (wp.sqrt(2.0 * constants.walls.kT / dt) * sums.inv_mi) * noise
+        return sums
 
     return Hooks(sums=sums, pair_fields=pair_fields, view=view, prepare=prepare, pair=pair, finish=finish)
 
@@ -166,8 +167,8 @@ def friction_reaction(slip: bool):
     pass: minus the force of that solid particle on j's friction."""
 
     @wp.func(name=f"wall_reaction_{int(slip)}")
-    def reaction(after: Any, before: Any, j: int, s: Any):
-        cap = s.wall_cap[j]
+    def reaction(after: Any, before: Any, j: int, particles: Any):
+        cap = particles.wall_cap[j]
         f = cap[0] * ((after.wall_flow - before.wall_flow) - (after.wall_rate - before.wall_rate) * after.vi)
         if wp.static(slip):
             f += cap[1] * ((after.wall_flow_t - before.wall_flow_t) - (after.wall_rate_t - before.wall_rate_t)
@@ -203,39 +204,39 @@ def wall_pressure_hooks(moving: bool):
     """The wall-pressure pass: P_w = sum_f (P_f + rho_f (g - a_w) . (x_w - x_f)) W_wf / sum_f W_wf."""
 
     @wp.func(name=f"wall_pressure_begin_{int(moving)}")
-    def begin(i: int, s: Any, m: Any, c: Any):
+    def begin(i: int, particles: Any, constants: Any, control: Any):
         return wp.vec2(0.0)  # (sum of weighted pressures, sum of weights)
 
     @wp.func(name=f"wall_pressure_pair_{int(moving)}")
-    def pair(o: wp.vec2, i: int, j: int, r_ij: wp.vec3, r: float, s: Any, m: Any, c: Any):
-        if m.phase_solid[s.phase[j]] == 0:
-            g = m.walls.g
+    def pair(sums: wp.vec2, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
+        if constants.phase_solid[particles.phase[j]] == 0:
+            g = constants.walls.g
             if wp.static(moving):
-                g = g - m.walls.body_motion[ACCELERATION, s.body[i]]
-            w = kernel_value(r, m.kernel)
-            o += wp.vec2(extrapolated_wall_pressure(neighbour_p(s, j), s.rho[j], g, r_ij) * w, w)
-        return o
+                g = g - constants.walls.body_motion[ACCELERATION, particles.body[i]]
+            w = kernel_value(r, constants.kernel)
+            sums += wp.vec2(extrapolated_wall_pressure(neighbour_p(particles, j), particles.rho[j], g, r_ij) * w, w)
+        return sums
 
     @wp.func(name=f"wall_pressure_finish_{int(moving)}")
-    def finish(o: wp.vec2, i: int, s: Any, m: Any, c: Any, out: Any):
-        if o[1] > 0.0:
-            s.p[i] = o[0] / o[1]
+    def finish(sums: wp.vec2, i: int, particles: Any, constants: Any, control: Any, out: Any):
+        if sums[1] > 0.0:
+            particles.p[i] = sums[0] / sums[1]
 
     return solid_particles, begin, pair, finish
 
 
 @wp.func
-def velocity_for_drift(i: int, s: Any, m: Any, c: Any):
+def velocity_for_drift(i: int, particles: Any, constants: Any, control: Any):
     """A moving body's particles take its velocity at the middle of the step (before the drift)."""
-    if m.phase_solid[s.phase[i]] != 0:
-        s.v[i] = m.walls.body_motion[DRIFT, s.body[i]]
+    if constants.phase_solid[particles.phase[i]] != 0:
+        particles.v[i] = constants.walls.body_motion[DRIFT, particles.body[i]]
 
 
 @wp.func
-def velocity_for_force(i: int, s: Any, m: Any, c: Any):
+def velocity_for_force(i: int, particles: Any, constants: Any, control: Any):
     """... and its velocity at the end of the step (before the force pass)."""
-    if m.phase_solid[s.phase[i]] != 0:
-        s.v[i] = m.walls.body_motion[END, s.body[i]]
+    if constants.phase_solid[particles.phase[i]] != 0:
+        particles.v[i] = constants.walls.body_motion[END, particles.body[i]]
 
 
 @register
