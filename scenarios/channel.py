@@ -43,13 +43,17 @@ CHANNEL = {
 }
 
 POISEUILLE_PARAMS = {**CHANNEL, "force": Param(2e-4, "m/s^2", "body force along x", low=0.0, low_open=True)}
-COUETTE_PARAMS = {**CHANNEL, "wall_speed": Param(2.5e-5, "m/s", "top wall speed along x", low=0.0, low_open=True)}
+WALL_SPEED = Param(2.5e-5, "m/s", "top wall speed along x", low=0.0, low_open=True)
+TOP_WALL = Param("moves", "", "how the top wall's speed is made: its particles move (moves), or its surface slides "
+                 "along itself while they stay (slides: Body.slide)", choices=("moves", "slides"))
+COUETTE_PARAMS = {**CHANNEL, "wall_speed": WALL_SPEED, "top_wall": TOP_WALL}
 
 
-def channel_setup(p: dict, *, v_max: float, force: float, wall_speed: float, kT: float = 0.0) -> Setup:
-    """Fluid between two solid half-spaces, y < 0 (``bottom``) and y > L (``top``, moving at
-    ``wall_speed`` along x), each filled ceil(r_c / dx) layers deep; periodic along x (and z);
-    the random stress at ``kT`` > 0."""
+def channel_setup(p: dict, *, v_max: float, force: float, wall_speed: float, kT: float = 0.0,
+                  top_wall: str = "moves") -> Setup:
+    """Fluid between two solid half-spaces, y < 0 (``bottom``) and y > L (``top``, at ``wall_speed``
+    along x: its particles move, or with ``top_wall`` "slides" its surface slides), each filled
+    ceil(r_c / dx) layers deep; periodic along x (and z); the random stress at ``kT`` > 0."""
     dim, L = p["dim"], p["width"]
     dx = L / p["n_across"]
     h = p["h_over_dx"] * dx
@@ -61,8 +65,8 @@ def channel_setup(p: dict, *, v_max: float, force: float, wall_speed: float, kT:
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=v_max / p["mach"], v_max=v_max,
                   phases=(Phase("fluid"), Phase("wall", solid=True)), seed=p.get("seed", 0))
     bodies = (Body("bottom", HalfSpace((0.0, 0.0, 0.0), (0.0, 1.0, 0.0)), slip=p["slip_length"]),
-              Body("top", HalfSpace((0.0, L, 0.0), (0.0, -1.0, 0.0)), velocity=(wall_speed, 0.0, 0.0),
-                   slip=p["slip_length"]))
+              Body("top", HalfSpace((0.0, L, 0.0), (0.0, -1.0, 0.0)), slip=p["slip_length"],
+                   **{"velocity" if top_wall == "moves" else "slide": (wall_speed, 0.0, 0.0)}))
     particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=WALL)
     terms = fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies)]
     terms += [BodyForce(g=(force, 0.0, 0.0))] if force else []
@@ -125,7 +129,7 @@ def poiseuille_check(p, results):
 
 
 def couette_setup(p):
-    return channel_setup(p, v_max=p["wall_speed"], force=0.0, wall_speed=p["wall_speed"])
+    return channel_setup(p, v_max=p["wall_speed"], force=0.0, wall_speed=p["wall_speed"], top_wall=p["top_wall"])
 
 
 def couette_analyse(p, frames):
@@ -154,14 +158,19 @@ THERMAL_PARAMS = {**CHANNEL,
                   "steps_per_frame": Param(5, "", "steps between frames", low=1, high=10000),
                   "frames": Param(600, "", "frames stored", low=20, high=100000),
                   "equilibrate": Param(0.2, "", "fraction of the frames left out of the statistics", low=0.0,
-                                       high=0.9)}
+                                       high=0.9),
+                  "wall_speed": Param(0.0, "m/s", "speed U of the top wall's surface sliding along x (the fluid "
+                                      "starts in the steady shear U y / L, taken out of the temperature)", low=0.0)}
 THERMAL_LAYERS = 3  # particle layers next to each wall with a temperature of their own
 
 
 def thermal_channel_setup(p):
     dx = p["width"] / p["n_across"]
     v_th = math.sqrt(p["kT"] / (p["rho0"] * dx ** p["dim"]))
-    s = channel_setup({**p, "t_out": (1.0,)}, v_max=4 * v_th, force=0.0, wall_speed=0.0, kT=p["kT"])
+    s = channel_setup({**p, "t_out": (1.0,)}, v_max=4 * v_th + p["wall_speed"], force=0.0,
+                      wall_speed=p["wall_speed"], kT=p["kT"], top_wall="slides")
+    fluid = s.particles["body"] < 0
+    s.particles["v"][fluid, 0] = p["wall_speed"] * s.particles["x"][fluid, 1] / p["width"]
     dt = min(s.model.dt_limits().values())
     s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["steps_per_frame"] * dt)
     return s
@@ -173,9 +182,10 @@ def thermal_channel_analyse(p, frames) -> dict:
     frames after ``equilibrate`` with its block standard error."""
     g = frames["particles/all"]
     keep = np.arange(len(g["position/time"])) >= p["equilibrate"] * len(g["position/time"])
-    x, v = g["position/value"][keep], g["velocity/value"][keep]
+    x, v = g["position/value"][keep], g["velocity/value"][keep].astype(np.float64)
     fluid = g["body/value"][0] < 0
     dx, L = p["width"] / p["n_across"], p["width"]
+    v[..., 0] -= p["wall_speed"] * x[..., 1] / L  # the steady shear of a sliding top wall
     y = np.where(fluid[None], x[..., 1], np.nan)
     edges = np.arange(THERMAL_LAYERS + 1) * dx
     out = {}

@@ -260,29 +260,68 @@ def solid_from_image(image, domain, dx: float, dim: int) -> ImageSolid:
 
 @dataclass(frozen=True)
 class Body:
-    """A named solid: its ``shape``, its velocity [m/s], constant (a 3-tuple) or a function of time
-    t [s] returning one (a body translates; it does not turn), and its Navier slip length l [m]:
-    0 for no slip, inf for free slip (warpsph.terms.navier_slip)."""
+    """A named solid: its ``shape``; its ``velocity`` [m/s], with which its particles move
+    (translation only); the velocity of its surface relative to it, with which the fluid is dragged
+    while its particles stay in place: ``slide`` [m/s], a velocity whose tangential part (at each
+    solid particle's foot point on the surface) is the surface's (a belt, a lid), and ``spin``
+    [rad/s], an angular velocity about the axis through ``centre`` [m] (a cylinder or a sphere
+    turning about its axis: the surface of a body of revolution moves along itself, so its
+    particles need not move; ``fill`` refuses another shape); each of velocity, slide and spin is
+    constant (a 3-tuple) or a function of time t [s] returning one. ``slip``: the Navier slip length
+    l [m], 0 for no slip, inf for free slip (warpsph.terms.navier_slip)."""
 
     name: str
     shape: Shape
     velocity: tuple | Callable = (0.0, 0.0, 0.0)
     slip: float = 0.0
+    slide: tuple | Callable = (0.0, 0.0, 0.0)
+    spin: tuple | Callable = (0.0, 0.0, 0.0)
+    centre: tuple = (0.0, 0.0, 0.0)
 
     def __post_init__(self):
         if not (self.slip >= 0):
             raise ParameterError(f"body {self.name!r}: slip length {self.slip!r} m is not allowed: must be >= 0 "
                                  "(0: no slip, inf: free slip)")
+        for what in ("velocity", "slide", "spin"):
+            self.vector_at(what, 0.0)
+        spins = callable(self.spin) or self.spin_at(0.0).any()
+        if spins and (self.translates_in_time() or self.velocity_at(0.0).any()):
+            raise ParameterError(f"body {self.name!r}: a spinning body stays in place (its centre is fixed); got "
+                                 f"velocity {self.velocity!r}, allowed: (0, 0, 0)")
 
     def moves_in_time(self) -> bool:
+        """Its velocity, slide or spin is a function of time."""
+        return any(callable(getattr(self, what)) for what in ("velocity", "slide", "spin"))
+
+    def translates_in_time(self) -> bool:
+        """Its velocity is a function of time (its particles accelerate)."""
         return callable(self.velocity)
 
-    def velocity_at(self, t: float) -> np.ndarray:
-        v = np.asarray(self.velocity(t) if callable(self.velocity) else self.velocity, dtype=float).reshape(-1)
+    def sliding(self) -> bool:
+        """Its surface moves relative to its particles (a slide or a spin)."""
+        return any(callable(getattr(self, w)) or np.any(self.vector_at(w, 0.0)) for w in ("slide", "spin"))
+
+    def vector_at(self, what: str, t: float) -> np.ndarray:
+        """Its ``what`` (velocity, slide or spin) at t [s]."""
+        value = getattr(self, what)
+        v = np.asarray(value(t) if callable(value) else value, dtype=float).reshape(-1)
         if v.shape != (3,) or not np.all(np.isfinite(v)):
-            raise ParameterError(f"body {self.name!r}: its velocity at t = {t:.6g} s is {v.tolist()}; allowed: "
-                                 "three finite numbers [m/s]")
+            unit = "rad/s" if what == "spin" else "m/s"
+            raise ParameterError(f"body {self.name!r}: its {what} at t = {t:.6g} s is {v.tolist()}; allowed: "
+                                 f"three finite numbers [{unit}]")
         return v
+
+    def velocity_at(self, t: float) -> np.ndarray:
+        return self.vector_at("velocity", t)
+
+    def spin_at(self, t: float) -> np.ndarray:
+        return self.vector_at("spin", t)
+
+    def surface_velocity(self, foot: np.ndarray, normal: np.ndarray, t: float) -> np.ndarray:
+        """The velocity [m/s] of its surface relative to its particles at foot points ``foot`` (N, 3)
+        [m] of outward unit normals ``normal``: the tangential part of slide + spin x (foot - centre)."""
+        u = self.vector_at("slide", t) + np.cross(self.spin_at(t), foot - np.asarray(self.centre, dtype=float))
+        return u - np.sum(u * normal, axis=1, keepdims=True) * normal
 
 
 def image_shifts(period) -> list:
@@ -368,6 +407,8 @@ def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) 
                 tangent[mine], curvature[mine] = surface_curvature(
                     b.shape, x[mine] + depth[mine, None] * normal[mine], normal[mine], shifts, dx, dim)
     check_thickness(x, body, normal, bodies, period, support, lambda k, pts: outward_normal(bodies[k].shape, pts, shifts, dx))
+    for k, b in enumerate(bodies):
+        check_revolution(b, x[body == k] + depth[body == k, None] * normal[body == k], normal[body == k])
     # geometric porosity: cells whose centre is nearer the surface than half their diagonal, sampled
     cells = lattice(counts, dx, lo)
     cut = np.abs(phi_min) < 0.5 * math.sqrt(dim) * dx
@@ -377,6 +418,23 @@ def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) 
     volume = float(np.prod((hi - lo)[:dim]))
     return Filling(x=x, body=body, normal=normal, depth=depth, porosity=float(fluid.sum() * dx ** dim / volume),
                    geometric_porosity=float(sampled), tangent=tangent, curvature=curvature)
+
+
+def check_revolution(body: Body, foot: np.ndarray, normal: np.ndarray, t: float = 0.0):
+    """A spinning body's surface moves along itself: spin x (foot - centre) has no normal part
+    beyond 1% of its largest size at any solid particle's foot point (a body of revolution about
+    the spin's axis), else a ParameterError."""
+    spin = body.spin_at(t)
+    if not spin.any() or len(foot) == 0:
+        return
+    u = np.cross(spin, foot - np.asarray(body.centre, dtype=float))
+    across = np.abs(np.sum(u * normal, axis=1))
+    worst = int(np.argmax(across))
+    if across[worst] > 0.01 * np.max(np.linalg.norm(u, axis=1)):
+        raise ParameterError(f"body {body.name!r}: spinning at {spin.tolist()} rad/s about {list(body.centre)} m, its "
+                             f"surface would move across itself (at {foot[worst].round(9).tolist()} m, "
+                             f"{across[worst]:.3g} m/s along the normal): only a body of revolution about that axis "
+                             "may spin in place")
 
 
 def outward_normal(shape, pts, shifts, dx: float) -> np.ndarray:

@@ -25,6 +25,14 @@ A body with a slip length (``Body.slip``) is a Navier wall instead on the tangen
 A body's velocity is constant (its particles start with it) or a function of time: then the
 host sets, before each step, the body's velocity at the middle of the step (for the drift) and
 at its end, and the acceleration there (for the ghost and the pressure), in ``body_motion``.
+A body whose surface moves along itself (``Body.slide``, ``Body.spin``: a belt, a lid, a
+cylinder turning about its axis) keeps its particles in place; the fluid sees, in the ghost and
+in the pair velocity v_ij, each solid particle's velocity plus the surface's beside the fluid
+particle, on the solid particle's tangent plane (``surface_velocity``), at the end of the step. The ghost's
+curvature and the wall pressure take the acceleration of the body's translation only: a
+surface's own acceleration (the centripetal one of a turning cylinder, rho u^2 / r) is left out
+of the extrapolated pressure, a small error where u^2 / r is small beside the viscous stress
+(Re << 1).
 """
 
 from dataclasses import dataclass
@@ -36,7 +44,7 @@ import warp as wp
 
 from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
-from warpsph.kernels.passes import neighbour_p, neighbour_v, solid_particles
+from warpsph.kernels.passes import neighbour_p, neighbour_v, neighbour_x, solid_particles
 from warpsph.kernels.smoothing import kernel_value
 from warpsph.terms.base import BODY, SOLID_FORCE, At, Boundary, Field, Hooks, Stage, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
@@ -44,6 +52,7 @@ from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
 WALL_DMIN = 0.01  # the smallest fluid-wall distance d_i of the ghost, in particle spacings (a floor against 1/0)
 WALL_RATE_CAP = 1.0  # the largest wall friction rate r_i dt of a fluid particle (explicit friction: stable below 2)
 DRIFT, END, ACCELERATION = 0, 1, 2  # rows of body_motion
+SLIDE, SPIN, CENTRE = 0, 1, 2  # rows of body_surface
 
 
 @wp.struct
@@ -53,6 +62,7 @@ class WallConstants:
     nu: float  # kinematic viscosity [m^2/s] (the ghost's curvature)
     body_motion: wp.array2d(dtype=wp.vec3)  # rows DRIFT, END, ACCELERATION; a column per body [m/s, m/s^2]
     body_inv_slip: wp.array(dtype=float)  # per body: 1 / l, l the Navier slip length [1/m] (0: free slip)
+    body_surface: wp.array2d(dtype=wp.vec3)  # rows SLIDE [m/s], SPIN [rad/s], CENTRE [m] at the step's end; a column per body
     kT: float  # thermal energy kB T [J] of the friction's noise (the random stress's; 0 without it)
 
 
@@ -75,14 +85,26 @@ def friction_fields(thermal: bool, slip: bool) -> tuple:
     return sums, pair_fields
 
 
+@wp.func
+def surface_velocity(surface: wp.array2d(dtype=wp.vec3), b: int, foot: wp.vec3, normal: wp.vec3) -> wp.vec3:
+    """The velocity [m/s] of body b's surface relative to its particles at ``foot``, the point of
+    the solid particle's tangent plane nearest the fluid particle: the tangential part of the slide,
+    and spin x (foot - centre), the turning surface's velocity beside the fluid particle (taken at
+    the solid particle's own foot point, its direction would lag by the pair's angle about the axis,
+    and the wall would drag the fluid by cos(angle) too little)."""
+    slide = surface[SLIDE, b]
+    return slide - wp.dot(slide, normal) * normal + wp.cross(surface[SPIN, b], foot - surface[CENTRE, b])
+
+
 @cache
-def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
+def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Hooks:
     """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
     the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
-    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip)."""
+    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip); with
+    ``sliding``, some body's surface moves along itself (``surface_velocity``)."""
     sums, pair_fields = friction_fields(thermal, slip)
     slip_pair = navier_pair(thermal) if slip else None
-    tag = f"{int(moving)}{int(thermal)}{int(slip)}"
+    tag = f"{int(moving)}{int(thermal)}{int(slip)}{int(sliding)}"
 
     @wp.func(name=f"wall_view_{tag}")
     def view(pair: Any, sums: Any, particles: Any, constants: Any):
@@ -95,9 +117,13 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
             drive = constants.walls.g
             if wp.static(moving):
                 drive = drive - constants.walls.body_motion[ACCELERATION, particles.body[j]]
+            v_j = neighbour_v(particles, j)  # the velocity the fluid sees: the particle's, and its surface's
+            if wp.static(sliding):
+                along = pair.r_ij - wp.dot(pair.r_ij, normal) * normal  # i beside j, along j's tangent plane
+                foot = neighbour_x(particles, j) + d_j * normal + along
+                v_j = v_j + surface_velocity(constants.walls.body_surface, particles.body[j], foot, normal)
             if wp.static(not slip):
                 pair.wall_ratio = ghost_friction_ratio(d_i, d_j)
-                v_j = neighbour_v(particles, j)
                 pair.wall_reference = wall_reference_velocity(v_j, d_i, d_j, normal, drive, constants.walls.nu)
             else:
                 pair.wall_n = normal
@@ -109,7 +135,7 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool) -> Hooks:
                 pair.wall_drive = drive - wp.dot(drive, normal) * normal
             pair.inv_nj = sums.inv_ni
             pair.p_j = neighbour_p(particles, j)
-            pair.v_ij = sums.vi - neighbour_v(particles, j)
+            pair.v_ij = sums.vi - v_j
             pair.solid = True
         else:
             pair = fluid_view(pair, sums, particles, constants)
@@ -259,7 +285,7 @@ class Walls(Boundary):
     bodies: tuple = ()
 
     def key(self, model) -> tuple:
-        return (self.moves_in_time(), thermal(model, self), self.slipping())
+        return (self.translates_in_time(), thermal(model, self), self.slipping(), self.sliding())
 
     @property
     def fields(self) -> tuple:
@@ -270,8 +296,16 @@ class Walls(Boundary):
         return any(b.slip > 0 for b in self.bodies)
 
     def moves_in_time(self) -> bool:
-        """Some body's velocity is a function of time."""
+        """Some body's velocity, slide or spin is a function of time (``control`` runs before each step)."""
         return any(b.moves_in_time() for b in self.bodies)
+
+    def translates_in_time(self) -> bool:
+        """Some body's velocity is a function of time (its particles accelerate)."""
+        return any(b.translates_in_time() for b in self.bodies)
+
+    def sliding(self) -> bool:
+        """Some body's surface moves along itself (Body.slide, Body.spin)."""
+        return any(b.sliding() for b in self.bodies)
 
     def constants(self, model, device):
         k = WallConstants()
@@ -282,21 +316,27 @@ class Walls(Boundary):
         k.kT = inputs["kT"] or 0.0
         k.body_motion = wp.zeros((3, max(len(self.bodies), 1)), dtype=wp.vec3, device=device)
         k.body_inv_slip = wp.array([inverse_slip(b.slip) for b in self.bodies] or [0.0], dtype=float, device=device)
+        k.body_surface = wp.zeros((3, max(len(self.bodies), 1)), dtype=wp.vec3, device=device)
         if self.bodies:
             self.control(k, 0.0, 0.0)
         return k
 
     def control(self, k: WallConstants, t: float, dt: float):
         """The bodies' velocities for the step from t to t + dt [s] (mid-step, end) and their
-        accelerations at its end (centred differences of the velocity over dt / 2)."""
+        accelerations at its end (centred differences of the velocity over dt / 2); their surfaces'
+        slide and spin at its end."""
         h = max(dt, 1e-300) / 2
         rows = np.zeros((3, len(self.bodies), 3), dtype=np.float32)
+        surface = np.zeros((3, len(self.bodies), 3), dtype=np.float32)
         for b, body in enumerate(self.bodies):
             rows[DRIFT, b] = body.velocity_at(t + 0.5 * dt)
             rows[END, b] = body.velocity_at(t + dt)
-            if body.moves_in_time() and dt > 0:
+            if body.translates_in_time() and dt > 0:
                 rows[ACCELERATION, b] = (body.velocity_at(t + dt + 0.5 * h) - body.velocity_at(t + dt - 0.5 * h)) / h
+            surface[:, b] = body.vector_at("slide", t + dt), body.spin_at(t + dt), body.centre
         k.body_motion.assign(rows)
+        if self.bodies:
+            k.body_surface.assign(surface)
 
     def dt_limits(self, model) -> dict:
         """None: the wall friction of a fluid particle, no-slip or Navier (whose tangential rate is
@@ -304,14 +344,14 @@ class Walls(Boundary):
         return {}
 
     def hooks(self, model) -> Hooks:
-        return friction_hooks(self.moves_in_time(), thermal(model, self), self.slipping())
+        return friction_hooks(self.translates_in_time(), thermal(model, self), self.slipping(), self.sliding())
 
     def reaction(self):
         """The wall friction's share of the force on a solid particle (warpsph.engine's solid_force)."""
         return friction_reaction(self.slipping())
 
     def stages(self, model) -> tuple:
-        moving = self.moves_in_time()
+        moving = self.translates_in_time()
         stages = (Stage(At.AFTER_DENSITY, "pressure", "neighbours", wall_pressure_hooks(moving), halo=("p",)),)
         if moving:
             stages += (Stage(At.START, "motion_for_drift", "particles", (velocity_for_drift,)),
