@@ -97,16 +97,10 @@ def surface_velocity(surface: wp.array2d(dtype=wp.vec3), b: int, foot: wp.vec3, 
 
 
 @cache
-def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Hooks:
-    """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
-    the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
-    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip); with
-    ``sliding``, some body's surface moves along itself (``surface_velocity``)."""
-    sums, pair_fields = friction_fields(thermal, slip)
-    slip_pair = navier_pair(thermal) if slip else None
-    tag = f"{int(moving)}{int(thermal)}{int(slip)}{int(sliding)}"
+def wall_view(moving: bool, slip: bool, sliding: bool):
+    """The ``view`` hook: how fluid particle i sees a solid neighbour j (``friction_hooks``)."""
 
-    @wp.func(name=f"wall_view_{tag}")
+    @wp.func(name=f"wall_view_{int(moving)}{int(slip)}{int(sliding)}")
     def view(pair: Any, sums: Any, particles: Any, constants: Any):
         # a solid neighbour j: i's number density, j's extrapolated pressure, v_i - V_j, the ghost
         j = pair.j
@@ -140,6 +134,20 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Ho
         else:
             pair = fluid_view(pair, sums, particles, constants)
         return pair
+
+    return view
+
+
+@cache
+def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Hooks:
+    """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
+    the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
+    body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip); with
+    ``sliding``, some body's surface moves along itself (``surface_velocity``)."""
+    sums, pair_fields = friction_fields(thermal, slip)
+    slip_pair = navier_pair(thermal) if slip else None
+    tag = f"{int(moving)}{int(thermal)}{int(slip)}{int(sliding)}"
+    view = wall_view(moving, slip, sliding)
 
     @wp.func(name=f"wall_friction_{tag}")
     def prepare(pair: Any, sums: Any, particles: Any, constants: Any, control: Any):
