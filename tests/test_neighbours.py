@@ -148,16 +148,13 @@ def test_the_drifts_flags_make_the_checks_that_moved_beyond_makes():
     assert np.array_equal(x, x_now)
 
 
-@pytest.mark.parametrize("name,overrides,a_bound", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}, 1e-4),
-                                                    ("poiseuille", {}, 1e-4),
-                                                    ("slab", {"n_x": 12, "n_y": 24, "shape": "cosine"}, 1e-3)])
-def test_cluster_lists_give_the_same_forces(name, overrides, a_bound):
+@pytest.mark.parametrize("name,overrides", [("box", {"dim": 3, "n_side": 10, "v_rms": 1e-3}),
+                                            ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24, "shape": "cosine"})])
+def test_cluster_lists_give_the_same_forces(name, overrides):
     # Shared lists change only the order of the pair sums: n and a agree to float32 rounding. n is
     # a sum of positive terms (1e-5 relative, ~100 terms of 6e-8 each); a is a sum of pressure and
-    # viscous terms that cancel, so its rounding is measured against the largest |a| (1e-4); the
-    # slab's stiff pairwise forces grow the rounding over the 20 steps (1.9e-4 of the largest |a|
-    # with the compensated drift, which keeps every rounding of x), so 1e-3 there. A missed or
-    # doubled neighbour changes n by one kernel value, ~1e-2, and a by about its own size
+    # viscous terms that cancel, so its rounding is measured against the largest |a| (1e-4); a
+    # missed or doubled neighbour changes n by one kernel value, ~1e-2
     results = []
     for cluster in (1, 8):
         solver, _, setup = solver_for(name, overrides, cluster=cluster)
@@ -169,7 +166,7 @@ def test_cluster_lists_give_the_same_forces(name, overrides, a_bound):
         results.append((solver.state.n.numpy()[order], solver.state.a.numpy()[order]))
     (n1, a1), (n8, a8) = results
     assert np.allclose(n8, n1, rtol=1e-5)
-    assert np.abs(a8 - a1).max() <= a_bound * np.abs(a1).max()
+    assert np.abs(a8 - a1).max() <= 1e-4 * np.abs(a1).max()
 
 
 @pytest.mark.parametrize("cluster,reorder", [(8, False), (0, True), (65, True)])
