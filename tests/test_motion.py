@@ -1,7 +1,6 @@
 """Motion (issue 43): a wall whose surface slides along itself drives the fluid as a moving wall
 does, and the fluid beside it is at kB T in its own frame; bad surface motions are refused."""
 
-
 import pytest
 
 from warpsph.domain import Domain
@@ -9,6 +8,7 @@ from warpsph.geometry import Ball, Body, Box, fill
 from warpsph.params import ParameterError
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
+
 
 def test_a_wall_sliding_along_itself_drives_couette_flow(tmp_path):
     # the top wall's surface slides at U while its particles stay: the start-up series as the moving
