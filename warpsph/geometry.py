@@ -317,12 +317,6 @@ class Body:
     def spin_at(self, t: float) -> np.ndarray:
         return self.vector_at("spin", t)
 
-    def surface_velocity(self, foot: np.ndarray, normal: np.ndarray, t: float) -> np.ndarray:
-        """The velocity [m/s] of its surface relative to its particles at foot points ``foot`` (N, 3)
-        [m] of outward unit normals ``normal``: the tangential part of slide + spin x (foot - centre)."""
-        u = self.vector_at("slide", t) + np.cross(self.spin_at(t), foot - np.asarray(self.centre, dtype=float))
-        return u - np.sum(u * normal, axis=1, keepdims=True) * normal
-
 
 def image_shifts(period) -> list:
     """The shifts -1, 0, +1 periods along each axis of nonzero ``period``, as (3,) vectors."""

@@ -4,10 +4,10 @@ One step (the model's plan, warpsph.plan, replayed by ``Solver.plan``): v += dt/
 n, rho, P (density summation, or the terms' density stages); the terms' stages after the density
 (the walls' pressure); a from the force pass; v += dt/2 a; the terms' stages at the end (C += dt
 dC/dt). The per-particle updates before the first neighbour pass are one kernel, and those after
-the force pass another (warpsph.engine); list builds and the calibration are plans too. Between two steps of one ``advance`` with no list build between them, the
-second half of the one and the first half of the next are one kernel: the same operations on
-each particle in the same order, so the same numbers bit for bit, with one kernel's reads and
-writes fewer. The state is whole (both halves done) at every build and when ``advance`` returns.
+the force pass another (warpsph.engine); list builds and the calibration are plans too. Between
+two steps of one ``advance`` with no list build between them, the second half of the one and the
+first half of the next are one kernel: the same operations on each particle in the same order,
+so the same numbers bit for bit, with one kernel's reads and writes fewer. The state is whole (both halves done) at every build and when ``advance`` returns.
 The passes walk a Verlet list built from the sorted cells (or, list-free, the particles of the
 cells around each particle), rebuilt when a particle has moved past a trigger (checked every few
 steps, LAMMPS ``neigh_modify check yes``). The force pass uses the half-step velocity.
@@ -123,7 +123,6 @@ class Solver(Diagnostics):
         self._ahead = None  # ((dt, step), flags): the list check of the step's start, read during the step before
 
     # --- launches -----------------------------------------------------------------------------
-
 
     def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False):
         inputs = [self.particles, self.constants, self.control]
@@ -394,4 +393,3 @@ class Solver(Diagnostics):
         if joined:
             self._close()
         self._clock = (dt, first_step + count)
-
