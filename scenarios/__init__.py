@@ -1,6 +1,7 @@
 """Scenario modules (installed as ``warpsph.scenarios``): short set-ups to copy and adapt."""
 
 from warpsph.scenarios.box import BOX_SCENARIO
+from warpsph.scenarios.cavity import CAVITY
 from warpsph.scenarios.channel import COUETTE, POISEUILLE, THERMAL_CHANNEL
 from warpsph.scenarios.fluctuations import CONCENTRATION_BOX, THERMAL_BOX
 from warpsph.scenarios.multiphase import DROP, LAYERS, SLAB, WALL_DROP
@@ -9,7 +10,7 @@ from warpsph.scenarios.porous import CYLINDER_ARRAY, DISC_PACK, SPHERE_ARRAY
 from warpsph.scenarios.taylor_green import TAYLOR_GREEN
 
 SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX_SCENARIO, THERMAL_BOX, CONCENTRATION_BOX, NONLOCAL_DIFFUSION, SLAB, DROP, WALL_DROP, LAYERS,
-                                   CYLINDER_ARRAY, SPHERE_ARRAY, DISC_PACK, THERMAL_CHANNEL, TAYLOR_GREEN)}
+                                   CYLINDER_ARRAY, SPHERE_ARRAY, DISC_PACK, THERMAL_CHANNEL, TAYLOR_GREEN, CAVITY)}
 
 
 def get_scenario(name: str):
