@@ -241,6 +241,7 @@ TABLES = {  # name: the table's maker
     "multiphase": study_table("Multiphase flow", ("slab-shapes", "young-laplace", "contact-angles",
                                                   "contact-angles-r12", "drop-stability", "drop-accuracy-speed")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),
+    "motion": study_table("Walls that move along themselves", ("cavity",)),
     "slip": study_table("Navier slip", ("slip-channels", "slip-channels-order", "slip-startup-order",
                                         "slip-cylinders", "thermal-slip-walls")),
     "moderate-re": study_table("Moderate Reynolds number", ("taylor-green-2d", "taylor-green-smoothing",
