@@ -32,7 +32,7 @@ import numpy as np
 
 from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace, lattice
-from warpsph.measure import block_mean, contact_angle, laplace_jump
+from warpsph.measure import block_mean, contact_angle, laplace_jump, layer_temperatures
 from warpsph.model import Fluid, Model, Phase
 from warpsph.pairwise_parameters import pairwise_strengths
 from warpsph.params import Param, ParameterError, output_times
@@ -65,8 +65,14 @@ PARAMS = {
                    "cosine: the slab's other)", choices=("gaussian", "cosine")),
     "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing (the lattice sums of the "
                            "pairwise energy match the seed's integrals to 1% at 4.5, 21% low at 3)", low=1.0, high=9.0),
+    "kT": Param(0.0, "J", "thermal energy of the random stress, on every pair the viscosity acts on, a-b pairs "
+                "among them (0: none; its thermal speed (kB T / m)^(1/2) must stay below the capillary speed)",
+                low=0.0),
+    "seed": Param(0, "", "seed of the random stress", low=0),
     "t_out": output_times(tuple(round(k * 1e-3, 6) for k in range(1, 13))),  # 870 steps
 }
+THERMAL_LAYERS = 4  # layers one spacing thick on each side of an interface with a temperature of their own
+THERMAL_BOUND = 0.03  # m <v_a^2> / kB T within 3% in every layer and the bulk (issue 44)
 
 
 def two_fluids(p: dict, *, walls: bool = False) -> Model:
@@ -88,7 +94,12 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
                   phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p.get("seed", 0))
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
     terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
-    if p.get("kT", 0.0) > 0:
+    if p["kT"] > 0:
+        thermal = math.sqrt(p["kT"] / (min(p["rho0"], rho_b) * dx ** dim))
+        if thermal >= v_max:
+            raise ParameterError(f"parameter 'kT' = {p['kT']:g} J is not allowed: its thermal speed (kB T / m)^(1/2) = "
+                                 f"{thermal:.3g} m/s reaches the capillary speed {v_max:.3g} m/s (the interfaces "
+                                 f"would not hold); allowed: kT < {v_max ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
         terms.append(RandomStress(kT=p["kT"]))
     if walls:
         terms.append(Walls(bodies=walls_of(p["n_y"] * dx, p["slip_length"])))
@@ -152,19 +163,52 @@ def slab_analyse(p, frames) -> dict:
         # Kirkwood-Buff, two interfaces: sigma = (L_y / 2) <P_N - P_T>
         ratios.append(0.5 * side_y * (pressure[1] - np.delete(pressure, 1).mean()) / p["sigma"])
     ratios = np.array(ratios)
-    return {"time": times[later], "sigma_over_prescribed": ratios, "mean_sigma_over_prescribed": float(ratios.mean()),
-            "sigma_error": float(ratios.std() / math.sqrt(len(ratios)))}
+    out = {"time": times[later], "sigma_over_prescribed": ratios, "mean_sigma_over_prescribed": float(ratios.mean()),
+           "sigma_error": float(ratios.std() / math.sqrt(len(ratios)))}
+    if p["kT"] > 0:
+        out.update(interface_temperatures(p, frames, later))
+    return out
+
+
+def interface_temperatures(p, frames, indices) -> dict:
+    """m <v_a^2> / kB T (per component, block means with their standard errors over the frames of
+    ``indices``) in layers k dx <= distance to the nearer interface < (k + 1) dx, k < THERMAL_LAYERS,
+    on the side of fluid a and of fluid b, and in the bulk beyond; the interfaces at y = L_y / 4 and
+    3 L_y / 4, where the slab starts."""
+    g = frames["particles/all"]
+    dx, side_y = p["dx"], p["n_y"] * p["dx"]
+    y = g["position/value"][indices][..., 1]
+    distance = np.minimum(np.abs(y - side_y / 4), np.abs(y - 3 * side_y / 4))
+    inside = g["species/value"][indices[0]] == FLUID_A
+    v, mass = g["velocity/value"][indices], g["mass"][:]
+    edges = np.arange(THERMAL_LAYERS + 1) * dx
+    out = {}
+    for name, mine in (("a", inside), ("b", ~inside)):
+        series = layer_temperatures(np.where(mine[None], distance, np.nan), v, mass, p["kT"], p["dim"], edges)
+        out[f"{name}_temperature"], out[f"{name}_error"] = block_mean(series)
+    bulk = layer_temperatures(distance, v, mass, p["kT"], p["dim"], [THERMAL_LAYERS * dx, side_y])
+    out["bulk_temperature"], out["bulk_error"] = block_mean(bulk)
+    return out
 
 
 SLAB_BOUNDS = {"gaussian": 0.05, "cosine": 0.15}  # docs/multiphase.md, the slab-shapes row: 5% (15%)
 
 
 def slab_check(p, results):
-    """sigma_KB against the prescribed sigma, the slab-shapes study's bound for the shape."""
-    return [Check(f"|sigma_KB / sigma - 1|, sigma_KB the Kirkwood-Buff integral (L_y / 2) <P_N - P_T> over "
-                  f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s ({p['shape']} shape)",
-                  abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUNDS[p["shape"]],
-                  f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}")]
+    """sigma_KB against the prescribed sigma, the slab-shapes study's bound for the shape; with kT > 0,
+    the temperature in every layer beside the interfaces and in the bulk."""
+    checks = [Check(f"|sigma_KB / sigma - 1|, sigma_KB the Kirkwood-Buff integral (L_y / 2) <P_N - P_T> over "
+                    f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s ({p['shape']} shape)",
+                    abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUNDS[p["shape"]],
+                    f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}")]
+    if p["kT"] > 0:
+        keys = ("a_temperature", "b_temperature", "bulk_temperature")
+        t = np.concatenate([np.ravel(results[k]) for k in keys])
+        error = max(float(np.max(results[k.replace("temperature", "error")])) for k in keys)
+        checks.append(Check(f"largest |m <v_a^2> / kB T - 1| of the first {THERMAL_LAYERS} layers on each side of the "
+                            f"interfaces and of the bulk, each component (standard errors up to {error:.2g})",
+                            float(np.max(np.abs(t - 1))), THERMAL_BOUND, "equipartition, m <v_a^2> = kB T"))
+    return checks
 
 
 def between_walls(p: dict, model: Model, fluid_phase) -> Setup:
@@ -346,9 +390,7 @@ def drop_check(p, results):
 
 
 START_ASPECT = {"film": 2.0, "block": 1.0, "column": 0.5}  # half-width / w of the starting block of fluid a
-WALLS = {**PARAMS, "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
-         "seed": Param(0, "", "seed of the random stress", low=0),
-         "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
+WALLS = {**PARAMS, "n_y": Param(32, "", "fluid particles between the walls", low=8, high=4096),
          "gravity": Param(0.0, "m/s^2", "gravity along -y", low=0.0),
          "slip_length": Param(0.0, "m", "Navier slip length of both walls (0: no slip, inf: free slip)", low=0.0,
                               infinite=True)}

@@ -20,4 +20,5 @@ themselves here, one topic each.
 from warpsph.studies.registry import (STUDIES, Study, draw, json_files, keyword_parameters, provenance,  # noqa: F401
                                       read_run, register, run_case, run_name, run_study, study_parameters,
                                       study_value, write_json)
-from warpsph.studies import channels, defaults, diffusion, fluctuations, motion, multiphase, porous, slip, taylor_green  # noqa: F401 (they register)
+from warpsph.studies import (channels, defaults, diffusion, fluctuations, interfaces, motion, multiphase,  # noqa: F401
+                             porous, slip, taylor_green)  # (they register)
