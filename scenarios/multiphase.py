@@ -91,7 +91,7 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
     v_max = max(math.sqrt(abs(forces.bulk_pressure) / min(p["rho0"], rho_b)), math.sqrt(gravity * p["n_y"] * dx))
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=v_max / p["mach"], v_max=v_max,
-                  phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p.get("seed", 0))
+                  phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
     terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:

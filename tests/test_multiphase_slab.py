@@ -7,8 +7,6 @@ import pytest
 from warpsph.params import ParameterError, resolve
 from warpsph.run import solver_for
 from warpsph.scenarios import get_scenario
-from warpsph.solver import Solver
-from warpsph.state import State
 
 
 def slab_sigma(shape: str):

@@ -1,7 +1,6 @@
 """Validation studies of walls that move: the lid-driven cavity (its lid's surface sliding along
 itself) against Ghia, Ghia and Shin (1982) at two resolutions."""
 
-import numpy as np
 
 from warpsph.scenarios.cavity import GHIA_U, GHIA_V, GHIA_X, GHIA_Y, rms_bound
 from warpsph.studies.registry import register, run_case
