@@ -1,0 +1,125 @@
+"""Circular Couette (Taylor-Couette) flow in 2D: fluid between an inner cylinder of radius a and an
+outer one of radius R, one of them turning at Omega about the common axis, the other at rest.
+
+Each cylinder's surface turns along itself while its particles stay in place (``Body.spin``: the
+surface of a body of revolution moves along itself, so nothing in the geometry changes). At Re =
+Omega r_turning (R - a) / nu <= 1 the steady flow is u_theta(r) = A r + B / r with, for the inner
+cylinder turning, A = -Omega a^2 / (R^2 - a^2) and B = Omega a^2 R^2 / (R^2 - a^2), and for the outer
+one A = Omega R^2 / (R^2 - a^2), B = -Omega a^2 R^2 / (R^2 - a^2); the torque on the inner cylinder per
+unit length is 4 pi mu Omega a^2 R^2 / (R^2 - a^2) in size, either way (Landau and Lifshitz, Fluid
+Mechanics, section 18). The results: the relative L2 error of u_theta over the fluid particles, and
+the torque on the inner cylinder over that value, each the mean over the last quarter of the frames;
+the checks bound them by 1% and 2% (the issue's bounds, at 40 particles across the gap).
+"""
+
+import math
+
+import numpy as np
+
+from warpsph.domain import Domain
+from warpsph.geometry import Ball, Body, Box
+from warpsph.kernels.smoothing import get_kernel
+from warpsph.model import Fluid, Model, Phase
+from warpsph.params import Param
+from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
+from warpsph.terms.common import COMMON, fluid_terms
+from warpsph.terms.walls import Walls
+
+PARAMS = {
+    **COMMON,
+    "dim": Param(2, "", "spatial dimension (2D only)", low=2, high=2),
+    "n_gap": Param(40, "", "particles across the gap R - a", low=4, high=4096),
+    "gap": Param(1e-3, "m", "the gap R - a (a = gap, R = 2 gap: a / R = 0.5)", low=0.0, low_open=True),
+    "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
+    "rho0": Param(1e3, "kg/m^3", "fluid density", low=0.0, low_open=True),
+    "re": Param(1.0, "", "Reynolds number Omega r_turning (R - a) / nu", low=0.0, low_open=True, high=1.0),
+    "turning": Param("inner", "", "which cylinder turns", choices=("inner", "outer")),
+    "t_end": Param(1.5, "(R - a)^2 / nu", "end time, in units of the viscous time of the gap", low=0.0,
+                   low_open=True),
+    "frames": Param(20, "", "frames stored", low=4, high=10000),
+}
+PROFILE_BOUND, TORQUE_BOUND = 0.01, 0.02  # the issue's bounds at 40 across
+
+
+def radii(p) -> tuple:
+    return p["gap"], 2.0 * p["gap"]
+
+
+def spin_rate(p) -> float:
+    """Omega [rad/s] of the turning cylinder at the Reynolds number ``re``."""
+    a, r = radii(p)
+    return p["re"] * p["nu"] / ((a if p["turning"] == "inner" else r) * p["gap"])
+
+
+def exact_profile(p, r):
+    """u_theta(r) [m/s] of the steady flow."""
+    a, big_r = radii(p)
+    omega, span = spin_rate(p), big_r ** 2 - a ** 2
+    if p["turning"] == "inner":
+        return -omega * a ** 2 / span * r + omega * a ** 2 * big_r ** 2 / span / r
+    return omega * big_r ** 2 / span * r - omega * a ** 2 * big_r ** 2 / span / r
+
+
+def exact_torque(p) -> float:
+    """|torque| per unit length on the inner cylinder [N m / m], 4 pi mu Omega a^2 R^2 / (R^2 - a^2)."""
+    a, big_r = radii(p)
+    return 4 * math.pi * p["rho0"] * p["nu"] * spin_rate(p) * a ** 2 * big_r ** 2 / (big_r ** 2 - a ** 2)
+
+
+def half_width(p) -> float:
+    """Half the side of the square domain [m]: R and the outer cylinder's layers of solid particles,
+    its centre the cylinders' axis."""
+    dx = p["gap"] / p["n_gap"]
+    return radii(p)[1] + (math.ceil(get_kernel(p["kernel"]).support(p["h_over_dx"] * dx) / dx) + 1) * dx
+
+
+def setup(p) -> Setup:
+    a, big_r = radii(p)
+    dx = p["gap"] / p["n_gap"]
+    h = p["h_over_dx"] * dx
+    half = half_width(p)
+    centre = (half, half, 0.0)
+    domain = Domain(lo=(0.0, 0.0, 0.0), hi=(2 * half, 2 * half, 0.0), periodic=(False, False, False))
+    omega = (0.0, 0.0, spin_rate(p))
+    still = (0.0, 0.0, 0.0)
+    bodies = (Body("inner", Ball(centre, a), spin=omega if p["turning"] == "inner" else still, centre=centre),
+              Body("outer", Box((-half, -half, -1.0), (3 * half, 3 * half, 1.0)) - Ball(centre, big_r),
+                   spin=omega if p["turning"] == "outer" else still, centre=centre))
+    v_max = spin_rate(p) * (a if p["turning"] == "inner" else big_r)
+    fluid = Fluid(dim=2, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=v_max / p["mach"], v_max=v_max,
+                  phases=(Phase("fluid"), Phase("wall", solid=True)))
+    particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=1)
+    t_end = p["t_end"] * p["gap"] ** 2 / p["nu"]
+    return Setup(particles=particles, model=Model(fluid=fluid, terms=fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies)]),
+                 domain=domain, t_out=tuple(np.linspace(t_end / p["frames"], t_end, p["frames"])), dt=p["dt"],
+                 porosity=(filling.porosity, filling.geometric_porosity))
+
+
+def analyse(p, frames) -> dict:
+    """The relative L2 error of u_theta and the inner cylinder's torque over the exact one, at each
+    frame and as the mean over the last quarter."""
+    g = frames["particles/all"]
+    fluid = g["body/value"][0] < 0
+    x = g["position/value"][:, fluid].astype(np.float64)
+    v = g["velocity/value"][:, fluid].astype(np.float64)
+    d = x[..., :2] - half_width(p)
+    r = np.linalg.norm(d, axis=-1)
+    u = (d[..., 0] * v[..., 1] - d[..., 1] * v[..., 0]) / r
+    exact = exact_profile(p, r)
+    errors = np.sqrt(np.sum((u - exact) ** 2, axis=1) / np.sum(exact ** 2, axis=1))
+    torque = np.abs(frames["observables/bodies/torque/value"][:, 0, 2]) / exact_torque(p)
+    last = slice(-max(len(errors) // 4, 1), None)
+    return {"time": g["position/time"][:], "l2_error": errors, "torque_over_exact": torque,
+            "mean_l2_error": float(errors[last].mean()), "mean_torque_over_exact": float(torque[last].mean())}
+
+
+def check(p, results) -> list:
+    return [Check("relative L2 error of u_theta, mean over the last quarter of the frames",
+                  results["mean_l2_error"], PROFILE_BOUND, "the steady circular Couette profile A r + B / r"),
+            Check("|torque on the inner cylinder / (4 pi mu Omega a^2 R^2 / (R^2 - a^2)) - 1|, mean over the last "
+                  "quarter", abs(results["mean_torque_over_exact"] - 1.0), TORQUE_BOUND,
+                  "the torque of the steady circular Couette flow")]
+
+
+TAYLOR_COUETTE = Scenario("taylor_couette", "2D circular Couette flow between a turning and a resting cylinder",
+                          PARAMS, setup, analyse, check)
