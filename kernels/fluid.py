@@ -61,6 +61,14 @@ def pair_friction(mu: float, inv_n_i: float, inv_n_j: float, r_ij: wp.vec3, grad
 
 
 @wp.func
+def along_pair(v: wp.vec3, r_ij: wp.vec3) -> wp.vec3:
+    """(v . e_ij) e_ij, e_ij = r_ij / |r_ij|: the part of v along the pair (the central form of the
+    viscous friction, F_ij = -(d + 2) gamma_ij (v_ij . e_ij) e_ij, whose continuum limit is
+    mu lap v + 2 mu grad div v: the symmetric stress, angular momentum conserved pair by pair)."""
+    return divide(wp.dot(v, r_ij), wp.dot(r_ij, r_ij)) * r_ij
+
+
+@wp.func
 def pair_viscosity(mu_i: float, mu_j: float) -> float:
     """Harmonic mean 2 mu_i mu_j / (mu_i + mu_j) [Pa s]: the interface viscosity of two phases (Morris 2000)."""
     return 2.0 * mu_i * mu_j / (mu_i + mu_j)
@@ -80,6 +88,13 @@ def random_pair_force(gamma: float, amplitude: float, xi: wp.vec4, sign: float, 
     along the active axes, with ``amplitude`` = sqrt(2 kB T / dt) [sqrt(J/s)] taken once per
     particle (kB T gamma alone falls below float32's normal range near the cut-off)."""
     return (sign * amplitude * root(gamma)) * wp.cw_mul(wp.vec3(xi[0], xi[1], xi[2]), axes)
+
+
+@wp.func
+def random_central_force(gamma: float, amplitude: float, xi: float, sign: float, r_ij: wp.vec3, r: float) -> wp.vec3:
+    """Fluctuation-dissipation partner of the central friction -gamma (v_ij . e_ij) e_ij:
+    sqrt(2 kB T gamma / dt) xi_ij e_ij [N], one number per pair (``amplitude`` as above)."""
+    return (sign * amplitude * root(gamma) * divide(xi, r)) * r_ij
 
 
 @wp.func

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from warpsph.domain import Domain
-from warpsph.geometry import Ball, Body, Box
+from warpsph.geometry import HEXAGONAL, Ball, Body, Box, rings
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.model import Fluid, Model, Phase
 from warpsph.params import Param
@@ -66,16 +66,23 @@ def exact_torque(p) -> float:
     return 4 * math.pi * p["rho0"] * p["nu"] * spin_rate(p) * a ** 2 * big_r ** 2 / (big_r ** 2 - a ** 2)
 
 
+def spacings(p) -> tuple:
+    """(ring spacing, particle spacing dx) [m]: n_gap rings across the gap, hexagonal along them
+    (warpsph.geometry.rings), dx^2 the area of a particle."""
+    ring = p["gap"] / p["n_gap"]
+    return ring, ring * math.sqrt(HEXAGONAL)
+
+
 def half_width(p) -> float:
-    """Half the side of the square domain [m]: R and the outer cylinder's layers of solid particles,
-    its centre the cylinders' axis."""
-    dx = p["gap"] / p["n_gap"]
-    return radii(p)[1] + (math.ceil(get_kernel(p["kernel"]).support(p["h_over_dx"] * dx) / dx) + 1) * dx
+    """Half the side of the square domain [m], a whole number of dx: R and the outer cylinder's
+    layers of solid particles, its centre the cylinders' axis."""
+    _, dx = spacings(p)
+    return (math.ceil((radii(p)[1] + get_kernel(p["kernel"]).support(p["h_over_dx"] * dx)) / dx) + 1) * dx
 
 
 def setup(p) -> Setup:
     a, big_r = radii(p)
-    dx = p["gap"] / p["n_gap"]
+    ring, dx = spacings(p)
     h = p["h_over_dx"] * dx
     half = half_width(p)
     centre = (half, half, 0.0)
@@ -88,7 +95,9 @@ def setup(p) -> Setup:
     v_max = spin_rate(p) * (a if p["turning"] == "inner" else big_r)
     fluid = Fluid(dim=2, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=v_max / p["mach"], v_max=v_max,
                   phases=(Phase("fluid"), Phase("wall", solid=True)))
-    particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=1)
+    layers = math.ceil(fluid.support / ring) * ring  # the solid within r_c of each surface
+    particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=1,
+                                         points=rings(centre, a - layers, big_r + layers, ring, HEXAGONAL))
     t_end = p["t_end"] * p["gap"] ** 2 / p["nu"]
     return Setup(particles=particles, model=Model(fluid=fluid, terms=fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies)]),
                  domain=domain, t_out=tuple(np.linspace(t_end / p["frames"], t_end, p["frames"])), dt=p["dt"],

@@ -29,6 +29,25 @@ def lattice(counts, spacing: float, origin) -> np.ndarray:
     return pts
 
 
+HEXAGONAL = 2 / math.sqrt(3)  # the ratio of a hexagonal lattice's spacing along its rows to that between them
+
+
+def rings(centre, r_in: float, r_out: float, spacing: float, ratio: float = 1.0) -> np.ndarray:
+    """Concentric rings about ``centre`` in the z = centre_z plane, at radii r_in + (k + 1/2) spacing
+    below r_out, each of round(2 pi r / (ratio spacing)) evenly spaced points, alternate rings turned
+    by half a point; shape (N, 3) [m], ratio spacing^2 of area per point. The lattice of flows between
+    coaxial cylinders: a ring slides along itself, as the rows of the cell-centred lattice slide in a
+    plane channel. At ``ratio`` = HEXAGONAL, neighbouring rings whose points fall at any angle to each
+    other make a lattice whose fourth moments are nearly isotropic, as a hexagonal one's are (the
+    central viscous form's shear viscosity needs them; a square lattice's differ by 12% at h = dx)."""
+    pts = []
+    for k, r in enumerate(np.arange(r_in + 0.5 * spacing, r_out, spacing)):
+        count = max(int(round(2 * math.pi * r / (ratio * spacing))), 1)
+        angle = (np.arange(count) + 0.5 * (k % 2)) * 2 * math.pi / count
+        pts.append(np.stack([r * np.cos(angle), r * np.sin(angle), np.zeros(count)], axis=1))
+    return np.concatenate(pts) + np.asarray(centre, dtype=float)
+
+
 class Shape:
     """A solid region: ``distance(x)`` is phi at points x (N, 3) [m], > 0 outside."""
 
@@ -352,10 +371,10 @@ class Filling:
         return self.body < 0
 
 
-def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) -> Filling:
+def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4, points=None) -> Filling:
     """Fluid and solid particles of ``bodies`` (Body) on the cell-centred lattice of spacing dx [m]
-    over ``domain`` (warpsph.domain.Domain, whose sides are whole multiples of dx), with support
-    radius r_c = ``support`` [m]. The geometric porosity is sampled at ``samples``^d points per
+    over ``domain`` (warpsph.domain.Domain, whose sides are whole multiples of dx), or at the given
+    candidate ``points`` (N, 3) [m] of that spacing (``rings``), with support radius r_c = ``support`` [m]. The geometric porosity is sampled at ``samples``^d points per
     lattice cell. Errors: a side not a multiple of dx, no fluid, fluid within r_c of a non-periodic
     face of the domain (the solid there is cut), and a solid thinner than r_c (fluid that sees one
     of its particles from behind the particle's surface)."""
@@ -371,7 +390,7 @@ def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) 
         return np.stack([np.min([b.shape.distance(x + s) for s in shifts], axis=0) for b in bodies]) if bodies else \
             np.full((0, len(x)), np.inf)
 
-    x = lattice(counts, dx, lo)
+    x = lattice(counts, dx, lo) if points is None else np.asarray(points, dtype=float)
     phi = distances(x)
     nearest = np.argmin(phi, axis=0) if bodies else np.zeros(len(x), dtype=int)
     phi_min = phi[nearest, np.arange(len(x))] if bodies else np.full(len(x), np.inf)
@@ -405,10 +424,11 @@ def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4) 
         check_revolution(b, x[body == k] + depth[body == k, None] * normal[body == k], normal[body == k])
     # geometric porosity: cells whose centre is nearer the surface than half their diagonal, sampled
     cells = lattice(counts, dx, lo)
-    cut = np.abs(phi_min) < 0.5 * math.sqrt(dim) * dx
+    phi_cells = phi_min if points is None else (np.min(distances(cells), axis=0) if bodies else np.full(len(cells), np.inf))
+    cut = np.abs(phi_cells) < 0.5 * math.sqrt(dim) * dx
     sub = lattice([samples] * dim, dx / samples, np.zeros(3)) - np.r_[np.full(dim, 0.5 * dx), np.zeros(3 - dim)]
     cut_fluid = np.mean([np.min(distances(cells[cut] + s), axis=0) > 0 for s in sub], axis=0) if cut.any() else 0.0
-    sampled = (np.sum(fluid & ~cut) + np.sum(cut_fluid)) / len(cells)
+    sampled = (np.sum((phi_cells > 0) & ~cut) + np.sum(cut_fluid)) / len(cells)
     volume = float(np.prod((hi - lo)[:dim]))
     return Filling(x=x, body=body, normal=normal, depth=depth, porosity=float(fluid.sum() * dx ** dim / volume),
                    geometric_porosity=float(sampled), tangent=tangent, curvature=curvature)

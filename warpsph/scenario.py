@@ -69,9 +69,9 @@ class Scenario:
     # the memory check before the set-up is made (warpsph.run.lower_estimate)
 
 
-def solid_and_fluid(bodies, domain: Domain, fluid: Fluid, *, solid_phase: int, fluid_phase=None) -> tuple:
+def solid_and_fluid(bodies, domain: Domain, fluid: Fluid, *, solid_phase: int, fluid_phase=None, points=None) -> tuple:
     """(particles, filling) of ``bodies`` (warpsph.geometry.Body) in ``domain``, on the fluid's
-    lattice (warpsph.geometry.fill): x, v (each body's velocity at t = 0, the fluid at rest), phase
+    lattice or at ``points`` (warpsph.geometry.fill): x, v (each body's velocity at t = 0, the fluid at rest), phase
     (``solid_phase`` for solids, ``fluid_phase(x)`` or 0 for the fluid), body, wall_normal and
     wall_depth, the fields of the walls term, and with slip wall_tangent and wall_curvature."""
     phase = fluid.phases[solid_phase]
@@ -80,7 +80,7 @@ def solid_and_fluid(bodies, domain: Domain, fluid: Fluid, *, solid_phase: int, f
         raise ParameterError(f"solid_phase = {solid_phase}: phase {phase.name!r} is not solid; bodies"
                              + (f" (and the slip lengths of {', '.join(map(repr, slipping))})" if slipping else "")
                              + " belong to a phase with solid=True")
-    f = fill(bodies, domain, fluid.dx, fluid.dim, fluid.support)
+    f = fill(bodies, domain, fluid.dx, fluid.dim, fluid.support, points=points)
     v = np.zeros_like(f.x)
     for k, b in enumerate(bodies):
         v[f.body == k] = b.velocity_at(0.0)

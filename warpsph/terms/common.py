@@ -18,6 +18,9 @@ COMMON = {  # parameters every fluid scenario shares
     "density": Param("summation", "", "number density by summation (a density pass) or by the continuity "
                      "equation in the force pass (re-summed at every list build)", choices=("summation", "continuity")),
     "viscous_renormalise": Param(True, "", "scale mu so the viscous Laplacian is exact on the initial lattice"),
+    "viscous_form": Param("morris", "", "the viscous pair force: along v_ij (morris: mu lap v, traction mu (n . grad) "
+                          "v) or along r_ij (central: the symmetric stress and its torque, angular momentum conserved)",
+                          choices=("morris", "central")),
     "dt": Param(0.0, "s", "fixed time step; 0 takes it from the stability limits", low=0.0),
     "shifting": Param(0.0, "", "particle-shifting coefficient A (du = -A h v_max grad C; 2 is usual); 0: off",
                       low=0.0, high=10.0),
@@ -28,12 +31,12 @@ COMMON = {  # parameters every fluid scenario shares
 
 def fluid_terms(p: dict, *, nu: float, p_background: float = 0.0, free_surface: bool = True) -> list:
     """The terms of the COMMON parameters: pressure (``eos``), viscosity (``nu`` [m^2/s], none at
-    0; ``viscous_renormalise``), the density method (``density``) and, where their coefficients
+    0; ``viscous_renormalise``, ``viscous_form``), the density method (``density``) and, where their coefficients
     are > 0, particle shifting (``shifting``; ``free_surface``: whether the scene may have one)
     and density diffusion (``delta``)."""
     terms = [Pressure(eos=p["eos"], p_background=p_background)]
     if nu > 0:
-        terms.append(Viscosity(nu=nu, renormalise=p["viscous_renormalise"]))
+        terms.append(Viscosity(nu=nu, renormalise=p["viscous_renormalise"], central=p["viscous_form"] == "central"))
     if p["density"] == "continuity":
         terms.append(Continuity())
     if p["shifting"] > 0:

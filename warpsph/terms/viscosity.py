@@ -1,6 +1,13 @@
 """Viscosity as a pair friction (seed, nonlocal momentum equation, viscous term in Morris's 1997
 form): F_ij = -gamma_ij (v_i - v_j), gamma_ij = -2 mu (r_ij . grad W_ij) / ((r_ij^2 + eta^2) n_i n_j).
 
+Its continuum limit is mu lap v, and its traction on a wall mu (n . grad) v: right for a plane
+shear, not for a turning cylinder (5/8 of the torque of a Couette cylinder at a / R = 1/2). The
+``central`` form acts along the pair, F_ij = -(d + 2) gamma_ij (v_ij . e_ij) e_ij (Espanol and
+Revenga 2003; Monaghan's 2 (d + 2)): its limit is mu lap v + 2 mu grad div v, the divergence of the
+symmetric stress mu (grad v + grad v^T) with a bulk viscosity mu (1 + 2 / d), so its traction and
+torque are the physical ones and angular momentum is conserved pair by pair.
+
 Phases of different density have mu_k = rho0_k nu, and a pair the harmonic mean of its two
 (Morris 2000); that is compiled in only when the densities differ. The viscosity is renormalised
 on the initial lattice so that the operator's Laplacian is exact there (``renormalise``): the
@@ -14,7 +21,7 @@ from typing import Any
 import numpy as np
 import warp as wp
 
-from warpsph.kernels.fluid import pair_friction, pair_viscosity
+from warpsph.kernels.fluid import along_pair, pair_friction, pair_viscosity
 from warpsph.kernels.passes import fluid_particles, neighbour_n
 from warpsph.kernels.smoothing import kernel_gradient
 from warpsph.params import ParameterError
@@ -34,10 +41,11 @@ class ViscosityConstants:
 
 
 @cache
-def friction(phases: bool):
-    """The ``prepare`` hook: gamma_ij, with one viscosity or with each phase's."""
+def friction(phases: bool, central: bool):
+    """The ``prepare`` hook: gamma_ij, with one viscosity or with each phase's; of the central
+    form, (d + 2) gamma_ij, its friction along the pair."""
 
-    @wp.func(name=f"viscous_friction_{'phases' if phases else 'one'}")
+    @wp.func(name=f"viscous_friction_{'phases' if phases else 'one'}_{int(central)}")
     def viscous_friction(pair: Any, sums: Any, particles: Any, constants: Any, control: Any):
         mu = constants.viscosity.mu
         if wp.static(phases):
@@ -45,15 +53,26 @@ def friction(phases: bool):
             if not pair.solid:
                 mu = pair_viscosity(mu, constants.viscosity.phase_mu[particles.phase[pair.j]])
         pair.gamma = pair_friction(mu, sums.inv_ni, pair.inv_nj, pair.r_ij, pair.grad_w, constants.viscosity.eta2)
+        if wp.static(central):
+            pair.gamma *= constants.viscosity.dim + 2.0
         return pair
 
     return viscous_friction
 
 
-@wp.func
-def viscous_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
-    sums.force -= pair.gamma * pair.v_ij
-    return sums
+@cache
+def viscous_force(central: bool):
+    """The ``pair`` hook: -gamma_ij v_ij, or of the central form -gamma_ij (v_ij . e_ij) e_ij."""
+
+    @wp.func(name=f"viscous_pair_{int(central)}")
+    def viscous_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
+        if wp.static(central):
+            sums.force -= pair.gamma * along_pair(pair.v_ij, pair.r_ij)
+        else:
+            sums.force -= pair.gamma * pair.v_ij
+        return sums
+
+    return viscous_pair
 
 
 @wp.func
@@ -61,15 +80,29 @@ def moment_begin(i: int, particles: Any, constants: Any, control: Any):
     return float(0.0)
 
 
-@wp.func
-def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
-    # -(1/d) sum_j (r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2) n_j): 1 for exact quadrature, so that
-    # the viscous operator's Laplacian is exact on quadratic fields (a wall particle has i's n)
-    r2 = r * r
-    nj = particles.n[i]
-    if constants.phase_solid[particles.phase[j]] == 0:
-        nj = neighbour_n(particles, j)
-    return sums - wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel)) * r2 / ((r2 + constants.viscosity.eta2) * nj)
+@cache
+def moment(central: bool):
+    """The moment stage's pair function: -(1/d) sum_j (r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2)
+    n_j), 1 for exact quadrature, so that the viscous operator's Laplacian is exact on quadratic
+    fields (a wall particle has i's n). Of the central form, each pair weighted by d (d + 2) times
+    the mean of e_a^2 e_b^2 over the pairs of axes a < b: its shear viscosity along the lattice's
+    axes, which on a lattice differs from the isotropic value (12% on a square lattice at h = dx)."""
+
+    @wp.func(name=f"viscous_moment_pair_{int(central)}")
+    def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any,
+                    control: Any):
+        r2 = r * r
+        nj = particles.n[i]
+        if constants.phase_solid[particles.phase[j]] == 0:
+            nj = neighbour_n(particles, j)
+        term = wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel)) * r2 / ((r2 + constants.viscosity.eta2) * nj)
+        if wp.static(central):
+            d = constants.viscosity.dim
+            e2 = wp.cw_div(wp.cw_mul(r_ij, r_ij), wp.vec3(r2))
+            term *= d * (d + 2.0) * (e2[0] * e2[1] + e2[1] * e2[2] + e2[2] * e2[0]) / (0.5 * d * (d - 1.0))
+        return sums - term
+
+    return moment_pair
 
 
 @wp.func
@@ -87,9 +120,10 @@ class Viscosity(Term):
 
     nu: float = 0.0  # kinematic viscosity [m^2/s]
     renormalise: bool = True  # scale mu so that the viscous Laplacian is exact on the initial lattice
+    central: bool = False  # the central form (along r_ij: the symmetric stress) rather than Morris's
 
     def key(self, model) -> tuple:
-        return (phase_dependent(model),)
+        return (phase_dependent(model), self.central)
 
     def check(self, model):
         if not self.nu > 0:
@@ -110,12 +144,14 @@ class Viscosity(Term):
         return k
 
     def hooks(self, model) -> Hooks:
-        return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model)), pair=viscous_pair)
+        return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model), self.central),
+                     pair=viscous_force(self.central))
 
     def stages(self, model) -> tuple:
         if not self.renormalise:
             return ()
-        return (Stage(At.CALIBRATE, "moment", "neighbours", (fluid_particles, moment_begin, moment_pair, moment_finish)),)
+        return (Stage(At.CALIBRATE, "moment", "neighbours",
+                      (fluid_particles, moment_begin, moment(self.central), moment_finish)),)
 
     def measure(self, results: dict, fluid: np.ndarray) -> dict:
         """The median over fluid particles of the viscous operator's second moment on the current

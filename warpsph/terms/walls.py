@@ -46,6 +46,7 @@ from warpsph.engine import fluid_view
 from warpsph.kernels.fluid import extrapolated_wall_pressure, ghost_friction_ratio, wall_reference_velocity
 from warpsph.kernels.passes import neighbour_p, neighbour_v, neighbour_x, solid_particles
 from warpsph.kernels.smoothing import kernel_value
+from warpsph.params import ParameterError
 from warpsph.terms.base import BODY, SOLID_FORCE, At, Boundary, Field, Hooks, Stage, register
 from warpsph.terms.navier_slip import SLIP_FIELDS, inverse_slip, navier_pair
 
@@ -66,9 +67,9 @@ class WallConstants:
     kT: float  # thermal energy kB T [J] of the friction's noise (the random stress's; 0 without it)
 
 
-def friction_fields(thermal: bool, slip: bool) -> tuple:
+def friction_fields(thermal: bool, slip: bool, central: bool) -> tuple:
     """(sums, pair fields) of the wall friction's hooks (warpsph.terms.Hooks)."""
-    sums = {"wall_rate": wp.mat33 if slip else float,  # sum_j of the pair frictions [kg/s] (with slip: normal)
+    sums = {"wall_rate": wp.mat33 if slip or central else float,  # sum_j of the pair frictions [kg/s] (with slip: normal)
             "wall_flow": wp.vec3}  # ... times v_ref,ij [kg m/s^2]
     if thermal:
         sums["wall_noise"] = wp.vec3  # sum_j of the pair frictions^(1/2) xi_ij [sqrt(kg/s)]
@@ -86,14 +87,16 @@ def friction_fields(thermal: bool, slip: bool) -> tuple:
 
 
 @wp.func
-def surface_velocity(surface: wp.array2d(dtype=wp.vec3), b: int, foot: wp.vec3, normal: wp.vec3) -> wp.vec3:
-    """The velocity [m/s] of body b's surface relative to its particles at ``foot``, the point of
-    the solid particle's tangent plane nearest the fluid particle: the tangential part of the slide,
-    and spin x (foot - centre), the turning surface's velocity beside the fluid particle (taken at
-    the solid particle's own foot point, its direction would lag by the pair's angle about the axis,
-    and the wall would drag the fluid by cos(angle) too little)."""
+def surface_velocity(surface: wp.array2d(dtype=wp.vec3), b: int, cross: wp.vec3, normal: wp.vec3) -> wp.vec3:
+    """The velocity [m/s] of body b's surface relative to its particles at ``cross``, where the
+    segment from the solid particle j to the fluid particle i crosses j's tangent plane: the
+    tangential part of the slide, and spin x (cross - centre). There the ghost V - (d_j / d_i)
+    (v_i - V) of a fluid turning with the surface is the turning velocity at x_j itself, so a
+    rigid rotation feels no wall friction, as it feels no viscous force in the bulk (the central
+    form's torque needs that; taken beside i or at j's own foot point, the ghost shears a rigid
+    rotation by Omega r_ij along the wall)."""
     slide = surface[SLIDE, b]
-    return slide - wp.dot(slide, normal) * normal + wp.cross(surface[SPIN, b], foot - surface[CENTRE, b])
+    return slide - wp.dot(slide, normal) * normal + wp.cross(surface[SPIN, b], cross - surface[CENTRE, b])
 
 
 @cache
@@ -113,9 +116,8 @@ def wall_view(moving: bool, slip: bool, sliding: bool):
                 drive = drive - constants.walls.body_motion[ACCELERATION, particles.body[j]]
             v_j = neighbour_v(particles, j)  # the velocity the fluid sees: the particle's, and its surface's
             if wp.static(sliding):
-                along = pair.r_ij - wp.dot(pair.r_ij, normal) * normal  # i beside j, along j's tangent plane
-                foot = neighbour_x(particles, j) + d_j * normal + along
-                v_j = v_j + surface_velocity(constants.walls.body_surface, particles.body[j], foot, normal)
+                cross = neighbour_x(particles, j) + (d_j / (d_i + d_j)) * pair.r_ij  # where j-i crosses j's tangent plane
+                v_j = v_j + surface_velocity(constants.walls.body_surface, particles.body[j], cross, normal)
             if wp.static(not slip):
                 pair.wall_ratio = ghost_friction_ratio(d_i, d_j)
                 pair.wall_reference = wall_reference_velocity(v_j, d_i, d_j, normal, drive, constants.walls.nu)
@@ -139,14 +141,15 @@ def wall_view(moving: bool, slip: bool, sliding: bool):
 
 
 @cache
-def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Hooks:
+def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool, central: bool) -> Hooks:
     """The force-pass hooks of the wall friction: with ``moving``, the bodies' accelerations enter
     the ghost's curvature; with ``thermal``, the friction's noise is summed; with ``slip``, some
     body has a Navier slip length, and the friction is a tensor (warpsph.terms.navier_slip); with
-    ``sliding``, some body's surface moves along itself (``surface_velocity``)."""
-    sums, pair_fields = friction_fields(thermal, slip)
+    ``sliding``, some body's surface moves along itself (``surface_velocity``); with ``central``,
+    the viscosity's central form, the pair friction acts along e_ij (the tensor gamma e_ij e_ij)."""
+    sums, pair_fields = friction_fields(thermal, slip, central)
     slip_pair = navier_pair(thermal) if slip else None
-    tag = f"{int(moving)}{int(thermal)}{int(slip)}{int(sliding)}"
+    tag = f"{int(moving)}{int(thermal)}{int(slip)}{int(sliding)}{int(central)}"
     view = wall_view(moving, slip, sliding)
 
     @wp.func(name=f"wall_friction_{tag}")
@@ -164,6 +167,12 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool) -> Ho
         if pair.solid:
             if wp.static(slip):
                 sums = wp.static(slip_pair)(sums, pair, constants)
+            elif wp.static(central):
+                rate = (pair.wall_gamma / (pair.r * pair.r)) * wp.outer(pair.r_ij, pair.r_ij)
+                sums.wall_rate += rate
+                sums.wall_flow += rate * pair.wall_reference
+                if wp.static(thermal):
+                    sums.wall_noise += (pair.sign * wp.sqrt(pair.wall_gamma) * pair.xi[0] / pair.r) * pair.r_ij
             else:
                 sums.wall_rate += pair.wall_gamma
                 sums.wall_flow += pair.wall_gamma * pair.wall_reference
@@ -282,7 +291,7 @@ class Walls(Boundary):
 
     name = "walls"
     requires = ("viscosity",)
-    inputs = {"g": "body_force.g", "nu": "viscosity.nu", "kT": "random_stress.kT"}
+    inputs = {"g": "body_force.g", "nu": "viscosity.nu", "kT": "random_stress.kT", "central": "viscosity.central"}
     FIELDS = (Field("wall_normal", wp.vec3, "", "a solid particle's unit outward normal (into the fluid)"),
               Field("wall_cap", wp.vec2, "", "the factors (at most 1) the rate caps put on a fluid particle's wall "
                     "friction in the last force pass, normal and tangential (Solver.body_forces)", primary=False),
@@ -293,7 +302,14 @@ class Walls(Boundary):
     bodies: tuple = ()
 
     def key(self, model) -> tuple:
-        return (self.translates_in_time(), thermal(model, self), self.slipping(), self.sliding())
+        return (self.translates_in_time(), thermal(model, self), self.slipping(), self.sliding(),
+                bool(model.inputs(self)["central"]))
+
+    def check(self, model):
+        if self.slipping() and model.inputs(self)["central"]:
+            raise ParameterError("viscous_form = 'central' with a Navier slip length (bodies "
+                                 f"{[b.name for b in self.bodies if b.slip > 0]}): not allowed; the slip wall takes "
+                                 "viscous_form = 'morris'")
 
     @property
     def fields(self) -> tuple:
@@ -352,7 +368,7 @@ class Walls(Boundary):
         return {}
 
     def hooks(self, model) -> Hooks:
-        return friction_hooks(self.translates_in_time(), thermal(model, self), self.slipping(), self.sliding())
+        return friction_hooks(*self.key(model))
 
     def reaction(self):
         """The wall friction's share of the force on a solid particle (warpsph.engine's solid_force)."""
