@@ -91,10 +91,11 @@ def random_pair_force(gamma: float, amplitude: float, xi: wp.vec4, sign: float, 
 
 
 @wp.func
-def random_central_force(gamma: float, amplitude: float, xi: float, sign: float, r_ij: wp.vec3, r: float) -> wp.vec3:
+def random_central_force(gamma: float, amplitude: float, xi: float, r_ij: wp.vec3, r: float) -> wp.vec3:
     """Fluctuation-dissipation partner of the central friction -gamma (v_ij . e_ij) e_ij:
-    sqrt(2 kB T gamma / dt) xi_ij e_ij [N], one number per pair (``amplitude`` as above)."""
-    return (sign * amplitude * root(gamma) * divide(xi, r)) * r_ij
+    sqrt(2 kB T gamma / dt) xi_ij e_ij [N], one number per pair, xi_ji = xi_ij (e_ji = -e_ij makes
+    the force antisymmetric; ``amplitude`` as above)."""
+    return (amplitude * root(gamma) * divide(xi, r)) * r_ij
 
 
 @wp.func

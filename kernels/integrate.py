@@ -61,10 +61,15 @@ def closing_kick(i: int, particles: Any, constants: Any, control: Any):
 
 @wp.func
 def move(i: int, particles: Any, constants: Any, control: Any, velocity: wp.vec3):
-    """x_i += dt velocity, periodic wrap; the Verlet list stays valid while no particle has moved
-    half the skin since it was built."""
+    """x_i += dt velocity with compensated (Kahan) summation, periodic wrap: ``x_carry`` keeps what
+    float32 x drops, so that a particle whose dt |v| is below half an ulp of its coordinate still
+    moves (slow creeping and capillary flows at the acoustic time step). The Verlet list stays valid
+    while no particle has moved half the skin since it was built."""
     xn = position_and_density(particles.near, i)  # x and n of i's record, read and written in one access each
-    xi = wp.vec3(xn[0], xn[1], xn[2]) + control.dt[0] * velocity
+    x = wp.vec3(xn[0], xn[1], xn[2])
+    dx = control.dt[0] * velocity - particles.x_carry[i]
+    xi = x + dx
+    particles.x_carry[i] = (xi - x) - dx
     if outside_box(xi, constants.box):
         record_fault(control.fault, control.step[0], i, particles.pid[i], FAULT_LEFT_DOMAIN)
     xi = wrap_periodic(xi, constants.box)

@@ -99,8 +99,8 @@ def test_a_term_not_listed_is_not_compiled():
     model = box.setup(resolve(box.params, {"n_side": 8})).model
     types = kernels_of(model).types
     assert not hasattr(types.Constants(), "drag") and not hasattr(types.Constants(), "random_stress")
-    assert {f.name for f in model.fields} == {"x", "v", "v_carry", "a", "mass", "phase", "pid", "x_built", "n", "rho",
-                                              "p"}  # no wall, solute or continuity arrays
+    assert {f.name for f in model.fields} == {"x", "x_carry", "v", "v_carry", "a", "mass", "phase", "pid", "x_built",
+                                              "n", "rho", "p"}  # no wall, solute or continuity arrays
 
 
 def test_a_step_of_the_continuity_equation_is_the_force_pass_between_two_particle_kernels():

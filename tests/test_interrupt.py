@@ -64,7 +64,7 @@ def continued_equals(command: str, folder, uninterrupted, capsys) -> int:
                 assert np.array_equal(f[f"particles/all/{name}/{part}"][:], g[f"particles/all/{name}/{part}"][:])
         assert f["parameters"].attrs["status"] == "complete"
     with h5py.File(folder / "box.checkpoint.h5") as f, h5py.File(uninterrupted.parent / "box.checkpoint.h5") as g:
-        for name in ("x", "v", "v_carry", "a"):
+        for name in ("x", "x_carry", "v", "v_carry", "a"):
             assert np.array_equal(f[name][:], g[name][:]), name
     return first
 

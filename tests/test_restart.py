@@ -30,7 +30,7 @@ def test_restart_continues_bitwise(tmp_path, name, search):
         assert f["parameters"].attrs["status"] == "stopped"
     resumed = run(sc, PARAMS, out_dir=str(tmp_path / "half"), restart=half.checkpoint, **quiet)
     assert resumed.steps == full.steps
-    for name in ("x", "v", "a", "v_carry"):
+    for name in ("x", "x_carry", "v", "a", "v_carry"):
         assert np.array_equal(resumed.final[name], full.final[name]), name
     assert not np.array_equal(half.final["x"], full.final["x"])  # it did move on
     with h5py.File(resumed.path) as f, h5py.File(full.path) as g:

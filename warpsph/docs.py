@@ -242,7 +242,7 @@ TABLES = {  # name: the table's maker
                                                   "contact-angles-r12", "drop-stability", "drop-accuracy-speed",
                                                   "interface-temperature")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),
-    "motion": study_table("Walls that move along themselves", ("cavity",)),
+    "motion": study_table("Walls that move along themselves", ("cavity", "taylor-couette")),
     "slip": study_table("Navier slip", ("slip-channels", "slip-channels-order", "slip-startup-order",
                                         "slip-cylinders", "thermal-slip-walls")),
     "moderate-re": study_table("Moderate Reynolds number", ("taylor-green-2d", "taylor-green-smoothing",

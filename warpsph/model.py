@@ -26,6 +26,7 @@ SPEED_MARGIN = 1.5  # particles up to this many times v_max stay inside the Verl
 # the particle fields of every model (units as UDUNITS strings, d the dimension)
 CORE_FIELDS = (
     Field("x", wp.vec3, "m", "position", halo="drift", output="position"),
+    Field("x_carry", wp.vec3, "m", "rounding error of x, for compensated summation"),
     Field("v", wp.vec3, "m s-1", "velocity", halo="drift", output="velocity"),
     Field("v_carry", wp.vec3, "m s-1", "rounding error of v, for compensated summation"),
     Field("a", wp.vec3, "m s-2", "acceleration at the last force evaluation"),

@@ -34,7 +34,7 @@ def random_stress(central: bool):
     @wp.func(name=f"random_stress_pair_{int(central)}")
     def random_stress_pair(sums: Any, pair: Any, particles: Any, constants: Any, control: Any):
         if wp.static(central):
-            sums.force += random_central_force(pair.gamma, sums.amplitude, pair.xi[0], pair.sign, pair.r_ij, pair.r)
+            sums.force += random_central_force(pair.gamma, sums.amplitude, pair.xi[0], pair.r_ij, pair.r)
         else:
             sums.force += random_pair_force(pair.gamma, sums.amplitude, pair.xi, pair.sign, constants.axes)
         return sums

@@ -80,34 +80,53 @@ def moment_begin(i: int, particles: Any, constants: Any, control: Any):
     return float(0.0)
 
 
-@cache
-def moment(central: bool):
-    """The moment stage's pair function: -(1/d) sum_j (r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2)
-    n_j), 1 for exact quadrature, so that the viscous operator's Laplacian is exact on quadratic
-    fields (a wall particle has i's n). Of the central form, each pair weighted by d (d + 2) times
-    the mean of e_a^2 e_b^2 over the pairs of axes a < b: its shear viscosity along the lattice's
-    axes, which on a lattice differs from the isotropic value (12% on a square lattice at h = dx)."""
+@wp.func
+def moment_term(i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any) -> float:
+    """-(r_ij . grad W_ij) r_ij^2 / ((r_ij^2 + eta^2) n_j) >= 0 (a wall particle has i's n)."""
+    r2 = r * r
+    nj = particles.n[i]
+    if constants.phase_solid[particles.phase[j]] == 0:
+        nj = neighbour_n(particles, j)
+    return -wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel)) * r2 / ((r2 + constants.viscosity.eta2) * nj)
 
-    @wp.func(name=f"viscous_moment_pair_{int(central)}")
-    def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any,
-                    control: Any):
-        r2 = r * r
-        nj = particles.n[i]
-        if constants.phase_solid[particles.phase[j]] == 0:
-            nj = neighbour_n(particles, j)
-        term = wp.dot(r_ij, kernel_gradient(r_ij, r, constants.kernel)) * r2 / ((r2 + constants.viscosity.eta2) * nj)
-        if wp.static(central):
-            d = constants.viscosity.dim
-            e2 = wp.cw_div(wp.cw_mul(r_ij, r_ij), wp.vec3(r2))
-            term *= d * (d + 2.0) * (e2[0] * e2[1] + e2[1] * e2[2] + e2[2] * e2[0]) / (0.5 * d * (d - 1.0))
-        return sums - term
 
-    return moment_pair
+@wp.func
+def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
+    # (1/d) sum_j of moment_term: 1 for exact quadrature, so that the viscous operator's Laplacian is exact on
+    # quadratic fields
+    return sums + moment_term(i, j, r_ij, r, particles, constants)
 
 
 @wp.func
 def moment_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
     out[i] = sums / constants.viscosity.dim
+
+
+@wp.func
+def central_moment_begin(i: int, particles: Any, constants: Any, control: Any):
+    return wp.vec3(0.0)
+
+
+@wp.func
+def central_moment_pair(sums: wp.vec3, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any,
+                        control: Any):
+    # in 2D (sum t, sum t cos 4 phi, sum t sin 4 phi) of the moment terms t; in 3D sum t d (d + 2) times the
+    # mean of e_a^2 e_b^2 over the pairs of axes a < b
+    t = moment_term(i, j, r_ij, r, particles, constants)
+    e = r_ij / r
+    if constants.viscosity.dim == 2.0:
+        c2 = e[0] * e[0] - e[1] * e[1]
+        s2 = 2.0 * e[0] * e[1]
+        return sums + t * wp.vec3(1.0, c2 * c2 - s2 * s2, 2.0 * s2 * c2)
+    e2 = wp.cw_mul(e, e)
+    return sums + wp.vec3(5.0 * (e2[0] * e2[1] + e2[1] * e2[2] + e2[2] * e2[0]) * t, 0.0, 0.0)
+
+
+@wp.func
+def central_moment_finish(sums: wp.vec3, i: int, particles: Any, constants: Any, control: Any, out: Any):
+    # the shear viscosity of the central form along the lattice's own axes over mu: in 2D those of the
+    # neighbourhood's fourth moment, (sum t - |sum t exp(4 i phi)|) / d; in 3D the coordinate axes (a cubic lattice)
+    out[i] = (sums[0] - wp.sqrt(sums[1] * sums[1] + sums[2] * sums[2])) / constants.viscosity.dim
 
 
 @register
@@ -150,13 +169,14 @@ class Viscosity(Term):
     def stages(self, model) -> tuple:
         if not self.renormalise:
             return ()
-        return (Stage(At.CALIBRATE, "moment", "neighbours",
-                      (fluid_particles, moment_begin, moment(self.central), moment_finish)),)
+        hooks = ((fluid_particles, central_moment_begin, central_moment_pair, central_moment_finish) if self.central
+                 else (fluid_particles, moment_begin, moment_pair, moment_finish))
+        return (Stage(At.CALIBRATE, "moment", "neighbours", hooks),)
 
     def measure(self, results: dict, fluid: np.ndarray) -> dict:
         """The median over fluid particles of the viscous operator's second moment on the current
-        (initial) lattice: 1 when the particles' quadrature is exact (its error is the seed's
-        C2 (Delta/h) term on a lattice)."""
+        (initial) lattice (of the central form, its shear viscosity along the lattice's axes): 1 when
+        the particles' quadrature is exact (its error is the seed's C2 (Delta/h) term on a lattice)."""
         return {} if not self.renormalise else {"viscous_moment": float(np.median(results["moment"][fluid]))}
 
     def calibrate(self, k: ViscosityConstants, model, values: dict):

@@ -172,7 +172,7 @@ def friction_hooks(moving: bool, thermal: bool, slip: bool, sliding: bool, centr
                 sums.wall_rate += rate
                 sums.wall_flow += rate * pair.wall_reference
                 if wp.static(thermal):
-                    sums.wall_noise += (pair.sign * wp.sqrt(pair.wall_gamma) * pair.xi[0] / pair.r) * pair.r_ij
+                    sums.wall_noise += (wp.sqrt(pair.wall_gamma) * pair.xi[0] / pair.r) * pair.r_ij
             else:
                 sums.wall_rate += pair.wall_gamma
                 sums.wall_flow += pair.wall_gamma * pair.wall_reference
