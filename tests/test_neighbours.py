@@ -152,18 +152,22 @@ def test_the_drifts_flags_make_the_checks_that_moved_beyond_makes():
                                             ("poiseuille", {}), ("slab", {"n_x": 12, "n_y": 24, "shape": "cosine"})])
 def test_cluster_lists_give_the_same_forces(name, overrides):
     # Shared lists change only the order of the pair sums: n and a agree to float32 rounding. n is
-    # a sum of positive terms (1e-5 relative, ~100 terms of 6e-8 each); a is a sum of pressure and
-    # viscous terms that cancel, so its rounding is measured against the largest |a| (1e-4); a
+    # a sum of positive terms (1e-5 relative, ~100 terms of 6e-8 each), compared after 20 steps; a is
+    # a sum of pressure and viscous terms that cancel, so its rounding is measured against the
+    # largest |a| (1e-4), at the first force pass (after it, the rounding moves the particles, and
+    # the slab's stiff pair forces turn a position's last bit into 2e-4 of the largest |a|); a
     # missed or doubled neighbour changes n by one kernel value, ~1e-2
     results = []
     for cluster in (1, 8):
         solver, _, setup = solver_for(name, overrides, cluster=cluster)
         dt = min(setup.model.dt_limits().values())
         solver.initialise(dt)
+        order = np.argsort(solver.state.pid.numpy())
+        a = solver.state.a.numpy()[order]
         solver.advance(dt, 0, 20)
         solver.check()
         order = np.argsort(solver.state.pid.numpy())
-        results.append((solver.state.n.numpy()[order], solver.state.a.numpy()[order]))
+        results.append((solver.state.n.numpy()[order], a))
     (n1, a1), (n8, a8) = results
     assert np.allclose(n8, n1, rtol=1e-5)
     assert np.abs(a8 - a1).max() <= 1e-4 * np.abs(a1).max()

@@ -3,6 +3,7 @@ Sangani and Acrivos (1982) and Zick and Homsy (1982), the image route, Galilean 
 moving bodies, Darcy flow through a random pack of discs, and the temperature next to walls."""
 
 import importlib.util
+import math
 import os
 from functools import partial
 
@@ -159,8 +160,10 @@ def summary_sphere_array(table: dict) -> list:
 def disc_pack(table: dict, device: str, log=print, resolutions=(10, 14), t_end: float = 3.0, field: str = ""):
     """A random pack of 50 polydisperse discs (porosity about 0.5, throats at least 0.3 R wide):
     the permeability k = nu U / F at ``resolutions`` particles per mean radius, and at F / 2 at the
-    coarsest (Darcy: the same k). ``field``: keep the finest run's file there (the chart draws its
-    speed field)."""
+    coarsest (Darcy: the same k), in the same fluid: its sound speed sqrt(F L) / mach kept by mach /
+    sqrt(2) (the pressure forces of the lattice's own relaxation, at U ~ 1e-9 m/s comparable to the
+    drive, are then those of the run at F). ``field``: keep the finest run's file there (the chart
+    draws its speed field)."""
     table.update(resolutions=list(resolutions), t_end=t_end)
     for n in resolutions:
         keep = field if field and n == resolutions[-1] else None
@@ -169,8 +172,9 @@ def disc_pack(table: dict, device: str, log=print, resolutions=(10, 14), t_end: 
         log(f"disc pack, {n} per radius: k = {r['permeability']:.4e} m^2; U changed {r['U_change_last_tenth']:+.1e} "
             f"over the last tenth; drag / rho F V = {r['drag_over_rho_F_V']:.4f}; {r['wall_s']:.0f} s")
     n = resolutions[0]
-    force = get_scenario("disc_pack").params["force"].default
-    r = table["half_force"] = run_case("disc_pack", {"n_radius": n, "t_end": t_end, "force": force / 2}, device, log)
+    params = get_scenario("disc_pack").params
+    r = table["half_force"] = run_case("disc_pack", {"n_radius": n, "t_end": t_end, "force": params["force"].default / 2,
+                                                     "mach": params["mach"].default / math.sqrt(2)}, device, log)
     log(f"disc pack at F / 2: k = {r['permeability']:.4e} m^2, {r['permeability'] / table['runs'][str(n)]['permeability'] - 1:+.2%}")
     if field and os.path.exists(field):
         with h5py.File(field) as f:
