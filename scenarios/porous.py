@@ -89,7 +89,10 @@ SPHERES = {**ARRAY, "radius": Param(0.031018, "m", "sphere radius a (0.031018 L:
            "force": Param(1.5e-8, "m/s^2", "body force along x", low=0.0, low_open=True),
            "n_diameter": Param(12, "", "particles per diameter (L / dx is rounded to a whole number)", low=4, high=1024),
            "t_end": Param(4000.0, "s", "simulated time", low=0.0, low_open=True)}
-PACK = {**FLOW, "n_discs": Param(50, "", "discs in the periodic cell", low=1, high=100000),
+PACK = {**FLOW, "mach": Param(0.3, "", "velocity scale sqrt(F L) / sound speed (0.3: at U ~ 1e-9 m/s the pressure "
+                              "forces of the particles' own relaxation, ~c^2, are comparable to the drive; at 0.1 "
+                              "they take k down by 3% over 3 s, still falling)", low=0.0, low_open=True, high=0.3),
+        "n_discs": Param(50, "", "discs in the periodic cell", low=1, high=100000),
         "solid_fraction": Param(0.5, "", "area of the discs / area of the cell", low=0.0, low_open=True, high=0.6),
         "radius": Param(1e-3, "m", "mean disc radius R", low=0.0, low_open=True),
         "spread": Param(0.5, "", "radii uniform in [1 - spread, 1 + spread] R", low=0.0, high=0.9),

@@ -15,8 +15,9 @@ def run_scenario(name, tmp_path, device="cpu", **overrides):
     return run(get_scenario(name), overrides, out_dir=str(tmp_path), device=device, **QUIET)
 
 
-def test_noise_conserves_momentum_and_solute_mass(device):
-    solver, _, setup = solver_for("concentration_box", {"kT": 4.11e-21}, device)
+@pytest.mark.parametrize("form", ["morris", "central"])
+def test_noise_conserves_momentum_and_solute_mass(device, form):
+    solver, _, setup = solver_for("concentration_box", {"kT": 4.11e-21, "viscous_form": form}, device)
     state = solver.state
     dt = min(setup.model.dt_limits().values())
     solver.initialise(dt)
@@ -35,9 +36,11 @@ def test_noise_conserves_momentum_and_solute_mass(device):
     assert np.std(state.conc.numpy()) > 0.01  # the noise did act: std(C) -> sqrt(C(1-C)/N_m) = 0.0145
 
 
-@pytest.mark.parametrize("dim,n_side", [(2, 16), (3, 7)])
-def test_equipartition_and_gaussian_velocities(dim, n_side, tmp_path):
-    res = run_scenario("thermal_box", tmp_path, dim=dim, n_side=n_side).results
+@pytest.mark.parametrize("dim,n_side,form", [(2, 16, "morris"), (3, 7, "morris"), (2, 16, "central"), (3, 7, "central")])
+def test_equipartition_and_gaussian_velocities(dim, n_side, form, tmp_path):
+    # the central form's noise is one number along each pair, xi_ji = xi_ij: drawn antisymmetric like
+    # Morris's (xi_ji = -xi_ij), its pair forces would push i and j the same way and heat the box to 3 kB T
+    res = run_scenario("thermal_box", tmp_path, dim=dim, n_side=n_side, viscous_form=form).results
     # statistical error of m<v_a^2>/kT per component: sqrt(2 / samples), samples = N frames, the
     # frames spaced beyond the particle velocity correlation time (8 steps); the tolerance 3% is
     # over four times it (2D: 0.6%, 3D: 0.5%)
