@@ -11,6 +11,7 @@
 #   check   bench/gpu_check.py: final states for python -m bench.compare_devices on the CPU
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
+#   motion  the cavity study at $CAVITY across (default 100) and the taylor-couette study, on CUDA
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
 #   tg3d    the 3D Taylor-Green study (Re = 1600, at $TG3D: default 64,128) on CUDA, its runs kept in
@@ -58,6 +59,11 @@ for step in $WHAT; do
       for study in cylinder-array sphere-array disc-pack; do
         $py -m warpsph.cli validate $study --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee -a $OUT/solids.txt
       done ;;
+    motion)
+      timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate cavity --device cuda --set resolutions=${CAVITY:-100} \
+          --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/motion.txt
+      timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate taylor-couette --device cuda --out $OUT 2>&1 \
+          | grep -v "^Module" | tee -a $OUT/motion.txt ;;
     slip)
       $py -m warpsph.cli validate slip-cylinders --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/slip.txt ;;
     ensemble)

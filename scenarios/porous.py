@@ -25,9 +25,9 @@ times lower at every c (the cylinder-array study, 20 particles per diameter, c =
 Each default is a validated setting (docs/solids-and-slip.md) and its check takes that study's
 bound: ``cylinder_array`` the cylinder-array study's 20 per diameter at Mach 0.05 to t = 6000 s,
 K within 2% of Sangani and Acrivos (with kB T, the layers around the cylinder within 3% of kB T);
-``disc_pack`` the disc-pack study's 10 per radius, to t = 2.1 s (U 0.07% below its value at the
+``disc_pack`` the disc-pack study's 10 per radius, to t = 2.1 s (U 0.07% above its value at the
 study's 3 s: ``--set t_end=3`` runs the study's), k within 1% of the study's (``--set
-force=7.5e-9`` is its Darcy check); ``sphere_array`` a reduced array, 12 per diameter to t = 4000 s
+force=7.5e-9 --set mach=0.2121`` is its Darcy check, the same fluid driven half as hard); ``sphere_array`` a reduced array, 12 per diameter to t = 4000 s
 (a minute on one CPU core; the sphere-array study's 16 and 20 per diameter to 5000 s take 6 and 19
 minutes there: ``--set n_diameter=16 --set t_end=5000``), K within 3% of Zick and Homsy: this
 default measured 4.311 (+0.45%; 4.304 to 5000 s, 4.370 at 10 per diameter; the study's 4.278 and
@@ -91,7 +91,7 @@ SPHERES = {**ARRAY, "radius": Param(0.031018, "m", "sphere radius a (0.031018 L:
            "t_end": Param(4000.0, "s", "simulated time", low=0.0, low_open=True)}
 PACK = {**FLOW, "mach": Param(0.3, "", "velocity scale sqrt(F L) / sound speed (0.3: at U ~ 1e-9 m/s the pressure "
                               "forces of the particles' own relaxation, ~c^2, are comparable to the drive; at 0.1 "
-                              "they take k down by 3% over 3 s, still falling)", low=0.0, low_open=True, high=0.3),
+                              "they move k by per cents over the run)", low=0.0, low_open=True, high=0.3),
         "n_discs": Param(50, "", "discs in the periodic cell", low=1, high=100000),
         "solid_fraction": Param(0.5, "", "area of the discs / area of the cell", low=0.0, low_open=True, high=0.6),
         "radius": Param(1e-3, "m", "mean disc radius R", low=0.0, low_open=True),
@@ -100,8 +100,7 @@ PACK = {**FLOW, "mach": Param(0.3, "", "velocity scale sqrt(F L) / sound speed (
                      low_open=True),
         "n_radius": Param(10, "", "particles per mean radius R", low=2, high=1024),
         "pack_seed": Param(1, "", "seed of the random sequential addition", low=0),
-        "t_end": Param(2.1, "s", "simulated time (the mean flow relaxes at about 4 /s: at 2.1 s U is 0.07% below its "
-                       "value at 3 s, the disc-pack study's end)", low=0.0, low_open=True)}
+        "t_end": Param(2.1, "s", "simulated time (U is 0.07% above its value at 3 s, the disc-pack study's end)", low=0.0, low_open=True)}
 
 
 def periodic_medium(p: dict, *, dim: int, length: float, dx: float, shapes: dict, v_max: float,
@@ -304,9 +303,9 @@ def disc_pack_analyse(p, frames) -> dict:
 
 
 # k [m^2] of the default pack at n_radius = 10 and 14, t_end = 3 s, F = 1.5e-8 m/s^2 (the disc-pack study,
-# docs/figures/disc-pack.cpu.json; the H200's agree to 2e-6); the parameters free of it: F, nu and rho0
+# docs/figures/disc-pack.cpu.json); the parameters free of it: F, nu and rho0
 # (Darcy, Stokes flow), the speed (Galilean invariance), the run's length and outputs, and n_radius, the key
-STORED_PERMEABILITY = {10: 6.676487510996291e-08, 14: 6.725502377236126e-08}
+STORED_PERMEABILITY = {10: 6.655416958286271e-08, 14: 6.702314999292488e-08}
 DARCY_FREE = ("force", "nu", "rho0", "speed", "t_end", "frames", "dt", "n_radius")
 DARCY_BOUND = 0.01  # docs/solids-and-slip.md, the disc-pack row: k at F / 2 within 1% of k at F
 
@@ -320,7 +319,7 @@ def disc_pack_check(p, results):
     k = results["permeability"]
     return [Check(f"|k / k_study - 1|, k = nu U / F = {k:.4g} m^2 at t = {results['time'][-1]:g} s, {p['n_radius']} "
                   "per radius", abs(k / stored - 1), DARCY_BOUND,
-                  f"Darcy: the disc-pack study's k = {stored:.4g} m^2 (F = 1.5e-8 m/s^2, t = 3 s)")]
+                  f"Darcy: the disc-pack study's k = {stored:.4g} m^2 (F = 1.5e-8 m/s^2, Mach 0.3, t = 3 s)")]
 
 
 CYLINDER_ARRAY = Scenario("cylinder_array", "Stokes flow through a square array of cylinders (Sangani and Acrivos "

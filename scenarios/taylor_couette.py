@@ -13,11 +13,11 @@ At Re = Omega r_turning (R - a) / nu <= 1 the steady flow is u_theta(r) = A r + 
 inner cylinder turning, A = -Omega a^2 / (R^2 - a^2) and B = Omega a^2 R^2 / (R^2 - a^2), and for the
 outer one A = Omega R^2 / (R^2 - a^2), B = -Omega a^2 R^2 / (R^2 - a^2); the torque on the inner
 cylinder per unit length is 4 pi mu Omega a^2 R^2 / (R^2 - a^2) in size, either way (Landau and
-Lifshitz, Fluid Mechanics, section 18). The results: the relative L2 error of u_theta over the fluid
-particles' profile (their means ring by ring; and of the particles themselves, their scatter about it
-included), and the torque on the inner cylinder over that value, each the mean over the last
-quarter of the frames; the checks bound them by 1% and 2% at 40 particles across the gap (the
-issue's bounds), and by those times 40 / n_gap below (``bounds``).
+Lifshitz, Fluid Mechanics, section 18). The results: the relative L2 error of the profile (u_theta
+averaged ring by ring) and of the particles' own u_theta (their scatter about the profile
+included), and the torque on the inner cylinder over the exact one, each the mean over the last
+quarter of the frames; the checks bound the profile's error and the torque's by 1% and 2% at 40
+rings across the gap (the issue's bounds), and by those times 40 / n_gap below (``bounds``).
 """
 
 import dataclasses
