@@ -57,8 +57,9 @@ def taylor_couette(table: dict, device: str, log=print, resolutions=(10, 20, 40)
                 key = f"{form}-{turning}-{n}"
                 r = table.setdefault("runs", {})[key] = run_case(
                     "taylor_couette", {"n_gap": n, "turning": turning, "viscous_form": form}, device, log)
-                log(f"taylor-couette, {form}, {turning} turning, {n} across: profile {r['mean_l2_error']:.4f}, torque / "
-                    f"exact {r['mean_torque_over_exact']:.4f}; {r['wall_s']:.0f} s")
+                log(f"taylor-couette, {form}, {turning} turning, {n} across: profile {r['mean_profile_error']:.4f} "
+                    f"(particles {r['mean_particle_error']:.4f}), torque / exact {r['mean_torque_over_exact']:.4f}; "
+                    f"{r['wall_s']:.0f} s")
 
 
 def chart_taylor_couette(tables: list, axes):
@@ -74,7 +75,7 @@ def chart_taylor_couette(tables: list, axes):
             for form, marker in (("central", "o"), ("morris", "s")):
                 ns = sorted(int(k.split("-")[-1]) for k in runs if k.startswith(f"{form}-{turning}-"))
                 if ns:
-                    convergence.loglog(ns, [runs[f"{form}-{turning}-{n}"]["mean_l2_error"] for n in ns], marker + style,
+                    convergence.loglog(ns, [runs[f"{form}-{turning}-{n}"]["mean_profile_error"] for n in ns], marker + style,
                                        label=f"profile, {form}, {turning}")
                     convergence.loglog(ns, [abs(runs[f"{form}-{turning}-{n}"]["mean_torque_over_exact"] - 1) for n in ns],
                                        marker + style, mfc="none", label=f"torque, {form}, {turning}")
@@ -101,10 +102,10 @@ def summary_taylor_couette(table: dict) -> list:
         form, turning, n = key.split("-")
         profile, torque = bounds(int(n))
         rows.append((f"circular Couette flow, a / R = 1/2, {turning} cylinder turning, {n} rings across, {form} viscous "
-                     "form: relative L2 error of u_theta / torque on the inner cylinder over 4 pi mu Omega a^2 R^2 / "
-                     "(R^2 - a^2), means over the last quarter", f"{r['mean_l2_error']:.4f} / "
-                     f"{r['mean_torque_over_exact']:.4f}",
-                     f"{profile:g} / 1 +- {torque:g}" if form == "central" else "none (the traction mu (n . grad) v)"))
+                     "form: relative L2 error of the profile u_theta(r) (of the particles' own u_theta) / torque on the "
+                     "inner cylinder over 4 pi mu Omega a^2 R^2 / (R^2 - a^2), means over the last quarter",
+                     f"{r['mean_profile_error']:.4f} ({r['mean_particle_error']:.4f}) / {r['mean_torque_over_exact']:.4f}",
+                     f"{profile:.3g} / 1 +- {torque:.3g}" if form == "central" else "none (the traction mu (n . grad) v)"))
     return rows
 
 
