@@ -27,9 +27,9 @@ bound: ``cylinder_array`` the cylinder-array study's 20 per diameter at Mach 0.0
 K within 2% of Sangani and Acrivos (with kB T, the layers around the cylinder within 3% of kB T);
 ``disc_pack`` the disc-pack study's 10 per radius, to t = 2.1 s (U 0.07% above its value at the
 study's 3 s: ``--set t_end=3`` runs the study's), k within 1% of the study's (``--set
-force=7.5e-9 --set mach=0.2121`` is its Darcy check, the same fluid driven half as hard); ``sphere_array`` a reduced array, 12 per diameter to t = 4000 s
-(a minute on one CPU core; the sphere-array study's 16 and 20 per diameter to 5000 s take 6 and 19
-minutes there: ``--set n_diameter=16 --set t_end=5000``), K within 3% of Zick and Homsy: this
+force=7.5e-9 --set mach=0.2121`` is its Darcy check, the same fluid driven half as hard);
+``sphere_array`` a reduced array, 12 per diameter to t = 4000 s (a minute on one CPU core; the
+sphere-array study's 16 and 20 per diameter to 5000 s take 6 and 19 minutes there: ``--set n_diameter=16 --set t_end=5000``), K within 3% of Zick and Homsy: this
 default measured 4.311 (+0.45%; 4.304 to 5000 s, 4.370 at 10 per diameter; the study's 4.278 and
 4.258 at 16 and 20).
 """
@@ -100,7 +100,8 @@ PACK = {**FLOW, "mach": Param(0.3, "", "velocity scale sqrt(F L) / sound speed (
                      low_open=True),
         "n_radius": Param(10, "", "particles per mean radius R", low=2, high=1024),
         "pack_seed": Param(1, "", "seed of the random sequential addition", low=0),
-        "t_end": Param(2.1, "s", "simulated time (U is 0.07% above its value at 3 s, the disc-pack study's end)", low=0.0, low_open=True)}
+        "t_end": Param(2.1, "s", "simulated time (U is 0.07% above its value at 3 s, the disc-pack study's end)",
+                       low=0.0, low_open=True)}
 
 
 def periodic_medium(p: dict, *, dim: int, length: float, dx: float, shapes: dict, v_max: float,

@@ -37,9 +37,9 @@ def rings(centre, r_in: float, r_out: float, spacing: float, ratio: float = 1.0)
     below r_out, each of round(2 pi r / (ratio spacing)) evenly spaced points, alternate rings turned
     by half a point; shape (N, 3) [m], ratio spacing^2 of area per point. The lattice of flows between
     coaxial cylinders: a ring slides along itself, as the rows of the cell-centred lattice slide in a
-    plane channel. At ``ratio`` = HEXAGONAL, neighbouring rings whose points fall at any angle to each
-    other make a lattice whose fourth moments are nearly isotropic, as a hexagonal one's are (the
-    central viscous form's shear viscosity needs them; a square lattice's differ by 12% at h = dx)."""
+    plane channel. At ``ratio`` = HEXAGONAL the spacings along and between the rings are a hexagonal
+    lattice's (nearer isotropic in its fourth moments than a square one, on which the central viscous
+    form's shear viscosity depends)."""
     pts = []
     for k, r in enumerate(np.arange(r_in + 0.5 * spacing, r_out, spacing)):
         count = max(int(round(2 * math.pi * r / (ratio * spacing))), 1)
@@ -374,8 +374,8 @@ class Filling:
 def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4, points=None) -> Filling:
     """Fluid and solid particles of ``bodies`` (Body) on the cell-centred lattice of spacing dx [m]
     over ``domain`` (warpsph.domain.Domain, whose sides are whole multiples of dx), or at the given
-    candidate ``points`` (N, 3) [m] of that spacing (``rings``), with support radius r_c = ``support`` [m]. The geometric porosity is sampled at ``samples``^d points per
-    lattice cell. Errors: a side not a multiple of dx, no fluid, fluid within r_c of a non-periodic
+    candidate ``points`` (N, 3) [m] of that spacing (``rings``), with support radius r_c =
+    ``support`` [m]. The geometric porosity is sampled at ``samples``^d points per lattice cell. Errors: a side not a multiple of dx, no fluid, fluid within r_c of a non-periodic
     face of the domain (the solid there is cut), and a solid thinner than r_c (fluid that sees one
     of its particles from behind the particle's surface)."""
     lo, hi = np.asarray(domain.lo, dtype=float), np.asarray(domain.hi, dtype=float)
@@ -424,7 +424,7 @@ def fill(bodies, domain, dx: float, dim: int, support: float, samples: int = 4, 
         check_revolution(b, x[body == k] + depth[body == k, None] * normal[body == k], normal[body == k])
     # geometric porosity: cells whose centre is nearer the surface than half their diagonal, sampled
     cells = lattice(counts, dx, lo)
-    phi_cells = phi_min if points is None else (np.min(distances(cells), axis=0) if bodies else np.full(len(cells), np.inf))
+    phi_cells = phi_min if points is None else np.min(distances(cells), axis=0, initial=np.inf)
     cut = np.abs(phi_cells) < 0.5 * math.sqrt(dim) * dx
     sub = lattice([samples] * dim, dx / samples, np.zeros(3)) - np.r_[np.full(dim, 0.5 * dx), np.zeros(3 - dim)]
     cut_fluid = np.mean([np.min(distances(cells[cut] + s), axis=0) > 0 for s in sub], axis=0) if cut.any() else 0.0

@@ -71,8 +71,8 @@ class Scenario:
 
 def solid_and_fluid(bodies, domain: Domain, fluid: Fluid, *, solid_phase: int, fluid_phase=None, points=None) -> tuple:
     """(particles, filling) of ``bodies`` (warpsph.geometry.Body) in ``domain``, on the fluid's
-    lattice or at ``points`` (warpsph.geometry.fill): x, v (each body's velocity at t = 0, the fluid at rest), phase
-    (``solid_phase`` for solids, ``fluid_phase(x)`` or 0 for the fluid), body, wall_normal and
+    lattice or at ``points`` (warpsph.geometry.fill): x, v (each body's velocity at t = 0, the fluid
+    at rest), phase (``solid_phase`` for solids, ``fluid_phase(x)`` or 0 for the fluid), body, wall_normal and
     wall_depth, the fields of the walls term, and with slip wall_tangent and wall_curvature."""
     phase = fluid.phases[solid_phase]
     if not phase.solid:

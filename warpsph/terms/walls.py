@@ -27,9 +27,9 @@ host sets, before each step, the body's velocity at the middle of the step (for 
 at its end, and the acceleration there (for the ghost and the pressure), in ``body_motion``.
 A body whose surface moves along itself (``Body.slide``, ``Body.spin``: a belt, a lid, a
 cylinder turning about its axis) keeps its particles in place; the fluid sees, in the ghost and
-in the pair velocity v_ij, each solid particle's velocity plus the surface's beside the fluid
-particle, on the solid particle's tangent plane (``surface_velocity``), at the end of the step. The ghost's
-curvature and the wall pressure take the acceleration of the body's translation only: a
+in the pair velocity v_ij, each solid particle's velocity plus the surface's where the pair
+crosses the solid particle's tangent plane (``surface_velocity``), at the end of the step. The
+ghost's curvature and the wall pressure take the acceleration of the body's translation only: a
 surface's own acceleration (the centripetal one of a turning cylinder, rho u^2 / r) is left out
 of the extrapolated pressure, a small error where u^2 / r is small beside the viscous stress
 (Re << 1).
@@ -69,7 +69,8 @@ class WallConstants:
 
 def friction_fields(thermal: bool, slip: bool, central: bool) -> tuple:
     """(sums, pair fields) of the wall friction's hooks (warpsph.terms.Hooks)."""
-    sums = {"wall_rate": wp.mat33 if slip or central else float,  # sum_j of the pair frictions [kg/s] (with slip: normal)
+    # sum_j of the pair frictions [kg/s] (a tensor with slip, the normal part, or of the central form)
+    sums = {"wall_rate": wp.mat33 if slip or central else float,
             "wall_flow": wp.vec3}  # ... times v_ref,ij [kg m/s^2]
     if thermal:
         sums["wall_noise"] = wp.vec3  # sum_j of the pair frictions^(1/2) xi_ij [sqrt(kg/s)]
