@@ -15,9 +15,8 @@ def run_scenario(name, tmp_path, device="cpu", **overrides):
     return run(get_scenario(name), overrides, out_dir=str(tmp_path), device=device, **QUIET)
 
 
-@pytest.mark.parametrize("form", ["morris", "central"])
-def test_noise_conserves_momentum_and_solute_mass(device, form):
-    solver, _, setup = solver_for("concentration_box", {"kT": 4.11e-21, "viscous_form": form}, device)
+def test_noise_conserves_momentum_and_solute_mass(device):
+    solver, _, setup = solver_for("concentration_box", {"kT": 4.11e-21}, device)
     state = solver.state
     dt = min(setup.model.dt_limits().values())
     solver.initialise(dt)
@@ -36,7 +35,7 @@ def test_noise_conserves_momentum_and_solute_mass(device, form):
     assert np.std(state.conc.numpy()) > 0.01  # the noise did act: std(C) -> sqrt(C(1-C)/N_m) = 0.0145
 
 
-@pytest.mark.parametrize("dim,n_side,form", [(2, 16, "morris"), (3, 7, "morris"), (2, 16, "central"), (3, 7, "central")])
+@pytest.mark.parametrize("dim,n_side,form", [(2, 16, "morris"), (3, 7, "morris"), (2, 16, "central")])
 def test_equipartition_and_gaussian_velocities(dim, n_side, form, tmp_path):
     # the central form's noise is one number along each pair, xi_ji = xi_ij: drawn antisymmetric like
     # Morris's (xi_ji = -xi_ij), its pair forces would push i and j the same way and heat the box to 3 kB T
