@@ -102,7 +102,7 @@ def test_a_body_that_is_not_of_revolution_cannot_spin_in_place():
 def test_the_torque_of_a_turning_cylinder_needs_the_central_form(tmp_path, form, turning, torque_passes):
     # circular Couette flow at 10 rings across (bounds 4% and 8%): the profile passes in either form,
     # the torque on the inner cylinder only in the central one; Morris's traction mu (n . grad) v
-    # gives about 5/8 of it when the inner cylinder turns (measured 0.60), the exact one when the outer does
+    # gives about 5/8 of it when the inner cylinder turns (measured 0.59), the exact one when the outer does
     res = run(get_scenario("taylor_couette"), {"viscous_form": form, "turning": turning}, out_dir=str(tmp_path),
               device="cpu", quiet=True, log=lambda *_: None)
     profile, torque = res.checks
@@ -114,4 +114,3 @@ def test_the_central_form_is_refused_at_a_navier_wall(tmp_path):
     with pytest.raises(ParameterError, match=r"viscous_form = 'central' with a Navier slip length .* not allowed"):
         run(get_scenario("thermal_channel"), {"viscous_form": "central", "slip_length": 1e-4}, out_dir=str(tmp_path),
             device="cpu", quiet=True, log=lambda *_: None)
-
