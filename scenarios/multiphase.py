@@ -32,7 +32,7 @@ import numpy as np
 
 from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace, lattice
-from warpsph.measure import block_mean, contact_angle, laplace_jump, layer_temperatures
+from warpsph.measure import block_mean, contact_angle, laplace_jump, layer_temperatures, normal_pressure_profile
 from warpsph.model import Fluid, Model, Phase
 from warpsph.pairwise_parameters import pairwise_strengths
 from warpsph.params import Param, ParameterError, output_times
@@ -85,27 +85,38 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
     forces = pairwise_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=h_int, dim=dim,
                                 shape=p["shape"])
     # the capillary velocity sqrt(|p_int| / rho) of the lighter fluid bounds the flow speed, or the
-    # gravity wave speed sqrt(g H) across the walls; Mach from the common parameter
+    # gravity wave speed sqrt(g H) across the walls; Mach from the common parameter. A particle's own
+    # speed reaches 4 thermal speeds (kB T / m)^(1/2), which the neighbour lists' schedule must cover
     rho_b = p["rho0"] * p["density_ratio"]
     gravity = p.get("gravity", 0.0)
-    v_max = max(math.sqrt(abs(forces.bulk_pressure) / min(p["rho0"], rho_b)), math.sqrt(gravity * p["n_y"] * dx))
+    flow = max(math.sqrt(abs(forces.bulk_pressure) / min(p["rho0"], rho_b)), math.sqrt(gravity * p["n_y"] * dx))
+    thermal = math.sqrt(p["kT"] / (min(p["rho0"], rho_b) * dx ** dim))
+    if thermal >= flow:
+        raise ParameterError(f"parameter 'kT' = {p['kT']:g} J is not allowed: its thermal speed (kB T / m)^(1/2) = "
+                             f"{thermal:.3g} m/s reaches the capillary speed {flow:.3g} m/s (the interfaces would not "
+                             f"hold); allowed: kT < {flow ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
-                  sound_speed=v_max / p["mach"], v_max=v_max,
+                  sound_speed=flow / p["mach"], v_max=max(flow, 4 * thermal),
                   phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
     terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
-        thermal = math.sqrt(p["kT"] / (min(p["rho0"], rho_b) * dx ** dim))
-        if thermal >= v_max:
-            raise ParameterError(f"parameter 'kT' = {p['kT']:g} J is not allowed: its thermal speed (kB T / m)^(1/2) = "
-                                 f"{thermal:.3g} m/s reaches the capillary speed {v_max:.3g} m/s (the interfaces "
-                                 f"would not hold); allowed: kT < {v_max ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
         terms.append(RandomStress(kT=p["kT"]))
     if walls:
         terms.append(Walls(bodies=walls_of(p["n_y"] * dx, p["slip_length"])))
     if gravity > 0:
         terms.append(BodyForce(g=(0.0, -gravity, 0.0)))
     return Model(fluid=fluid, terms=terms)
+
+
+def pair_energy(p: dict) -> float:
+    """n_eq eps [J]: the number density 1 / dx^d times eps, the magnitude of the integral of a like
+    pair's potential (warpsph.pairwise_parameters; kB T / (n_eq eps) = v_T^2 / (2 v_c^2))."""
+    dim, dx = p["dim"], p["dx"]
+    n = 1.0 / dx**dim
+    forces = pairwise_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=p["h_int_over_dx"] * dx,
+                                dim=dim, shape=p["shape"])
+    return n * forces.eps
 
 
 def slab_setup(p: dict) -> Setup:
@@ -121,10 +132,11 @@ def slab_setup(p: dict) -> Setup:
 
 
 def frame_stresses(setup: Setup, frames, indices) -> list:
-    """Solver.particle_stress [J] (per particle, in id order) at each stored frame of ``indices``:
-    the frame's positions, velocities and number densities (which a density summation recomputes)
-    on a solver of the run's set-up, calibrated on its initial lattice as the run was, on the run's
-    device; the density and pressure follow from them, as in the run's step."""
+    """Solver.stress_parts (kinetic stress, virial [J], pair force [N]; per particle, in id order) at
+    each stored frame of ``indices``: the frame's positions, velocities and number densities (which
+    a density summation recomputes) on a solver of the run's set-up, calibrated on its initial
+    lattice as the run was, on the run's device; the density and pressure follow from them, as in
+    the run's step."""
     solver = start(setup, str(frames["parameters"].attrs["device"]))
     s, dim = solver.state, setup.model.fluid.dim
     g = frames["particles/all"]
@@ -138,9 +150,10 @@ def frame_stresses(setup: Setup, frames, indices) -> list:
         s.n.assign(g["number_density/value"][k][pid].astype(np.float32))
         solver.build_neighbours(sort=False)
         solver.derive_state()
-        stress = np.empty((s.count, dim))
-        stress[pid] = solver.particle_stress()
-        out.append(stress)
+        parts = [np.empty((s.count, dim)) for _ in range(3)]
+        for kept, part in zip(parts, solver.stress_parts()):
+            kept[pid] = part
+        out.append(tuple(parts))
     return out
 
 
@@ -150,21 +163,29 @@ def second_half(times) -> np.ndarray:
 
 
 def slab_analyse(p, frames) -> dict:
-    """The Kirkwood-Buff surface tension over the prescribed sigma at each stored time of the second
-    half of the run (P = the sum of the particle stresses / box volume, P_N = P_yy, P_T the mean of
-    the other components), and its mean with the standard error."""
+    """At each stored time of the second half of the run: the Kirkwood-Buff surface tension over the
+    prescribed sigma (P = the sum of the particle stresses / box volume, P_N = P_yy, P_T the mean of
+    the other components) and the normal pressure P_N(y) in layers one spacing thick
+    (warpsph.measure.normal_pressure_profile); their means over those times with the standard
+    errors of block means."""
     times = frames["particles/all/position/time"][:]
     later = second_half(times)
-    dim, side_y = p["dim"], p["n_y"] * p["dx"]
-    volume = side_y * (p["n_x"] * p["dx"]) ** (dim - 1)
-    ratios = []
-    for stress in frame_stresses(slab_setup(p), frames, later):
-        pressure = stress.sum(axis=0) / volume
+    dim, side_y, side_x = p["dim"], p["n_y"] * p["dx"], p["n_x"] * p["dx"]
+    area = side_x ** (dim - 1)
+    ratios, profiles = [], []
+    for k, (kinetic, virial, force) in zip(later, frame_stresses(slab_setup(p), frames, later)):
+        pressure = (kinetic + virial).sum(axis=0) / (area * side_y)
         # Kirkwood-Buff, two interfaces: sigma = (L_y / 2) <P_N - P_T>
         ratios.append(0.5 * side_y * (pressure[1] - np.delete(pressure, 1).mean()) / p["sigma"])
-    ratios = np.array(ratios)
-    out = {"time": times[later], "sigma_over_prescribed": ratios, "mean_sigma_over_prescribed": float(ratios.mean()),
-           "sigma_error": float(ratios.std() / math.sqrt(len(ratios)))}
+        y = np.mod(frames["particles/all/position/value"][k][:, 1].astype(np.float64), side_y)
+        profiles.append(normal_pressure_profile(y, kinetic[:, 1] + virial[:, 1], virial[:, 1], force[:, 1], side_y,
+                                                area, p["n_y"]))
+    blocks = min(10, len(later))
+    sigma, sigma_error = block_mean(np.array(ratios), blocks)
+    profile, profile_error = block_mean(np.array(profiles), blocks)
+    out = {"time": times[later], "sigma_over_prescribed": np.array(ratios), "mean_sigma_over_prescribed": float(sigma),
+           "sigma_error": float(sigma_error), "normal_pressure": profile, "normal_pressure_error": profile_error,
+           "kT_over_n_eps": p["kT"] / pair_energy(p)}
     if p["kT"] > 0:
         out.update(interface_temperatures(p, frames, later))
     return out
@@ -192,15 +213,23 @@ def interface_temperatures(p, frames, indices) -> dict:
 
 
 SLAB_BOUNDS = {"gaussian": 0.05, "cosine": 0.15}  # docs/multiphase.md, the slab-shapes row: 5% (15%)
+FLAT_BOUND = 3.0  # standard errors: P_N(y) uniform across the interfaces (issue 44)
 
 
 def slab_check(p, results):
     """sigma_KB against the prescribed sigma, the slab-shapes study's bound for the shape; with kT > 0,
-    the temperature in every layer beside the interfaces and in the bulk."""
+    the normal pressure P_N(y) flat within 3 standard errors and the temperature in every layer
+    beside the interfaces and in the bulk."""
     checks = [Check(f"|sigma_KB / sigma - 1|, sigma_KB the Kirkwood-Buff integral (L_y / 2) <P_N - P_T> over "
                     f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s ({p['shape']} shape)",
                     abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUNDS[p["shape"]],
                     f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}")]
+    if p["kT"] > 0:  # at kB T = 0 the scatter of the frames is what remains of the start's transient, no error scale
+        profile, error = np.asarray(results["normal_pressure"]), np.asarray(results["normal_pressure_error"])
+        checks.append(Check(f"largest |P_N(y) - <P_N>_y| / its standard error over the {len(profile)} layers across "
+                            f"the slab (P_N Irving-Kirkwood's, kinetic part included; errors of block means over the "
+                            f"times of sigma_KB)", float(np.max(np.abs(profile - profile.mean()) / error)), FLAT_BOUND,
+                            "mechanical equilibrium: the normal pressure uniform across flat interfaces"))
     if p["kT"] > 0:
         keys = ("a_temperature", "b_temperature", "bulk_temperature")
         t = np.concatenate([np.ravel(results[k]) for k in keys])
@@ -365,9 +394,9 @@ def drop_analyse(p, frames) -> dict:
     later = second_half(times)
     dim, dx = p["dim"], p["dx"]
     ratios = []
-    for k, stress in zip(later, frame_stresses(drop_setup(p), frames, later)):
-        dp, radius = laplace_jump(g["position/value"][k], g["species/value"][k], g["number_density/value"][k], stress,
-                                  dim, dx, (p["h_int_over_dx"] + 2) * dx, p["n_x"] * dx)
+    for k, (kinetic, virial, _) in zip(later, frame_stresses(drop_setup(p), frames, later)):
+        dp, radius = laplace_jump(g["position/value"][k], g["species/value"][k], g["number_density/value"][k],
+                                  kinetic + virial, dim, dx, (p["h_int_over_dx"] + 2) * dx, p["n_x"] * dx)
         ratios.append(dp * radius / ((dim - 1) * p["sigma"]))  # Young-Laplace: dp = (d - 1) sigma / R
     ratios = np.array(ratios)
     mean, error = block_mean(ratios, blocks=min(10, len(ratios))) if len(ratios) > 1 else (ratios.mean(), math.nan)

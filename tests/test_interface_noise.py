@@ -1,20 +1,25 @@
 """Thermal noise at interfaces (issue 44): the fluid beside a PF-SPH interface is at kB T in every
 layer, on both sides (2D; the 3D slab is ``warpsph validate interface-temperature``); with the
 random stress left out of the a-b pairs the layers next to the interfaces run cold; a kB T whose
-thermal speed reaches the capillary speed is refused."""
+thermal speed reaches the capillary speed is refused. The normal pressure across the slab's
+interfaces at kB T is flat (Irving and Kirkwood's line distribution, checked against brute force;
+the 3D slab with both shapes is ``warpsph validate kirkwood-buff-3d``)."""
 
 import dataclasses
 from typing import Any
 
+import h5py
 import numpy as np
 import pytest
 import warp as wp
 
 from warpsph.kernels.fluid import random_pair_force
+from warpsph.measure import block_mean, normal_pressure_profile
 from warpsph.model import Model
 from warpsph.params import ParameterError, resolve
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
+from warpsph.scenarios.multiphase import FLAT_BOUND, frame_stresses, second_half
 from warpsph.studies.interfaces import thermal_slab_overrides
 from warpsph.terms import Hooks, register
 from warpsph.terms.random_stress import RandomStress
@@ -83,3 +88,70 @@ def test_a_thermal_speed_at_the_capillary_speed_is_refused():
     with pytest.raises(ParameterError, match=r"parameter 'kT' = .* J is not allowed: its thermal speed .* reaches the "
                                              r"capillary speed"):
         slab.setup(resolve(slab.params, {"kT": 1.01 * kT}))
+
+
+def line_distribution(x, length: float, area: float, bins: int, cut: float) -> np.ndarray:
+    """P_N [Pa] of points in a periodic square of side ``length`` with the central pair force
+    F = (1 - r / cut)^2 (r - cut / 3) r_ij / r, each pair's r_y F_y / |r_y| spread along its
+    segment over the layers it crosses (Irving and Kirkwood's line), by brute force."""
+    width, out = length / bins, np.zeros(bins)
+    for i in range(len(x)):
+        for j in range(i + 1, len(x)):
+            r_ij = x[i] - x[j]
+            r_ij -= length * np.round(r_ij / length)
+            r = np.hypot(*r_ij)
+            if r >= cut or r_ij[1] == 0:
+                continue
+            f_y = (1 - r / cut) ** 2 * (r - cut / 3) * r_ij[1] / r
+            lo, hi = sorted((x[i, 1], x[i, 1] - r_ij[1]))
+            for k in range(int(np.floor(lo / width)), int(np.floor(hi / width)) + 1):
+                overlap = min(hi, (k + 1) * width) - max(lo, k * width)
+                out[k % bins] += f_y * np.sign(r_ij[1]) * overlap / (area * width)
+    return out
+
+
+def test_the_normal_pressure_profile_is_irving_and_kirkwoods_line_distribution():
+    # warpsph.measure.normal_pressure_profile from the particles' force sums and virials against the
+    # line distribution of every pair by brute force: 150 random points, a force that changes sign
+    length, cut, bins = 1.0, 0.2, 16
+    x = np.random.default_rng(4).random((150, 2)) * length
+    force, virial = np.zeros(len(x)), np.zeros(len(x))
+    for i in range(len(x)):
+        r_ij = x[i] - x
+        r_ij -= length * np.round(r_ij / length)
+        r = np.hypot(r_ij[:, 0], r_ij[:, 1])
+        near = (r > 0) & (r < cut)
+        f_y = (1 - r[near] / cut) ** 2 * (r[near] - cut / 3) * r_ij[near, 1] / r[near]
+        force[i], virial[i] = f_y.sum(), 0.5 * np.sum(r_ij[near, 1] * f_y)
+    kinetic = np.random.default_rng(5).random(len(x))
+    measured = normal_pressure_profile(x[:, 1], kinetic + virial, virial, force, length, length, bins)
+    layer = (x[:, 1] / (length / bins)).astype(int)
+    expected = line_distribution(x, length, length, bins, cut) + np.bincount(layer, kinetic, bins) / (length / bins)
+    np.testing.assert_allclose(measured, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
+
+
+@pytest.mark.slow
+def test_the_normal_pressure_across_a_slab_at_kT_is_flat_and_not_with_the_virial_at_the_particles(tmp_path):
+    # 2D 24 x 48 at kB T / (n eps) = 0.01, 300 frames 5 steps apart after 1000 steps: sigma_KB within the
+    # slab's 5% (measured 1.000 +- 0.008) and P_N(y) within 3 standard errors of its mean in every layer
+    # (measured 2.1); each particle's virial put in its own layer instead of along its pairs' lines
+    # gives a P_N that dips at the interfaces by many standard errors
+    slab = get_scenario("slab")
+    over = thermal_slab_overrides(2, 24, 48, 300, kT_over_n_eps=0.01)
+    res = run(slab, over, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
+    r = res.results
+    print(f"\nsigma_KB / sigma = {r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}; checks: "
+          + "; ".join(f"{c.value:.3g} (bound {c.bound:g})" for c in res.checks))
+    assert all(c.passed for c in res.checks), res.checks
+    p = resolve(slab.params, over)
+    area = p["n_x"] * p["dx"]
+    with h5py.File(tmp_path / "slab.h5") as frames:
+        later = second_half(frames["particles/all/position/time"][:])
+        y = frames["particles/all/position/value"][later][..., 1]
+        stresses = frame_stresses(slab.setup(p), frames, later)
+    at_particles = [np.bincount(np.minimum((yk / p["dx"]).astype(int), p["n_y"] - 1), kinetic[:, 1] + virial[:, 1],
+                                p["n_y"]) / (area * p["dx"]) for yk, (kinetic, virial, _) in zip(y, stresses)]
+    mean, error = block_mean(np.array(at_particles))
+    deviation = np.max(np.abs(mean - mean.mean()) / error)
+    print(f"the virial at the particles: P_N(y) off its mean by up to {deviation:.1f} standard errors")
+    assert deviation > 2 * FLAT_BOUND

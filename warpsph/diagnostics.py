@@ -5,6 +5,7 @@ passes of its kernels at the current state."""
 import numpy as np
 import warp as wp
 
+from warpsph.engine import PairSums
 from warpsph.kernels.integrate import FAULT_LEFT_DOMAIN, FAULT_NAMES
 
 
@@ -34,17 +35,29 @@ class Diagnostics:
                                            "domain along a non-periodic axis")
             raise InstabilityError(f"unstable at step {step}: particle {pid}: {FAULT_NAMES[code]}")
 
+    def stress_parts(self) -> tuple:
+        """Per particle, each (count, dim): the diagonals of the kinetic stress m (v - v_bar) (v - v_bar)
+        [J], v_bar the fluid's mean velocity (its member's, in a batched ensemble), and of the virial
+        (1/2) sum_j r_ij (x) F_ij [J], and the force sum_j F_ij [N]: over the terms' pair forces F_ij
+        with a virial (pressure, pairwise) between fluid particles, all zero on solid particles."""
+        s, dim = self.state, self.model.fluid.dim
+        out = wp.zeros(s.count, dtype=PairSums, device=self.device)
+        self._launch(self.kernels.virial, neighbours=True, out=out)
+        kept = out.numpy()
+        v = s.v.numpy().astype(np.float64)[:, :dim]
+        mass = np.where(self.model.fluid.solid()[s.phase.numpy()] == 0, s.mass.numpy().astype(np.float64), 0.0)
+        member = self.member.numpy() if self.member is not None else np.zeros(s.count, dtype=np.int32)
+        momentum = np.stack([np.bincount(member, mass * v[:, a]) for a in range(dim)], axis=1)
+        v_bar = momentum / np.bincount(member, mass)[:, None]
+        kinetic = mass[:, None] * (v - v_bar[member]) ** 2
+        return kinetic, kept["virial"].astype(np.float64)[:, :dim], kept["force"].astype(np.float64)[:, :dim]
+
     def particle_stress(self) -> np.ndarray:
-        """Per fluid particle, the diagonal of m v v + (1/2) sum_j r_ij F_ij over the terms' pair forces
-        with a virial (pressure, pairwise; Irving-Kirkwood; zero on solid particles) [J]; divided by a
-        volume, a pressure."""
-        s = self.state
-        virial = wp.zeros(s.count, dtype=wp.vec3, device=self.device)
-        self._launch(self.kernels.virial, neighbours=True, out=virial)
-        v = s.v.numpy().astype(np.float64)
-        fluid = self.model.fluid.solid()[s.phase.numpy()] == 0
-        kinetic = np.where(fluid[:, None], s.mass.numpy()[:, None] * v**2, 0.0)
-        return (kinetic + virial.numpy().astype(np.float64))[:, :self.model.fluid.dim]
+        """Per fluid particle, the diagonal of the stress (Irving-Kirkwood; the seed's Hardy stress
+        T_(c) + T_(int)): the kinetic part and the virial of ``stress_parts`` [J]; divided by a volume,
+        a pressure."""
+        kinetic, virial, _ = self.stress_parts()
+        return kinetic + virial
 
     def body_forces(self) -> list | None:
         """The force [N] and torque [N m] the fluid exerts on each body (a model with a boundary), from the

@@ -48,6 +48,14 @@ CORE_SUMS = {"i": wp.int32,
              "acc": wp.vec3,  # acceleration [m/s^2]: of the pairs (pressure) in the loop; all of it at the finish
              "force": wp.vec3,  # sum of pair forces [N], divided by m_i at the end
              "virial": wp.vec3}  # diagonal of (1/2) sum_j r_ij (x) F_ij [J] (the stress pass)
+
+
+@wp.struct
+class PairSums:
+    """What the stress pass keeps of fluid particle i, over the terms' pair forces F_ij with a virial."""
+
+    virial: wp.vec3  # diagonal of (1/2) sum_j r_ij (x) F_ij [J]
+    force: wp.vec3  # sum_j F_ij [N]
 CORE_PAIR = {"j": wp.int32,
              "r_ij": wp.vec3,  # x_i - x_j, minimum image [m]
              "r": float,  # |r_ij| [m]
@@ -191,7 +199,7 @@ def make_kernels(model, module: str, search: str = "lists") -> Kernels:
                    force=neighbours("force", fluid_particles, force.begin, force.pair, force.finish, max_registers=64,
                                     index_ahead=not noise),
                    virial=neighbours("virial", fluid_particles, force.begin, virial.pair, virial.finish,
-                                     out_dtype=wp.vec3),
+                                     out_dtype=PairSums),
                    first_half=particles("first_half", sequence(first, module=module, name="first_half")),
                    second_half=particles("second_half", sequence(second, module=module, name="second_half")),
                    joined_halves=particles("joined_halves", sequence(second + first, module=module,
@@ -300,7 +308,7 @@ def force_functions(module: str, types, view, noise: bool, batched: bool, chains
 
 
 def virial_functions(module: str, virials, pair_of) -> PassFunctions:
-    """The stress pass: (1/2) sum_j r_ij (x) F_ij over the terms' pair forces with a virial."""
+    """The stress pass: (1/2) sum_j r_ij (x) F_ij and sum_j F_ij over the terms' pair forces with a virial."""
 
     @wp.func(module=module, name="virial_pair")
     def virial_pair(sums: Any, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
@@ -309,11 +317,15 @@ def virial_functions(module: str, virials, pair_of) -> PassFunctions:
             pair = fluid_view(pair_of(j, r_ij, r, constants), sums, particles, constants)
             f = wp.static(virials)(wp.vec3(0.0), pair, sums, particles, constants)
             sums.virial += 0.5 * wp.cw_mul(r_ij, f)
+            sums.force += f
         return sums
 
     @wp.func(module=module, name="virial_finish")
     def virial_finish(sums: Any, i: int, particles: Any, constants: Any, control: Any, out: Any):
-        out[i] = sums.virial
+        kept = PairSums()
+        kept.virial = sums.virial
+        kept.force = sums.force
+        out[i] = kept
 
     return PassFunctions(begin=None, pair=virial_pair, finish=virial_finish)
 

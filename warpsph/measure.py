@@ -1,6 +1,6 @@
 """Measurements on particle data (host side, numpy): of fluctuating hydrodynamics (temperature,
 normality, Fourier modes, structure factors, decay rates) and of interfaces (interface points,
-circle fits, contact angles, Laplace jumps).
+circle fits, contact angles, Laplace jumps, the normal pressure across a flat one).
 
 Fourier modes are particle sums f(k) = N^-1/2 sum_j f_j exp(-i k . x_j) over the periodic box's
 wavevectors k = 2 pi (n_x/L_x, n_y/L_y, n_z/L_z); with this normalisation a field of independent
@@ -195,6 +195,26 @@ def laplace_jump(x: np.ndarray, phase: np.ndarray, n: np.ndarray, stress: np.nda
         return float(trace[sel].sum() / (dim * np.sum(1.0 / n[sel])))
 
     return pressure(r < radius - band) - pressure(r > radius + band), radius
+
+
+def normal_pressure_profile(y, stress_nn, virial_nn, force_n, length: float, area: float, bins: int) -> np.ndarray:
+    """P_N [Pa] in ``bins`` layers of equal width across a box periodic along the normal n (y in
+    [0, length)): the Irving-Kirkwood normal pressure, each layer's kinetic part (stress_nn -
+    virial_nn: Diagnostics.stress_parts) over its volume, and the pair forces'
+    part averaged over the planes of the layer. Across a plane at y0 that part is the normal force
+    of the pairs straddling it per area (Irving and Kirkwood's line between i and j, cut by the
+    plane), which for antisymmetric pair forces is P(0) - sum_(y_i < y0) F_i,n / area (the force on
+    the particles below the plane from those above); P(0) makes its mean over y the virial's,
+    sum_i virial_nn / (area length), the integral of the line distribution."""
+    y = np.asarray(y, dtype=np.float64)
+    width = length / bins
+    layer = np.minimum((y / width).astype(int), bins - 1)
+    kinetic = np.bincount(layer, np.asarray(stress_nn) - np.asarray(virial_nn), bins) / (area * width)
+    force_n = np.asarray(force_n, dtype=np.float64)
+    below = np.concatenate([[0.0], np.cumsum(np.bincount(layer, force_n, bins))[:-1]])  # the layers under each
+    inside = np.bincount(layer, force_n * ((layer + 1) * width - y) / width, bins)  # a layer's own, plane-averaged
+    pairs = -(below + inside) / area
+    return kinetic + pairs - pairs.mean() + float(np.sum(virial_nn)) / (area * length)
 
 
 def convergence_order(ns, errors) -> float:

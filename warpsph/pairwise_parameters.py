@@ -19,6 +19,13 @@ The bulk pressure the pairwise force adds (virial, repulsive F > 0):
 p_int = n^2/(2 d) integral r F(r) d^d r = (2 pi / 3) n^2 s lambda_3 (3D), (pi / 2) n^2 s lambda_2
 (2D). (The seed's 2D slide has the opposite sign: its convention counts attraction positive.)
 
+The scale of the pair energy, for the temperature dependence of sigma (Lei et al.'s
+sigma(kB T) = sigma0 (1 - b (kB T / (n eps))^2)^2): eps = |integral U(r) d^d r| of the potential
+of a like pair (F = -dU/dr, U(h_int) = 0), by parts (S_d / d) s_aa |lambda_d|: pi s |lambda_2| (2D),
+(4 pi / 3) s |lambda_3| (3D). So n eps = 2 |p_int| / n and, with the thermal speed
+v_T = (kB T / m)^(1/2) and the capillary speed v_c = (|p_int| / rho)^(1/2) (m n = rho),
+kB T / (n eps) = v_T^2 / (2 v_c^2): the thermal speed reaches the capillary speed at 1/2.
+
 The lambda integrals are computed here by Gauss-Legendre quadrature of the device's own shape
 functions (kernels.pairwise_force), not typed in. Measurements of interfaces (contact angle, Laplace
 jump) are in warpsph.measure.
@@ -64,6 +71,7 @@ class PairwiseForces:
     s: np.ndarray  # (phases, phases), phase order (a, b, solid)
     bulk_pressure: float  # pairwise-force pressure of a bulk fluid [Pa]
     sigma: float  # surface tension it produces [N/m in 3D, N in 2D]
+    eps: float  # |integral of a like pair's potential over space| [J m^d]
 
 
 def pairwise_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid: float, h_int: float, dim: int,
@@ -86,7 +94,8 @@ def pairwise_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid: fl
                   [s_sa, s_sb, 0.0]])
     p_lam = shape_moment(shape, 3 if dim == 3 else 2, h_int)
     bulk = (2 * math.pi / 3) * n * n * s_aa * p_lam if dim == 3 else (math.pi / 2) * n * n * s_aa * p_lam
-    return PairwiseForces(s=s, bulk_pressure=bulk, sigma=sigma)
+    eps = (4 * math.pi / 3 if dim == 3 else math.pi) * s_aa * abs(p_lam)
+    return PairwiseForces(s=s, bulk_pressure=bulk, sigma=sigma, eps=eps)
 
 
 def interfacial_tension(s: np.ndarray, n: np.ndarray, h_int: float, dim: int, shape: str = "cosine") -> np.ndarray:

@@ -1,25 +1,29 @@
 """Validation studies of thermal noise at PF-SPH interfaces: the temperature beside the slab's two
-interfaces, layer by layer on both sides, in 2D and 3D."""
+interfaces, layer by layer on both sides, in 2D and 3D; the Kirkwood-Buff surface tension and the
+normal pressure across the interfaces in 3D, with both shapes, at kB T / (n eps) = 0.01; the
+surface tension against kB T / (n eps) with both shapes, and the fit of Lei et al.'s form."""
+
+import math
 
 import numpy as np
 
 from warpsph.params import resolve
 from warpsph.scenarios import get_scenario
+from warpsph.scenarios.multiphase import FLAT_BOUND, pair_energy
 from warpsph.studies.registry import register, run_case
 
 WARM_UP = 1000  # steps before the first frame: the slab starts at rest and the random stress heats it
 
 
-def thermal_slab_overrides(dim: int, n_x: int, n_y: int, frames: int, thermal_speed: float = 0.1,
-                           seed: int = 3) -> dict:
-    """The slab's overrides for kB T at ``thermal_speed`` times the capillary speed (the scene's v_max)
-    and ``frames`` frames 5 steps apart after WARM_UP steps."""
+def thermal_slab_overrides(dim: int, n_x: int, n_y: int, frames: int, kT_over_n_eps: float = 0.005, seed: int = 3,
+                           shape: str = "gaussian", warm_up: int = WARM_UP, every: int = 5) -> dict:
+    """The slab's overrides for kB T = ``kT_over_n_eps`` n eps (0.005: a thermal speed of 0.1 the
+    capillary speed) and ``frames`` frames ``every`` steps apart after ``warm_up`` steps."""
     slab = get_scenario("slab")
-    over = {"dim": dim, "n_x": n_x, "n_y": n_y, "seed": seed}
-    fluid = slab.setup(resolve(slab.params, over)).model.fluid
-    over["kT"] = fluid.rho0 * fluid.dx ** dim * (thermal_speed * fluid.v_max) ** 2
+    over = {"dim": dim, "n_x": n_x, "n_y": n_y, "seed": seed, "shape": shape}
+    over["kT"] = kT_over_n_eps * pair_energy(resolve(slab.params, over))
     dt = min(slab.setup(resolve(slab.params, over)).model.dt_limits().values())
-    over["t_out"] = ",".join(f"{(WARM_UP + 5 * k) * dt:.9g}" for k in range(1, frames + 1))
+    over["t_out"] = ",".join(f"{(warm_up + every * k) * dt:.9g}" for k in range(1, frames + 1))
     return over
 
 
@@ -61,3 +65,123 @@ def summary_interface_temperature(table: dict) -> list:
 
 
 register("interface-temperature", interface_temperature, chart_interface_temperature, 1, summary_interface_temperature)
+
+KB_BOUND = 0.05  # |sigma_KB / sigma - 1| in 3D at kB T / (n eps) <= 0.01, each shape (issue 44)
+
+
+def kirkwood_buff_3d(table: dict, device: str, log=print, n_x: int = 12, n_y: int = 36, kT_over_n_eps: float = 0.01,
+                     warm_up: int = 3000, frames: int = 200, every: int = 10):
+    """The 3D slab (n_x x n_y x n_x) at kB T = kT_over_n_eps n eps with each shape: sigma_KB / sigma and
+    the normal pressure P_N(y) in layers one spacing thick, over ``frames`` frames ``every`` steps
+    apart after ``warm_up`` steps (the cosine shape's slab settles in about 2500)."""
+    for shape in ("gaussian", "cosine"):
+        over = thermal_slab_overrides(3, n_x, n_y, frames, kT_over_n_eps, shape=shape, warm_up=warm_up, every=every)
+        r = table.setdefault("runs", {})[shape] = run_case("slab", over, device, log)
+        flat = np.abs(np.subtract(r["normal_pressure"], np.mean(r["normal_pressure"]))) / r["normal_pressure_error"]
+        log(f"kirkwood-buff-3d, {shape}: sigma_KB / sigma = {r['mean_sigma_over_prescribed']:.4f} +- "
+            f"{r['sigma_error']:.4f}, P_N(y) within {flat.max():.2f} standard errors; {r['wall_s']:.0f} s")
+
+
+def chart_kirkwood_buff_3d(tables: list, axes):
+    (ax,) = axes
+    for table in tables:
+        for shape, r in table["runs"].items():
+            profile, error = np.asarray(r["normal_pressure"]), np.asarray(r["normal_pressure_error"])
+            layers = np.arange(len(profile)) + 0.5
+            ax.errorbar(layers, profile / profile.mean(), yerr=error / profile.mean(), fmt="o-", ms=3,
+                        label=f"{table['device']}, {shape}: sigma_KB / sigma = {r['mean_sigma_over_prescribed']:.3f}")
+            n_y = len(profile)
+    for y in (n_y / 4, 3 * n_y / 4):
+        ax.axvline(y, color="0.6", ls=":")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set(xlabel="y [spacings] (interfaces dotted)", ylabel="P_N(y) / <P_N>",
+           title="3D slab at kB T / (n eps) = 0.01: normal pressure across it")
+    ax.legend(fontsize=7)
+
+
+def summary_kirkwood_buff_3d(table: dict) -> list:
+    rows = []
+    for shape, r in table["runs"].items():
+        ratio = r["kT_over_n_eps"]
+        rows.append((f"3D slab, {shape} shape, kB T / (n eps) = {ratio:.3g}: |sigma_KB / sigma - 1|",
+                     f"{abs(r['mean_sigma_over_prescribed'] - 1):.4f} (statistical error {r['sigma_error']:.4f})",
+                     f"{KB_BOUND:.0%}"))
+        flat = np.abs(np.subtract(r["normal_pressure"], np.mean(r["normal_pressure"]))) / r["normal_pressure_error"]
+        rows.append((f"3D slab, {shape} shape: largest |P_N(y) - <P_N>| / standard error over the "
+                     f"{len(flat)} layers, kinetic part included", f"{flat.max():.2f}", f"{FLAT_BOUND:g}"))
+    return rows
+
+
+register("kirkwood-buff-3d", kirkwood_buff_3d, chart_kirkwood_buff_3d, 1, summary_kirkwood_buff_3d)
+
+
+def fit_lei(x, sigma, error) -> dict:
+    """Weighted least squares of sigma(x) = sigma0 (1 - b x^2)^2 (Lei et al.; x = kB T / (n eps)):
+    linear in x^2 for sigma^(1/2) = A + B x^2 (A = sigma0^(1/2), B = -b A), with the errors of
+    sigma^(1/2); sigma0 and b with their standard errors, chi^2 per degree of freedom."""
+    x, sigma, error = (np.asarray(a, dtype=np.float64) for a in (x, sigma, error))
+    root, root_error = np.sqrt(sigma), error / (2 * np.sqrt(sigma))
+    design = np.stack([np.ones_like(x), x**2], axis=1) / root_error[:, None]
+    coef, *_ = np.linalg.lstsq(design, root / root_error, rcond=None)
+    cov = np.linalg.inv(design.T @ design)
+    a, b_coef = coef
+    b = -b_coef / a
+    grad = np.array([b_coef / a**2, -1 / a])  # d b / d (A, B)
+    chi2 = float(np.sum(((root - (a + b_coef * x**2)) / root_error) ** 2))
+    return {"sigma0": float(a**2), "sigma0_error": float(2 * a * math.sqrt(cov[0, 0])), "b": float(b),
+            "b_error": float(math.sqrt(grad @ cov @ grad)), "chi2_per_dof": chi2 / max(len(x) - 2, 1)}
+
+
+CHI2_BOUND = 2.0  # chi^2 per degree of freedom of the fit of Lei et al.'s form (issue 44)
+
+
+def surface_tension_temperature(table: dict, device: str, log=print, dim: int = 2, n_x: int = 24, n_y: int = 48,
+                                ratios: tuple = (0.005, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.175, 0.2),
+                                warm_up: int = 2000, frames: int = 600, every: int = 10):
+    """sigma_KB / sigma (the kinetic part in the stress) of the slab at kB T = x n eps for each x of
+    ``ratios``, with each shape (x = 1/2: the thermal speed at the capillary speed, refused), and the
+    fit of sigma0 (1 - b x^2)^2, sigma0 and b both fitted."""
+    for shape in ("gaussian", "cosine"):
+        runs = table.setdefault("runs", {}).setdefault(shape, [])
+        for x in ratios:
+            over = thermal_slab_overrides(dim, n_x, n_y, frames, x, shape=shape, warm_up=warm_up, every=every)
+            r = run_case("slab", over, device, log)
+            runs.append({k: r[k] for k in ("kT_over_n_eps", "mean_sigma_over_prescribed", "sigma_error", "wall_s",
+                                           "commit")})
+            log(f"surface-tension-temperature, {shape}, x = {x:g}: sigma / sigma_prescribed = "
+                f"{r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}; {r['wall_s']:.0f} s")
+        table.setdefault("fits", {})[shape] = fit_lei([r["kT_over_n_eps"] for r in runs],
+                                                      [r["mean_sigma_over_prescribed"] for r in runs],
+                                                      [r["sigma_error"] for r in runs])
+        log(f"surface-tension-temperature, {shape}: {table['fits'][shape]}")
+
+
+def chart_surface_tension_temperature(tables: list, axes):
+    (ax,) = axes
+    for table in tables:
+        for (shape, runs), marker in zip(table["runs"].items(), "os"):
+            x = np.array([r["kT_over_n_eps"] for r in runs])
+            ax.errorbar(x, [r["mean_sigma_over_prescribed"] for r in runs], yerr=[r["sigma_error"] for r in runs],
+                        fmt=marker, label=f"{table['device']}, {shape}")
+            fit = table["fits"][shape]
+            grid = np.linspace(0, x.max(), 100)
+            ax.plot(grid, fit["sigma0"] * (1 - fit["b"] * grid**2) ** 2, "-",
+                    label=f"sigma0 (1 - b x^2)^2: b = {fit['b']:.2f} +- {fit['b_error']:.2f}")
+    ax.set(xlabel="kB T / (n eps)", ylabel="sigma / sigma (prescribed, kB T = 0)",
+           title="surface tension against temperature (slab, Kirkwood-Buff)")
+    ax.legend(fontsize=7)
+
+
+def summary_surface_tension_temperature(table: dict) -> list:
+    rows = []
+    for shape, fit in table["fits"].items():
+        x = [r["kT_over_n_eps"] for r in table["runs"][shape]]
+        rows.append((f"sigma(kB T), {shape} shape, {len(x)} temperatures kB T / (n eps) = {min(x):g} ... {max(x):g}: "
+                     f"chi^2 per degree of freedom of sigma0 (1 - b x^2)^2 (b = {fit['b']:.3f} +- {fit['b_error']:.3f}, "
+                     f"sigma0 / sigma = {fit['sigma0']:.4f} +- {fit['sigma0_error']:.4f})", f"{fit['chi2_per_dof']:.2f}",
+                     f"{CHI2_BOUND:g}"))
+    return rows
+
+
+register("surface-tension-temperature", surface_tension_temperature, chart_surface_tension_temperature, 1,
+         summary_surface_tension_temperature)
