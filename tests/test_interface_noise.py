@@ -69,16 +69,39 @@ def test_the_fluid_beside_an_interface_is_at_kT_in_2d_and_not_without_the_a_b_no
     # 2D, 24 x 48, 300 frames: m <v_a^2> / kB T in the four layers on each side of the two interfaces
     # and in the bulk, each component, within 3% (measured 0.985 ... 1.026, standard errors about
     # 1%); without the a-b pairs' noise (80 frames) the first layers on either side read 0.64-0.66,
-    # the second 0.90-0.93
+    # the second 0.90-0.93. With the noise every check of the slab passes: sigma_KB within 5% (measured
+    # 0.032 off), P_N(y) within 3 standard errors of its mean in every layer (measured 2.25), which each
+    # particle's virial put in its own layer misses by many (measured 62.5)
     for a_b_noise, frames in ((True, 300), (False, 80)):
         scenario, over = thermal_slab(2, 24, 48, frames, a_b_noise)
         res = run(scenario, over, out_dir=str(tmp_path / str(a_b_noise)), device="cpu", quiet=True,
                   log=lambda *_: None)
         r = res.results
         print(f"\na-b noise {a_b_noise}: fluid a's layers {np.round(r['a_temperature'], 3).tolist()}, fluid b's "
-              f"{np.round(r['b_temperature'], 3).tolist()}, bulk {np.round(r['bulk_temperature'], 3).tolist()}")
+              f"{np.round(r['b_temperature'], 3).tolist()}, bulk {np.round(r['bulk_temperature'], 3).tolist()}; "
+              "checks: " + "; ".join(f"{c.value:.3g} (bound {c.bound:g})" for c in res.checks))
         thermal = res.checks[-1]
         assert thermal.passed == a_b_noise, thermal
+        if a_b_noise:
+            assert all(c.passed for c in res.checks), res.checks
+            assert virial_at_particles(scenario, over, tmp_path / "True" / "slab.h5") > 2 * FLAT_BOUND
+
+
+def virial_at_particles(scenario, over: dict, path) -> float:
+    """The largest |P_N(y) - <P_N>| / standard error of the slab run at ``path`` with each particle's
+    virial put in its own layer instead of along its pairs' lines (a profile that is not flat)."""
+    p = resolve(scenario.params, over)
+    area = p["n_x"] * p["dx"]
+    with h5py.File(path) as frames:
+        later = second_half(frames["particles/all/position/time"][:])
+        y = frames["particles/all/position/value"][later][..., 1]
+        stresses = frame_stresses(scenario.setup(p), frames, later)
+    layers = [np.bincount(np.minimum((yk / p["dx"]).astype(int), p["n_y"] - 1), kinetic[:, 1] + virial[:, 1],
+                          p["n_y"]) / (area * p["dx"]) for yk, (kinetic, virial, _) in zip(y, stresses)]
+    mean, error = block_mean(np.array(layers))
+    deviation = float(np.max(np.abs(mean - mean.mean()) / error))
+    print(f"the virial at the particles: P_N(y) off its mean by up to {deviation:.1f} standard errors")
+    return deviation
 
 
 def test_a_thermal_speed_at_the_capillary_speed_is_refused():
@@ -128,30 +151,3 @@ def test_the_normal_pressure_profile_is_irving_and_kirkwoods_line_distribution()
     layer = (x[:, 1] / (length / bins)).astype(int)
     expected = line_distribution(x, length, length, bins, cut) + np.bincount(layer, kinetic, bins) / (length / bins)
     np.testing.assert_allclose(measured, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
-
-
-@pytest.mark.slow
-def test_the_normal_pressure_across_a_slab_at_kT_is_flat_and_not_with_the_virial_at_the_particles(tmp_path):
-    # 2D 24 x 48 at kB T / (n eps) = 0.01, 300 frames 5 steps apart after 1000 steps: sigma_KB within the
-    # slab's 5% (measured 1.000 +- 0.008) and P_N(y) within 3 standard errors of its mean in every layer
-    # (measured 2.1); each particle's virial put in its own layer instead of along its pairs' lines
-    # gives a P_N that dips at the interfaces by many standard errors
-    slab = get_scenario("slab")
-    over = thermal_slab_overrides(2, 24, 48, 300, kT_over_n_eps=0.01)
-    res = run(slab, over, out_dir=str(tmp_path), device="cpu", quiet=True, log=lambda *_: None)
-    r = res.results
-    print(f"\nsigma_KB / sigma = {r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}; checks: "
-          + "; ".join(f"{c.value:.3g} (bound {c.bound:g})" for c in res.checks))
-    assert all(c.passed for c in res.checks), res.checks
-    p = resolve(slab.params, over)
-    area = p["n_x"] * p["dx"]
-    with h5py.File(tmp_path / "slab.h5") as frames:
-        later = second_half(frames["particles/all/position/time"][:])
-        y = frames["particles/all/position/value"][later][..., 1]
-        stresses = frame_stresses(slab.setup(p), frames, later)
-    at_particles = [np.bincount(np.minimum((yk / p["dx"]).astype(int), p["n_y"] - 1), kinetic[:, 1] + virial[:, 1],
-                                p["n_y"]) / (area * p["dx"]) for yk, (kinetic, virial, _) in zip(y, stresses)]
-    mean, error = block_mean(np.array(at_particles))
-    deviation = np.max(np.abs(mean - mean.mean()) / error)
-    print(f"the virial at the particles: P_N(y) off its mean by up to {deviation:.1f} standard errors")
-    assert deviation > 2 * FLAT_BOUND
