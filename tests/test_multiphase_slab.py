@@ -1,4 +1,6 @@
-"""PF-SPH slab: the Irving-Kirkwood stress across two flat interfaces gives the prescribed sigma."""
+"""PF-SPH slab: the Irving-Kirkwood stress across two flat interfaces gives the prescribed sigma. The
+gaussian shape's 5% is the slab's default run (tests/test_defaults.py) and, at kB T, the
+interface-temperature test's; the cosine shape's, once settled, is here."""
 
 import numpy as np
 
@@ -26,13 +28,6 @@ def slab_sigma(shape: str):
     se = np.std(samples) / np.sqrt(len(samples)) / p["sigma"]
     print(f"\n{shape}: Kirkwood-Buff sigma / prescribed = {sigma:.4f} +- {se:.4f}")
     return sigma, se
-
-
-@pytest.mark.slow
-def test_kirkwood_buff_surface_tension_gaussian_shape():
-    # the issue's 5%: measured 0.970 (h_int = 4.5 dx, 2D 24 x 48)
-    sigma, se = slab_sigma("gaussian")
-    assert abs(sigma - 1.0) < 0.05 and se < 0.01
 
 
 @pytest.mark.slow
