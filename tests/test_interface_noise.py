@@ -150,4 +150,6 @@ def test_the_normal_pressure_profile_is_irving_and_kirkwoods_line_distribution()
     measured = normal_pressure_profile(x[:, 1], kinetic + virial, virial, force, length, length, bins)
     layer = (x[:, 1] / (length / bins)).astype(int)
     expected = line_distribution(x, length, length, bins, cut) + np.bincount(layer, kinetic, bins) / (length / bins)
+    # the same float64 sums taken in another order: equal to round-off (a wrong sign, a plane's share of the
+    # layer or the offset P(0) is off by order 1)
     np.testing.assert_allclose(measured, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
