@@ -5,7 +5,10 @@ y < 0 and y > L (warpsph.geometry; no-slip by the walls term), z periodic in 3D.
 The fluid starts at rest; Poiseuille is driven by a body force F along x, Couette by the top
 wall, a body moving at v0 along x from t = 0. The result is the relative L2 error of v_x against
 the series; the check bounds it by 2% at every output and 0.75% at the steady state. The
-defaults are the Morris case, 40 across (about 10 s on one CPU core). ``thermal_channel``: the
+defaults are the Morris case, 40 across (about 10 s on one CPU core). With ``viscosity_ratio``
+mu_b / mu_a != 1 the upper half (y > L/2) is a second fluid b of the same density and nu_b =
+viscosity_ratio nu: the reference is then the layered start-up (warpsph.analytic.layered_startup,
+its steady state in closed form). ``thermal_channel``: the
 fluid at rest between the walls with the random stress at kB T; its result is the kinetic
 temperature in each of the first three particle layers next to each wall and in the bulk, with
 its statistical error; the check bounds each within 3% of kB T.
@@ -15,8 +18,8 @@ import math
 
 import numpy as np
 
-from warpsph.analytic import (couette_startup, poiseuille_startup, relative_l2, slip_couette_steady,
-                              slip_poiseuille_startup)
+from warpsph.analytic import (couette_startup, layered_startup, layered_steady, poiseuille_startup, relative_l2,
+                              slip_couette_steady, slip_poiseuille_startup)
 from warpsph.domain import Domain
 from warpsph.geometry import Body, HalfSpace
 from warpsph.kernels.smoothing import get_kernel
@@ -29,7 +32,7 @@ from warpsph.terms.common import COMMON, fluid_terms
 from warpsph.terms.random_stress import RandomStress
 from warpsph.terms.walls import Walls
 
-FLUID, WALL = 0, 1
+FLUID, WALL, UPPER = 0, 1, 2  # UPPER: fluid b, the upper layer of a two-layer channel
 
 CHANNEL = {
     **COMMON,
@@ -40,6 +43,8 @@ CHANNEL = {
     "t_out": output_times((0.0225, 0.1125, 0.225, 1.0)),
     "slip_length": Param(0.0, "m", "Navier slip length l of both walls (0: no slip, inf: free slip)", low=0.0,
                          infinite=True),
+    "viscosity_ratio": Param(1.0, "", "mu_b / mu_a: the upper half y > L/2 a fluid b of the same density and "
+                             "nu_b = viscosity_ratio nu (1: one fluid)", low=0.0, low_open=True, high=1e4),
 }
 
 POISEUILLE_PARAMS = {**CHANNEL, "force": Param(2e-4, "m/s^2", "body force along x", low=0.0, low_open=True)}
@@ -62,12 +67,20 @@ def channel_setup(p: dict, *, v_max: float, force: float, wall_speed: float, kT:
     length = p.get("n_along", 2 * layers + 2) * dx  # periodic length >= 2 r_c
     domain = Domain(lo=(0.0, -layers * dx, 0.0), hi=(length, L + layers * dx, length if dim == 3 else 0.0),
                     periodic=(True, False, dim == 3))
+    layered = p["viscosity_ratio"] != 1
+    if layered and p["slip_length"] > 0:
+        raise ParameterError(f"parameter 'viscosity_ratio' = {p['viscosity_ratio']:g} is not allowed with slip_length "
+                             f"= {p['slip_length']:g} m: the two-layer channel has no-slip walls; allowed: "
+                             "viscosity_ratio = 1, or slip_length = 0")
+    phases = (Phase("fluid"), Phase("wall", solid=True)) + ((Phase("b", nu=p["viscosity_ratio"] * p["nu"]),)
+                                                            if layered else ())
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=v_max / p["mach"], v_max=v_max,
-                  phases=(Phase("fluid"), Phase("wall", solid=True)), seed=p.get("seed", 0))
+                  phases=phases, seed=p.get("seed", 0))
     bodies = (Body("bottom", HalfSpace((0.0, 0.0, 0.0), (0.0, 1.0, 0.0)), slip=p["slip_length"]),
               Body("top", HalfSpace((0.0, L, 0.0), (0.0, -1.0, 0.0)), slip=p["slip_length"],
                    **{"velocity" if top_wall == "moves" else "slide": (wall_speed, 0.0, 0.0)}))
-    particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=WALL)
+    particles, filling = solid_and_fluid(bodies, domain, fluid, solid_phase=WALL,
+                                         fluid_phase=lambda x: np.where(layered & (x[:, 1] > L / 2), UPPER, FLUID))
     terms = fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies)]
     terms += [BodyForce(g=(force, 0.0, 0.0))] if force else []
     terms += [RandomStress(kT=kT)] if kT > 0 else []
@@ -83,7 +96,7 @@ def profile_errors(frames, reference) -> dict:
     for k, t in enumerate(times):
         if t <= 0:
             continue
-        fluid = g["species/value"][k] == FLUID
+        fluid = g["species/value"][k] != WALL
         y = g["position/value"][k][fluid, 1]
         errors.append(relative_l2(g["velocity/value"][k][fluid, 0], reference(y, t)))
     return {"time": times[times > 0], "l2_error": np.array(errors)}
@@ -94,10 +107,26 @@ def poiseuille_setup(p):
         raise ParameterError("slip_length = inf: Poiseuille flow between free-slip walls has no steady state; "
                              "allowed: a finite slip length >= 0")
     v_max = p["force"] * p["width"] ** 2 / (8 * p["nu"]) * (1 + 4 * p["slip_length"] / p["width"])
+    if p["viscosity_ratio"] != 1:
+        v_max = float(np.max(layered(p, force=p["force"], wall_speed=0.0)(np.linspace(0, p["width"], 201), math.inf)))
     return channel_setup(p, v_max=v_max, force=p["force"], wall_speed=0.0)
 
 
+def layered(p: dict, *, force: float, wall_speed: float):
+    """reference(y, t) of the two-layer channel: its start-up, or at t = inf its steady profile."""
+    nus = {"nu_a": p["nu"], "nu_b": p["viscosity_ratio"] * p["nu"], "width": p["width"]}
+
+    def reference(y, t):
+        if math.isinf(t):
+            return layered_steady(y, force=force, wall_speed=wall_speed, **nus)
+        return layered_startup(y, t, force=force, wall_speed=wall_speed, **nus)
+
+    return reference
+
+
 def poiseuille_analyse(p, frames):
+    if p["viscosity_ratio"] != 1:
+        return profile_errors(frames, layered(p, force=p["force"], wall_speed=0.0))
     if p["slip_length"] > 0:
         return profile_errors(frames, lambda y, t: slip_poiseuille_startup(y, t, force=p["force"], nu=p["nu"],
                                                                            width=p["width"], slip=p["slip_length"]))
@@ -112,17 +141,22 @@ MORRIS = "the start-up series of Morris, Fox and Zhu (1997)"
 def startup_checks(p, results, reference: str) -> list:
     """The largest relative L2 error of v_x over the outputs (bound 2%) and, without slip where
     the last output is at the steady state (t >= L^2 / nu: the slowest mode down by e^-pi^2), its
-    error (0.75%)."""
+    error (0.75%); L^2 / nu of the smaller nu of a two-layer channel."""
     t, e = results["time"], results["l2_error"]
     checks = [Check(f"largest relative L2 error of v_x at t = {', '.join(f'{x:g}' for x in t)} s", float(np.max(e)),
                     STARTUP_BOUND, reference)]
-    if p["slip_length"] == 0 and t[-1] >= p["width"] ** 2 / p["nu"]:
+    if p["slip_length"] == 0 and t[-1] >= p["width"] ** 2 / (p["nu"] * min(1.0, p["viscosity_ratio"])):
         checks.append(Check(f"relative L2 error of v_x at the steady state, t = {t[-1]:g} s", float(e[-1]),
                             STEADY_BOUND, reference))
     return checks
 
 
+LAYERED = "the two-layer start-up (finite volumes, exact in time; its steady state in closed form)"
+
+
 def poiseuille_check(p, results):
+    if p["viscosity_ratio"] != 1:
+        return startup_checks(p, results, LAYERED)
     if p["slip_length"] > 0:
         return startup_checks(p, results, f"the start-up series with Navier slip l = {p['slip_length']:g} m")
     return startup_checks(p, results, MORRIS)
@@ -135,6 +169,8 @@ def couette_setup(p):
 def couette_analyse(p, frames):
     """Against the start-up series, or with slip against the steady profile (at every output: the
     runs that check it go on to the steady state)."""
+    if p["viscosity_ratio"] != 1:
+        return profile_errors(frames, layered(p, force=0.0, wall_speed=p["wall_speed"]))
     if p["slip_length"] > 0:
         return profile_errors(frames, lambda y, t: slip_couette_steady(y, wall_speed=p["wall_speed"], width=p["width"],
                                                                        slip=p["slip_length"]))
@@ -144,6 +180,8 @@ def couette_analyse(p, frames):
 
 def couette_check(p, results):
     """With slip, the last output against the steady slip profile (the run must reach it)."""
+    if p["viscosity_ratio"] != 1:
+        return startup_checks(p, results, LAYERED)
     if p["slip_length"] > 0:
         return [Check(f"relative L2 error of v_x at t = {results['time'][-1]:g} s", float(results["l2_error"][-1]),
                       SLIP_STEADY_BOUND, f"the steady Couette profile with Navier slip l = {p['slip_length']:g} m")]
@@ -178,8 +216,9 @@ def thermal_channel_setup(p):
 
 def thermal_channel_analyse(p, frames) -> dict:
     """m <v_a^2> / kB T (per component) in layers k dx <= distance to the wall < (k + 1) dx, k < 3,
-    of each wall (``bottom``, ``top``), and in the bulk (3 dx from both), each the mean over the
-    frames after ``equilibrate`` with its block standard error."""
+    of each wall (``bottom``, ``top``), in a two-layer channel on each side of the interface at L/2
+    too (``interface_a``, ``interface_b``), and in the bulk (3 dx from them all), each the mean over
+    the frames after ``equilibrate`` with its block standard error."""
     g = frames["particles/all"]
     keep = np.arange(len(g["position/time"])) >= p["equilibrate"] * len(g["position/time"])
     x, v = g["position/value"][keep], g["velocity/value"][keep].astype(np.float64)
@@ -189,11 +228,15 @@ def thermal_channel_analyse(p, frames) -> dict:
     y = np.where(fluid[None], x[..., 1], np.nan)
     edges = np.arange(THERMAL_LAYERS + 1) * dx
     out = {}
-    for wall, distance in (("bottom", y), ("top", L - y)):
-        series = layer_temperatures(np.where(distance < L / 2, distance, np.nan), v, g["mass"][:], p["kT"], p["dim"],
-                                    edges)
-        out[f"{wall}_temperature"], out[f"{wall}_error"] = block_mean(series)
-    bulk = layer_temperatures(np.minimum(y, L - y), v, g["mass"][:], p["kT"], p["dim"], [THERMAL_LAYERS * dx, L])
+    near = {"bottom": y, "top": L - y}
+    if p["viscosity_ratio"] != 1:
+        near.update(interface_a=L / 2 - y, interface_b=y - L / 2)
+    for where, distance in near.items():
+        series = layer_temperatures(np.where((distance >= 0) & (distance < L / 2), distance, np.nan), v, g["mass"][:],
+                                    p["kT"], p["dim"], edges)
+        out[f"{where}_temperature"], out[f"{where}_error"] = block_mean(series)
+    nearest = np.min([np.abs(d) for d in near.values()], axis=0)
+    bulk = layer_temperatures(nearest, v, g["mass"][:], p["kT"], p["dim"], [THERMAL_LAYERS * dx, L])
     out["bulk_temperature"], out["bulk_error"] = block_mean(bulk)
     out["frames_used"] = int(keep.sum())
     return out
@@ -204,9 +247,11 @@ THERMAL_BOUND = 0.03  # docs/channels.md: the thermal-walls rows, 3% of kB T
 
 def thermal_channel_check(p, results):
     """Equipartition in every layer and component: m <v_a^2> = kB T."""
-    t = np.concatenate([np.ravel(results[f"{where}_temperature"]) for where in ("bottom", "top", "bulk")])
-    return [Check(f"largest |m <v_a^2> / kB T - 1| of the first {THERMAL_LAYERS} layers at each wall and of the bulk, "
-                  "each component", float(np.max(np.abs(t - 1))), THERMAL_BOUND, "equipartition, m <v_a^2> = kB T")]
+    where = [k[:-len("_temperature")] for k in results if k.endswith("_temperature")]
+    t = np.concatenate([np.ravel(results[f"{w}_temperature"]) for w in where])
+    return [Check(f"largest |m <v_a^2> / kB T - 1| of the first {THERMAL_LAYERS} layers at each wall"
+                  + (" and on each side of the interface" if "interface_a" in where else "") + " and of the bulk, each "
+                  "component", float(np.max(np.abs(t - 1))), THERMAL_BOUND, "equipartition, m <v_a^2> = kB T")]
 
 
 POISEUILLE = Scenario("poiseuille", "start-up plane Poiseuille flow (Morris et al. 1997)", POISEUILLE_PARAMS,

@@ -68,6 +68,51 @@ def couette_startup(y, t, *, wall_speed: float, nu: float, width: float, terms: 
     return v
 
 
+def layered_steady(y, *, force: float, wall_speed: float, nu_a: float, nu_b: float, width: float):
+    """Steady flow of two layers of equal density between walls at y = 0 and y = width L, fluid a
+    (nu_a) below L/2 and b (nu_b) above, driven by the body force F [m/s^2] and the top wall at U:
+    the shear stress mu du/dy = rho F (y0 - y) + tau continuous, u continuous at L/2. Poiseuille
+    (U = 0): y0 = (L/4)(nu_b + 3 nu_a)/(nu_a + nu_b), u_a = (F/nu_a)(y0 y - y^2/2),
+    u_b = (F/nu_b)[(y0 y - y^2/2) - (y0 L - L^2/2)]; Couette (F = 0): u_a = tau y / mu_a,
+    tau / rho = U / (L/(2 nu_a) + L/(2 nu_b)) [m/s]."""
+    y = np.asarray(y, dtype=np.float64)
+    L = width
+    y0 = L / 4 * (nu_b + 3 * nu_a) / (nu_a + nu_b)
+    poiseuille = np.where(y < L / 2, force / nu_a * (y0 * y - y * y / 2),
+                          force / nu_b * ((y0 * y - y * y / 2) - (y0 * L - L * L / 2)))
+    shear = wall_speed / (L / (2 * nu_a) + L / (2 * nu_b))
+    couette = np.where(y < L / 2, shear * y / nu_a, shear * L / (2 * nu_a) + shear * (y - L / 2) / nu_b)
+    return poiseuille + couette
+
+
+def layered_startup(y, t, *, force: float, wall_speed: float, nu_a: float, nu_b: float, width: float,
+                    cells: int = 1000):
+    """Start-up of the two layers of ``layered_steady`` from rest: du/dt = d/dy (nu du/dy) + F with
+    u(0) = 0, u(L) = U, by finite volumes of ``cells`` cells (a face at L/2, where the harmonic mean
+    of the two nu joins the half-cells in series: the flux continuous), solved exactly in time by the
+    eigenvectors of the symmetric operator [m/s]. Second order in the cell size
+    (tests/test_channel.py: against ``layered_steady`` and Morris's series)."""
+    L, n = width, 2 * (cells // 2)
+    d = L / n
+    centres = (np.arange(n) + 0.5) * d
+    nu = np.where(centres < L / 2, nu_a, nu_b)
+    faces = np.concatenate([[2 * nu[0]], 2 * nu[:-1] * nu[1:] / (nu[:-1] + nu[1:]), [2 * nu[-1]]]) / d ** 2
+    # the wall faces are half a cell from the first centre: their conductance 2 nu / d^2 (nu / (d/2) / d)
+    operator = np.diag(-(faces[:-1] + faces[1:])) + np.diag(faces[1:-1], 1) + np.diag(faces[1:-1], -1)
+    source = np.full(n, float(force))
+    source[-1] += faces[-1] * wall_speed
+    steady = np.linalg.solve(operator, -source)
+    rates, vectors = np.linalg.eigh(operator)
+    u = steady - vectors @ (np.exp(rates * t) * (vectors.T @ steady))
+    # the interface's own value, where the fluxes of the half-cells on either side meet, so that the
+    # profile's kink there is not smeared over a cell
+    k = n // 2
+    u_interface = (nu[k - 1] * u[k - 1] + nu[k] * u[k]) / (nu[k - 1] + nu[k])
+    grid = np.concatenate([[0.0], centres[:k], [L / 2], centres[k:], [L]])
+    values = np.concatenate([[0.0], u[:k], [u_interface], u[k:], [wall_speed]])
+    return np.interp(np.asarray(y, dtype=np.float64), grid, values)
+
+
 def relative_l2(measured, exact) -> float:
     """||measured - exact||_2 / ||exact||_2."""
     exact = np.asarray(exact, dtype=np.float64)

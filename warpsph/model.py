@@ -42,19 +42,21 @@ CORE_FIELDS = (
 
 @dataclass(frozen=True)
 class Phase:
-    """One phase: a fluid of reference density ``rho0`` [kg/m^d] (None: the fluid's), or a solid."""
+    """One phase: a fluid of reference density ``rho0`` [kg/m^d] (None: the fluid's) and kinematic
+    viscosity ``nu`` [m^2/s] (None: the viscosity term's), or a solid."""
 
     name: str
     rho0: float | None = None
     solid: bool = False
+    nu: float | None = None
 
 
 @dataclass(frozen=True)
 class Fluid:
     """What every weakly compressible SPH fluid needs (SI units).
 
-    Phases share the bulk modulus rho0 c^2 and the kinematic viscosity, so fluid phase k has sound
-    speed c (rho0 / rho0_k)^(1/2) and viscosity rho0_k nu."""
+    Phases share the bulk modulus rho0 c^2, so fluid phase k has sound speed c (rho0 / rho0_k)^(1/2),
+    and its viscosity is rho0_k nu_k (nu_k its own, or the viscosity term's nu)."""
 
     dim: int  # 2 or 3
     kernel: str  # smoothing kernel name (kernels.smoothing.KERNELS)

@@ -79,7 +79,7 @@ def navier_pair(thermal: bool):
         b1 = gamma * navier_friction_ratio(pair.wall_di, pair.wall_dj, s1)
         b2 = gamma * navier_friction_ratio(pair.wall_di, pair.wall_dj, s2)
         sums.wall_rate_t += b1 * wp.outer(t1, t1) + b2 * wp.outer(t2, t2)
-        nu = constants.walls.nu
+        nu = constants.walls.phase_nu[sums.phase_i]
         sums.wall_flow_t += (b1 * wp.dot(v_body, t1)) * t1 + (b2 * wp.dot(v_body, t2)) * t2 + gamma * (
             navier_curvature_flow(pair.wall_di, pair.wall_dj, s1, wp.dot(pair.wall_drive, t1) * t1, nu)
             + navier_curvature_flow(pair.wall_di, pair.wall_dj, s2, wp.dot(pair.wall_drive, t2) * t2, nu))

@@ -8,8 +8,12 @@ Revenga 2003; Monaghan's 2 (d + 2)): its limit is mu lap v + 2 mu grad div v, th
 symmetric stress mu (grad v + grad v^T) with a bulk viscosity mu (1 + 2 / d), so its traction and
 torque are the physical ones and angular momentum is conserved pair by pair.
 
-Phases of different density have mu_k = rho0_k nu, and a pair the harmonic mean of its two
-(Morris 2000); that is compiled in only when the densities differ. The viscosity is renormalised
+Each fluid phase has mu_k = rho0_k nu_k (nu_k its own, warpsph.model.Phase.nu, or the term's nu),
+and a pair of two phases the harmonic mean 2 mu_a mu_b / (mu_a + mu_b) (Morris 2000; Hu and Adams
+2006): across a flat interface the pair's friction is then that of two half-gaps in series, so
+the shear stress is continuous there (the mean of the two would carry the larger viscosity's
+stress into the other fluid). That is compiled in only when the phases' mu differ; a fluid-solid
+pair takes the fluid particle's mu, as does its random partner (the same gamma_ij). The viscosity is renormalised
 on the initial lattice so that the operator's Laplacian is exact there (``renormalise``): the
 seed's quadrature error C2 (Delta/h) vanishes on a lattice.
 """
@@ -37,7 +41,7 @@ class ViscosityConstants:
     nu: float  # kinematic viscosity [m^2/s]
     eta2: float  # viscous regulariser eta^2 [m^2]
     dim: float  # spatial dimension (the moment pass)
-    phase_mu: wp.array(dtype=float)  # dynamic viscosity of each phase [Pa s]
+    phase_mu: wp.array(dtype=float)  # dynamic viscosity of each phase [Pa s] (after the renormalisation)
 
 
 @cache
@@ -148,9 +152,17 @@ class Viscosity(Term):
         if not self.nu > 0:
             raise ParameterError(f"parameter 'nu' = {self.nu!r} m^2/s is not allowed: must be > 0 (leave the "
                                  "viscosity term out for an inviscid fluid)")
+        for ph in model.fluid.phases:
+            if ph.nu is not None and not (ph.nu > 0 and np.isfinite(ph.nu)):
+                raise ParameterError(f"viscosity of phase {ph.name!r}: nu = {ph.nu!r} m^2/s is not allowed: must be "
+                                     "> 0 and finite")
+
+    def phase_nu(self, model) -> np.ndarray:
+        """Kinematic viscosity of each phase [m^2/s]: its own or the term's (a solid's: the term's)."""
+        return np.array([self.nu if ph.nu is None or ph.solid else ph.nu for ph in model.fluid.phases])
 
     def dt_limits(self, model) -> dict:
-        return {"viscous": CFL_VISCOUS * model.fluid.h ** 2 / self.nu}
+        return {"viscous": CFL_VISCOUS * model.fluid.h ** 2 / float(self.phase_nu(model).max())}
 
     def constants(self, model, device):
         f = model.fluid
@@ -159,7 +171,7 @@ class Viscosity(Term):
         k.nu = self.nu
         k.eta2 = ETA2 * f.h ** 2
         k.dim = float(f.dim)
-        k.phase_mu = wp.array((f.densities() * self.nu).astype(np.float32), dtype=float, device=device)
+        k.phase_mu = wp.array((f.densities() * self.phase_nu(model)).astype(np.float32), dtype=float, device=device)
         return k
 
     def hooks(self, model) -> Hooks:
@@ -180,13 +192,15 @@ class Viscosity(Term):
         return {} if not self.renormalise else {"viscous_moment": float(np.median(results["moment"][fluid]))}
 
     def calibrate(self, k: ViscosityConstants, model, values: dict):
-        """mu = rho0 nu / moment and mu_k = rho0_k nu / moment: the viscous Laplacian is exact on the
+        """mu = rho0 nu / moment and mu_k = rho0_k nu_k / moment: the viscous Laplacian is exact on the
         initial lattice."""
         moment = values.get("viscous_moment", 1.0)
         k.mu = model.fluid.rho0 * self.nu / moment
-        k.phase_mu.assign((model.fluid.densities() * self.nu / moment).astype(np.float32))
+        k.phase_mu.assign((model.fluid.densities() * self.phase_nu(model) / moment).astype(np.float32))
 
 
 def phase_dependent(model) -> bool:
-    """Fluid phases of different density (and so of different dynamic viscosity)."""
-    return len(set(model.fluid.densities())) > 1
+    """Fluid phases of different dynamic viscosity rho0_k nu_k."""
+    fluid = model.fluid.solid() == 0
+    mu = model.fluid.densities() * model.term("viscosity").phase_nu(model)
+    return len(set(mu[fluid])) > 1

@@ -60,7 +60,7 @@ SLIDE, SPIN, CENTRE = 0, 1, 2  # rows of body_surface
 class WallConstants:
     dmin: float  # smallest fluid-wall distance used in the ghost [m]
     g: wp.vec3  # body force [m/s^2] (the hydrostatic part of the wall pressure, the ghost's curvature)
-    nu: float  # kinematic viscosity [m^2/s] (the ghost's curvature)
+    phase_nu: wp.array(dtype=float)  # kinematic viscosity of each phase [m^2/s] (the ghost's curvature)
     body_motion: wp.array2d(dtype=wp.vec3)  # rows DRIFT, END, ACCELERATION; a column per body [m/s, m/s^2]
     body_inv_slip: wp.array(dtype=float)  # per body: 1 / l, l the Navier slip length [1/m] (0: free slip)
     body_surface: wp.array2d(dtype=wp.vec3)  # rows SLIDE [m/s], SPIN [rad/s], CENTRE [m] at the step's end; a column per body
@@ -121,7 +121,8 @@ def wall_view(moving: bool, slip: bool, sliding: bool):
                 v_j = v_j + surface_velocity(constants.walls.body_surface, particles.body[j], cross, normal)
             if wp.static(not slip):
                 pair.wall_ratio = ghost_friction_ratio(d_i, d_j)
-                pair.wall_reference = wall_reference_velocity(v_j, d_i, d_j, normal, drive, constants.walls.nu)
+                pair.wall_reference = wall_reference_velocity(v_j, d_i, d_j, normal, drive,
+                                                              constants.walls.phase_nu[sums.phase_i])
             else:
                 pair.wall_n = normal
                 pair.wall_di = d_i
@@ -287,12 +288,13 @@ def velocity_for_force(i: int, particles: Any, constants: Any, control: Any):
 @dataclass(frozen=True)
 class Walls(Boundary):
     """Solids of particles (phases with ``solid``), no-slip or Navier walls; ``bodies``:
-    warpsph.geometry.Body, indexed by the particles' ``body`` field. Its inputs: the body force g
-    and the viscosity nu (the ghost's curvature), and the random stress's kT (the friction's noise)."""
+    warpsph.geometry.Body, indexed by the particles' ``body`` field. Its inputs: the body force g and
+    the random stress's kT (the friction's noise); each phase's nu from the viscosity term
+    (Viscosity.phase_nu: the ghost's curvature)."""
 
     name = "walls"
     requires = ("viscosity",)
-    inputs = {"g": "body_force.g", "nu": "viscosity.nu", "kT": "random_stress.kT", "central": "viscosity.central"}
+    inputs = {"g": "body_force.g", "kT": "random_stress.kT", "central": "viscosity.central"}
     FIELDS = (Field("wall_normal", wp.vec3, "", "a solid particle's unit outward normal (into the fluid)"),
               Field("wall_cap", wp.vec2, "", "the factors (at most 1) the rate caps put on a fluid particle's wall "
                     "friction in the last force pass, normal and tangential (Solver.body_forces)", primary=False),
@@ -337,7 +339,7 @@ class Walls(Boundary):
         inputs = model.inputs(self)
         k.dmin = WALL_DMIN * model.fluid.dx
         k.g = wp.vec3(*(inputs["g"] if inputs["g"] is not None else (0.0, 0.0, 0.0)))
-        k.nu = inputs["nu"]
+        k.phase_nu = wp.array(model.term("viscosity").phase_nu(model).astype(np.float32), dtype=float, device=device)
         k.kT = inputs["kT"] or 0.0
         k.body_motion = wp.zeros((3, max(len(self.bodies), 1)), dtype=wp.vec3, device=device)
         k.body_inv_slip = wp.array([inverse_slip(b.slip) for b in self.bodies] or [0.0], dtype=float, device=device)
