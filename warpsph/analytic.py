@@ -1,5 +1,7 @@
 """Analytic references the validations compare against (see ../shared/REFERENCES.md)."""
 
+from functools import cache
+
 import numpy as np
 
 
@@ -92,25 +94,32 @@ def layered_startup(y, t, *, force: float, wall_speed: float, nu_a: float, nu_b:
     of the two nu joins the half-cells in series: the flux continuous), solved exactly in time by the
     eigenvectors of the symmetric operator [m/s]. Second order in the cell size
     (tests/test_channel.py: against ``layered_steady`` and Morris's series)."""
-    L, n = width, 2 * (cells // 2)
-    d = L / n
-    centres = (np.arange(n) + 0.5) * d
-    nu = np.where(centres < L / 2, nu_a, nu_b)
-    faces = np.concatenate([[2 * nu[0]], 2 * nu[:-1] * nu[1:] / (nu[:-1] + nu[1:]), [2 * nu[-1]]]) / d ** 2
-    # the wall faces are half a cell from the first centre: their conductance 2 nu / d^2 (nu / (d/2) / d)
-    operator = np.diag(-(faces[:-1] + faces[1:])) + np.diag(faces[1:-1], 1) + np.diag(faces[1:-1], -1)
-    source = np.full(n, float(force))
+    centres, nu, faces, rates, vectors = layered_modes(nu_a, nu_b, width, 2 * (cells // 2))
+    source = np.full(len(centres), float(force))
     source[-1] += faces[-1] * wall_speed
-    steady = np.linalg.solve(operator, -source)
-    rates, vectors = np.linalg.eigh(operator)
+    steady = -vectors @ ((vectors.T @ source) / rates)
     u = steady - vectors @ (np.exp(rates * t) * (vectors.T @ steady))
     # the interface's own value, where the fluxes of the half-cells on either side meet, so that the
     # profile's kink there is not smeared over a cell
-    k = n // 2
+    k = len(centres) // 2
     u_interface = (nu[k - 1] * u[k - 1] + nu[k] * u[k]) / (nu[k - 1] + nu[k])
-    grid = np.concatenate([[0.0], centres[:k], [L / 2], centres[k:], [L]])
+    grid = np.concatenate([[0.0], centres[:k], [width / 2], centres[k:], [width]])
     values = np.concatenate([[0.0], u[:k], [u_interface], u[k:], [wall_speed]])
     return np.interp(np.asarray(y, dtype=np.float64), grid, values)
+
+
+@cache
+def layered_modes(nu_a: float, nu_b: float, width: float, cells: int) -> tuple:
+    """The finite-volume operator of ``layered_startup``: cell centres [m], nu of each cell, the face
+    conductances nu / d^2 [1/s] (the walls' half a cell from the first centre: 2 nu / d^2), and the
+    operator's eigenvalues [1/s] and eigenvectors."""
+    d = width / cells
+    centres = (np.arange(cells) + 0.5) * d
+    nu = np.where(centres < width / 2, nu_a, nu_b)
+    faces = np.concatenate([[2 * nu[0]], 2 * nu[:-1] * nu[1:] / (nu[:-1] + nu[1:]), [2 * nu[-1]]]) / d ** 2
+    operator = np.diag(-(faces[:-1] + faces[1:])) + np.diag(faces[1:-1], 1) + np.diag(faces[1:-1], -1)
+    rates, vectors = np.linalg.eigh(operator)
+    return centres, nu, faces, rates, vectors
 
 
 def relative_l2(measured, exact) -> float:
