@@ -122,6 +122,48 @@ def layered_modes(nu_a: float, nu_b: float, width: float, cells: int) -> tuple:
     return centres, nu, faces, rates, vectors
 
 
+def rayleigh_taylor_determinant(n: float, k: float, *, rho_lower: float, rho_upper: float, nu_lower: float,
+                                nu_upper: float, g: float, sigma: float = 0.0) -> float:
+    """The 4 x 4 interface determinant of a mode exp(i k x + n t) of two semi-infinite viscous fluids,
+    the lower (z < 0) and the upper, under gravity g along -z with surface tension sigma
+    (Chandrasekhar 1961): in each fluid w = A exp(-+k z) + B exp(-+q z), q = (k^2 + n / nu)^(1/2),
+    decaying away from the interface; at z = 0 w, dw/dz (the tangential velocity) and the tangential
+    stress mu (d^2/dz^2 + k^2) w are continuous, and the normal stress jumps by the weight of the
+    displaced fluid and the tension, zeta = w / n, the pressure p = [mu (D^2 - k^2) - rho n] Dw / k^2."""
+    mu1, mu2 = rho_lower * nu_lower, rho_upper * nu_upper
+    q1, q2 = np.sqrt(k * k + n / nu_lower), np.sqrt(k * k + n / nu_upper)
+    weight = ((rho_upper - rho_lower) * g - sigma * k * k) / n
+    # unknowns (A_lower, B_lower, A_upper, B_upper)
+    m = np.array([[1.0, 1.0, -1.0, -1.0],
+                  [k, q1, k, q2],
+                  [2 * k * k * mu1, (q1 * q1 + k * k) * mu1, -2 * k * k * mu2, -(q2 * q2 + k * k) * mu2],
+                  [weight - rho_lower * n / k - 2 * mu1 * k, weight - 2 * mu1 * q1, -rho_upper * n / k - 2 * mu2 * k,
+                   -2 * mu2 * q2]])
+    return float(np.linalg.det(m))
+
+
+def rayleigh_taylor_rate(k: float, *, rho_lower: float, rho_upper: float, nu_lower: float, nu_upper: float, g: float,
+                         sigma: float = 0.0) -> float:
+    """The growth rate n [1/s] of the mode of wavenumber k [1/m] (``rayleigh_taylor_determinant``):
+    its largest root below the inviscid rate (A g k - sigma k^3 / (rho_lower + rho_upper))^(1/2), by
+    a scan and bisection; 0 where the inviscid rate is not real (the mode does not grow)."""
+    inviscid2 = ((rho_upper - rho_lower) * g * k - sigma * k ** 3) / (rho_lower + rho_upper)
+    if inviscid2 <= 0:
+        return 0.0
+    params = {"rho_lower": rho_lower, "rho_upper": rho_upper, "nu_lower": nu_lower, "nu_upper": nu_upper, "g": g,
+              "sigma": sigma}
+    grid = np.geomspace(np.sqrt(inviscid2) * (1 + 1e-9), np.sqrt(inviscid2) * 1e-9, 800)
+    values = [rayleigh_taylor_determinant(n, k, **params) for n in grid]
+    for hi, lo, f_hi, f_lo in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
+        if np.sign(f_hi) != np.sign(f_lo):
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                f_mid = rayleigh_taylor_determinant(mid, k, **params)
+                lo, hi, f_lo = (mid, hi, f_mid) if np.sign(f_mid) == np.sign(f_lo) else (lo, mid, f_lo)
+            return 0.5 * (lo + hi)
+    raise ValueError(f"no growth rate found below the inviscid one at k = {k:g} 1/m")
+
+
 def relative_l2(measured, exact) -> float:
     """||measured - exact||_2 / ||exact||_2."""
     exact = np.asarray(exact, dtype=np.float64)
