@@ -19,7 +19,7 @@ def test_the_viscous_growth_rate_is_the_published_root(nu, wavelength, rate):
 
 def test_the_growth_rate_tends_to_the_inviscid_one_and_tension_stops_it_beyond_k_c():
     k, sigma = 2 * math.pi / 0.1, 1e-3  # k_c = (Delta rho g / sigma)^(1/2) = 140 1/m
-    for nu in (1e-7, 1e-8):
+    for nu in (1e-9, 1e-10):  # the viscous correction goes as nu^(1/2): 0.2% at 1e-7
         n = rayleigh_taylor_rate(k, nu_lower=nu, nu_upper=nu, sigma=sigma, **ATWOOD_HALF)
         assert n == pytest.approx(math.sqrt((0.5 * 9.81 * k) - sigma * k ** 3 / 4), rel=1e-3)
     k_c = math.sqrt(2 * 9.81 / sigma)
