@@ -84,6 +84,7 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
     h_int = p["h_int_over_dx"] * dx
     forces = pairwise_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=h_int, dim=dim,
                                 shape=p["shape"])
+    tension = p["sigma"] > 0  # without it (Rayleigh-Taylor without tension) no pairwise force
     # the capillary velocity sqrt(|p_int| / rho) of the lighter fluid bounds the flow speed, or the
     # gravity wave speed sqrt(g H) across the walls; Mach from the common parameter. A particle's own
     # speed reaches 4 thermal speeds (kB T / m)^(1/2), which the neighbour lists' schedule must cover
@@ -99,7 +100,8 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
                   sound_speed=flow / p["mach"], v_max=max(flow, 4 * thermal),
                   phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
-    terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
+    if tension:
+        terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
         terms.append(RandomStress(kT=p["kT"]))
     if walls:
