@@ -4,9 +4,8 @@ analytical solutions).
 
 Fluid a (rho0, below) and fluid b (density_ratio rho0 > rho0, above) each fill ``depth``
 wavelengths, each particle at its hydrostatic density (``layers``). One mode of wavelength L = n_x
-dx starts with the potential flow of the inviscid eigenmode, v_y = w0 cos(k x) exp(-k |y - y_i|)
-(u along x to keep it divergence-free), w0 = n a0 with k a0 = ``ka0``; the viscous eigenmode
-grows out of it. Its amplitude is the fluid's v_y Fourier mode V(t) = (2 / N) sum_i v_y,i cos(k x_i)
+dx starts with the velocity of the viscous eigenmode (warpsph.analytic.rayleigh_taylor_mode),
+v_y = w0 w(y - y_i) cos(k x), w0 = n a0 with k a0 = ``ka0``. Its amplitude is the fluid's v_y Fourier mode V(t) = (2 / N) sum_i v_y,i cos(k x_i)
 and the interface's displacement a(t) = a0 + int V dt; the growth rate is the slope of log V over
 the frames with 2 a0 <= a <= 0.1 / k (the linear phase, past the start), against the root of the
 4 x 4 interface determinant (warpsph.analytic.rayleigh_taylor_rate). With ``k_over_kc`` > 0 the
@@ -18,7 +17,7 @@ import math
 
 import numpy as np
 
-from warpsph.analytic import rayleigh_taylor_rate
+from warpsph.analytic import rayleigh_taylor_mode, rayleigh_taylor_rate
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario
 from warpsph.scenarios.multiphase import FLUID_A, FLUID_B, WALLS, layers_setup
@@ -61,10 +60,12 @@ def rayleigh_taylor_setup(p: dict):
     x, fluid = s.particles["x"], s.particles["phase"] != 2
     y_i = height * p["dx"] / 2
     w0 = growth * p["ka0"] / k
-    decay = np.exp(-k * np.abs(x[:, 1] - y_i))
+    w, dw_over_k = rayleigh_taylor_mode(x[fluid, 1] - y_i, growth, k, rho_lower=p["rho0"],
+                                        rho_upper=p["rho0"] * p["density_ratio"], nu_lower=p["nu"], nu_upper=p["nu"],
+                                        g=p["gravity"], sigma=tension(p) if n_ref > 0 else 0.0)
     v = s.particles["v"]
-    v[fluid, 1] = w0 * np.cos(k * x[fluid, 0]) * decay[fluid]
-    v[fluid, 0] = np.sign(x[fluid, 1] - y_i) * w0 * np.sin(k * x[fluid, 0]) * decay[fluid]
+    v[fluid, 1] = w0 * w * np.cos(k * x[fluid, 0])
+    v[fluid, 0] = -w0 * dw_over_k * np.sin(k * x[fluid, 0])
     # e-folds of the rate that take k a from ka0 past LINEAR (of the tension-free rate where the mode does not grow)
     end = 2.5 * math.log(LINEAR / p["ka0"]) / growth
     s.t_out = tuple(end * (np.arange(p["frames"]) + 1) / p["frames"])

@@ -130,6 +130,13 @@ def rayleigh_taylor_determinant(n: float, k: float, *, rho_lower: float, rho_upp
     decaying away from the interface; at z = 0 w, dw/dz (the tangential velocity) and the tangential
     stress mu (d^2/dz^2 + k^2) w are continuous, and the normal stress jumps by the weight of the
     displaced fluid and the tension, zeta = w / n, the pressure p = [mu (D^2 - k^2) - rho n] Dw / k^2."""
+    return float(np.linalg.det(rayleigh_taylor_matrix(n, k, rho_lower=rho_lower, rho_upper=rho_upper,
+                                                      nu_lower=nu_lower, nu_upper=nu_upper, g=g, sigma=sigma)))
+
+
+def rayleigh_taylor_matrix(n: float, k: float, *, rho_lower: float, rho_upper: float, nu_lower: float,
+                           nu_upper: float, g: float, sigma: float = 0.0) -> np.ndarray:
+    """The matrix of ``rayleigh_taylor_determinant`` acting on (A_lower, B_lower, A_upper, B_upper)."""
     mu1, mu2 = rho_lower * nu_lower, rho_upper * nu_upper
     q1, q2 = np.sqrt(k * k + n / nu_lower), np.sqrt(k * k + n / nu_upper)
     weight = ((rho_upper - rho_lower) * g - sigma * k * k) / n
@@ -139,7 +146,24 @@ def rayleigh_taylor_determinant(n: float, k: float, *, rho_lower: float, rho_upp
                   [2 * k * k * mu1, (q1 * q1 + k * k) * mu1, -2 * k * k * mu2, -(q2 * q2 + k * k) * mu2],
                   [weight - rho_lower * n / k - 2 * mu1 * k, weight - 2 * mu1 * q1, -rho_upper * n / k - 2 * mu2 * k,
                    -2 * mu2 * q2]])
-    return float(np.linalg.det(m))
+    return m
+
+
+def rayleigh_taylor_mode(y, n: float, k: float, *, rho_lower: float, rho_upper: float, nu_lower: float,
+                         nu_upper: float, g: float, sigma: float = 0.0) -> tuple:
+    """(w, Dw / k) at heights y [m] above the interface of the eigenmode of growth rate n (a root of
+    the determinant), w(0) = 1: v_y = w cos(k x), v_x = -(Dw / k) sin(k x) (divergence-free)."""
+    params = {"rho_lower": rho_lower, "rho_upper": rho_upper, "nu_lower": nu_lower, "nu_upper": nu_upper, "g": g,
+              "sigma": sigma}
+    a1, b1, a2, b2 = np.linalg.svd(rayleigh_taylor_matrix(n, k, **params))[2][-1]
+    q1, q2 = np.sqrt(k * k + n / nu_lower), np.sqrt(k * k + n / nu_upper)
+    y = np.asarray(y, dtype=np.float64)
+    lower, upper = np.minimum(y, 0.0), np.maximum(y, 0.0)
+    w = np.where(y < 0, a1 * np.exp(k * lower) + b1 * np.exp(q1 * lower), a2 * np.exp(-k * upper) + b2 * np.exp(-q2 * upper))
+    dw = np.where(y < 0, k * a1 * np.exp(k * lower) + q1 * b1 * np.exp(q1 * lower),
+                  -k * a2 * np.exp(-k * upper) - q2 * b2 * np.exp(-q2 * upper))
+    scale = a1 + b1
+    return w / scale, dw / (k * scale)
 
 
 def rayleigh_taylor_rate(k: float, *, rho_lower: float, rho_upper: float, nu_lower: float, nu_upper: float, g: float,
