@@ -75,7 +75,7 @@ THERMAL_LAYERS = 4  # layers one spacing thick on each side of an interface with
 THERMAL_BOUND = 0.03  # m <v_a^2> / kB T within 3% in every layer and the bulk (issue 44)
 
 
-def two_fluids(p: dict, *, walls: bool = False) -> Model:
+def two_fluids(p: dict, *, walls: bool = False, nu_b: float | None = None) -> Model:
     """Fluids a and b (and a solid phase) with pairwise forces from sigma and theta0; the equation of
     state's background pressure cancels the pairwise force's bulk pressure, so the initial lattice
     starts near equilibrium; the random stress where the scenario has kT > 0."""
@@ -98,7 +98,7 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
                              f"hold); allowed: kT < {flow ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=flow / p["mach"], v_max=max(flow, 4 * thermal),
-                  phases=(Phase("a"), Phase("b", rho0=rho_b), Phase("solid", solid=True)), seed=p["seed"])
+                  phases=(Phase("a"), Phase("b", rho0=rho_b, nu=nu_b), Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
     if tension:
         terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
@@ -321,7 +321,8 @@ def layers_setup(p: dict) -> Setup:
     the layers start at rest in equilibrium."""
     height, interface = p["n_y"] * p["dx"], p["fraction"] * p["n_y"] * p["dx"]
     rho_a, rho_b, g = p["rho0"], p["rho0"] * p["density_ratio"], p["gravity"]
-    s = between_walls(p, two_fluids(p, walls=True), lambda x: np.where(x[:, 1] < interface, FLUID_A, FLUID_B))
+    s = between_walls(p, two_fluids(p, walls=True, nu_b=p.get("nu_b")),
+                      lambda x: np.where(x[:, 1] < interface, FLUID_A, FLUID_B))
     y, phase = s.particles["x"][:, 1], s.particles["phase"]
     pressure = g * np.where(y < interface, rho_b * (height - interface) + rho_a * (interface - y), rho_b * (height - y))
     rho0 = s.model.fluid.densities()[phase]

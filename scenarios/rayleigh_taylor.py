@@ -4,13 +4,19 @@ analytical solutions).
 
 Fluid a (rho0, below) and fluid b (density_ratio rho0 > rho0, above) each fill ``depth``
 wavelengths, each particle at its hydrostatic density (``layers``). One mode of wavelength L = n_x
-dx starts with the velocity of the viscous eigenmode (warpsph.analytic.rayleigh_taylor_mode),
-v_y = w0 w(y - y_i) cos(k x), w0 = n a0 with k a0 = ``ka0``. Its amplitude is the fluid's v_y Fourier mode V(t) = (2 / N) sum_i v_y,i cos(k x_i)
-and the interface's displacement a(t) = a0 + int V dt; the growth rate is the slope of log V over
-the frames with 2 a0 <= a <= 0.1 / k (the linear phase, past the start), against the root of the
+dx starts as the viscous eigenmode (warpsph.analytic.rayleigh_taylor_mode) of interface amplitude
+a0, k a0 = ``ka0``: every particle displaced by xi = a0 (-(Dw / k) sin(k x), w cos(k x)) and moving
+at n xi. The interface's amplitude a(t) is the mean of the Fourier modes (2 / N) sum (y_i - y_row) cos(k x_i)
+of the two rows of particles beside it, followed as they move; the growth rate is the
+slope of log a over the frames with 2 a0 <= a <= 0.1 / k (the linear phase), against the root of the
 4 x 4 interface determinant (warpsph.analytic.rayleigh_taylor_rate). With ``k_over_kc`` > 0 the
 PF-SPH surface tension sigma = Delta rho g (k_over_kc / k)^2, k_c = (Delta rho g / sigma)^(1/2): at
 k > k_c the mode does not grow.
+
+The smoothing length is 2 dx (the multiphase scenes' 1.5 dx elsewhere): under the hydrostatic
+pressure the square lattice's rows slide past each other more easily than viscosity alone allows
+at h = 1.5 dx, which at nu = 1e-2 m^2/s grows the mode 26% too fast at 32 and 64 particles per
+wavelength alike (an error of the quadrature, O(Delta / h), not of the resolution), and 2.5% at 2 dx.
 """
 
 import math
@@ -37,7 +43,23 @@ def tension(p: dict) -> float:
 def exact_rate(p: dict) -> float:
     """The growth rate [1/s] of the viscous interface determinant."""
     return rayleigh_taylor_rate(wavenumber(p), rho_lower=p["rho0"], rho_upper=p["rho0"] * p["density_ratio"],
-                                nu_lower=p["nu"], nu_upper=p["nu"], g=p["gravity"], sigma=tension(p))
+                                nu_lower=p["nu"], nu_upper=p["viscosity_ratio"] * p["nu"], g=p["gravity"], sigma=tension(p))
+
+
+def seed_rate(p: dict) -> float:
+    """The exact rate [1/s], or without the tension where the mode does not grow: that of the seed."""
+    n = exact_rate(p)
+    return n if n > 0 else exact_rate({**p, "k_over_kc": 0.0})
+
+
+def mode_displacement(p: dict, x: np.ndarray) -> np.ndarray:
+    """xi / a0 (x, y) at positions x [m] (N x 2) of the seed's eigenmode, a = a0 at the interface."""
+    k, n = wavenumber(p), seed_rate(p)
+    w, dw_over_k = rayleigh_taylor_mode(x[:, 1] - p["depth"] * p["n_x"] * p["dx"], n, k, rho_lower=p["rho0"],
+                                        rho_upper=p["rho0"] * p["density_ratio"], nu_lower=p["nu"],
+                                        nu_upper=p["viscosity_ratio"] * p["nu"], g=p["gravity"],
+                                        sigma=tension(p) if exact_rate(p) > 0 else 0.0)
+    return np.stack([-dw_over_k * np.sin(k * x[:, 0]), w * np.cos(k * x[:, 0])], axis=1)
 
 
 def rayleigh_taylor_setup(p: dict):
@@ -50,43 +72,41 @@ def rayleigh_taylor_setup(p: dict):
     if p["depth"] < 1:
         raise ParameterError(f"parameter 'depth' = {p['depth']:g} is not allowed: each layer at least a wavelength "
                              "deep (the walls then slow the mode by less than exp(-2 pi)); allowed: depth >= 1")
-    k, n_ref = wavenumber(p), exact_rate(p)
     height = 2 * p["depth"] * p["n_x"]
-    s = layers_setup({**p, "n_y": height, "sigma": tension(p), "fraction": 0.5, "kT": 0.0, "seed": 0, "theta0": 90.0,
+    s = layers_setup({**p, "n_y": height, "nu_b": p["viscosity_ratio"] * p["nu"], "sigma": tension(p), "fraction": 0.5, "kT": 0.0, "seed": 0, "theta0": 90.0,
                       "slip_length": 0.0, "t_out": (1.0,)})  # t_out: set below
-    growth = n_ref if n_ref > 0 else rayleigh_taylor_rate(k, rho_lower=p["rho0"],
-                                                         rho_upper=p["rho0"] * p["density_ratio"], nu_lower=p["nu"],
-                                                         nu_upper=p["nu"], g=p["gravity"])
     x, fluid = s.particles["x"], s.particles["phase"] != 2
-    y_i = height * p["dx"] / 2
-    w0 = growth * p["ka0"] / k
-    w, dw_over_k = rayleigh_taylor_mode(x[fluid, 1] - y_i, growth, k, rho_lower=p["rho0"],
-                                        rho_upper=p["rho0"] * p["density_ratio"], nu_lower=p["nu"], nu_upper=p["nu"],
-                                        g=p["gravity"], sigma=tension(p) if n_ref > 0 else 0.0)
-    v = s.particles["v"]
-    v[fluid, 1] = w0 * w * np.cos(k * x[fluid, 0])
-    v[fluid, 0] = -w0 * dw_over_k * np.sin(k * x[fluid, 0])
-    # e-folds of the rate that take k a from ka0 past LINEAR (of the tension-free rate where the mode does not grow)
-    end = 2.5 * math.log(LINEAR / p["ka0"]) / growth
+    xi = p["ka0"] / wavenumber(p) * mode_displacement(p, x[fluid, :2])
+    x[fluid, :2] += xi
+    s.particles["v"][fluid, :2] = seed_rate(p) * xi
+    # e-folds of the rate that take k a from ka0 to ka_end (of the tension-free rate where the mode does not grow)
+    end = math.log(p["ka_end"] / p["ka0"]) / seed_rate(p)
     s.t_out = tuple(end * (np.arange(p["frames"]) + 1) / p["frames"])
     return s
 
 
 def rayleigh_taylor_analyse(p, frames) -> dict:
-    """V(t) and a(t) at each frame, the fitted rate over the linear phase and the exact one [1/s]."""
+    """The interface's amplitude a(t) [m], the fluid's displacement projected on the eigenmode, at each
+    frame; the rate [1/s] fitted to log a over the linear phase, and the exact one."""
     g = frames["particles/all"]
     times = g["position/time"][:]
-    k = wavenumber(p)
-    modes = []
-    for x, v, phase in zip(g["position/value"], g["velocity/value"], g["species/value"]):
-        fluid = (phase == FLUID_A) | (phase == FLUID_B)
-        modes.append(2 * np.mean(v[fluid, 1] * np.cos(k * x[fluid, 0])))
-    modes = np.array(modes)
-    amplitude = p["ka0"] / k + np.concatenate([[0.0], np.cumsum(0.5 * (modes[1:] + modes[:-1]) * np.diff(times))])
-    linear = (amplitude >= 2 * p["ka0"] / k) & (amplitude <= LINEAR / k) & (modes > 0)
-    rate = float(np.polyfit(times[linear], np.log(modes[linear]), 1)[0]) if linear.sum() >= 4 else math.nan
-    return {"time": times, "mode": modes, "amplitude": amplitude, "fitted_frames": int(linear.sum()),
-            "rate": rate, "exact_rate": exact_rate(p)}
+    k, side = wavenumber(p), p["n_x"] * p["dx"]
+    phase = g["species/value"][0]
+    fluid = (phase == FLUID_A) | (phase == FLUID_B)
+    x0 = g["position/value"][0][fluid, :2].astype(np.float64)
+    shape = mode_displacement(p, x0)  # xi / a0 at each fluid particle
+    norm = np.sum(shape * shape)
+    amplitude = []
+    for x in g["position/value"]:
+        d = x[fluid, :2] - x0
+        d[:, 0] -= side * np.round(d[:, 0] / side)  # the periodic x: the nearest image
+        amplitude.append(p["ka0"] / k + np.sum(d * shape) / norm)
+    amplitude = np.array(amplitude)
+    linear = (amplitude >= 2 * p["ka0"] / k) & (amplitude <= LINEAR / k)
+    linear &= np.cumsum(~linear & (amplitude > LINEAR / k)) == 0  # up to the first frame beyond
+    rate = float(np.polyfit(times[linear], np.log(amplitude[linear]), 1)[0]) if linear.sum() >= 4 else math.nan
+    return {"time": times, "amplitude": amplitude, "fitted_frames": int(linear.sum()), "rate": rate,
+            "exact_rate": exact_rate(p)}
 
 
 RATE_BOUND = 0.10  # the issue's 10% of the exact viscous root
@@ -95,7 +115,7 @@ RATE_BOUND = 0.10  # the issue's 10% of the exact viscous root
 def rayleigh_taylor_check(p, results):
     exact = results["exact_rate"]
     if exact > 0:
-        return [Check(f"|n / n_exact - 1|, n the slope of log V over the {results['fitted_frames']} frames of "
+        return [Check(f"|n / n_exact - 1|, n the slope of log a over the {results['fitted_frames']} frames of "
                       f"{2 * p['ka0']:g} <= k a <= {LINEAR:g} (n_exact = {exact:.4g} 1/s)",
                       abs(results["rate"] / exact - 1), RATE_BOUND,
                       "the viscous dispersion relation's root (Chandrasekhar 1961)")]
@@ -105,16 +125,22 @@ def rayleigh_taylor_check(p, results):
 
 
 PARAMS = {**{k: v for k, v in WALLS.items() if k not in ("t_out", "n_y", "sigma", "kT", "seed", "theta0", "slip_length")},
+          "h_over_dx": Param(2.0, "", "smoothing length / particle spacing (2: see the module's docstring)", low=0.8,
+                             high=3.0),
           "n_x": Param(32, "", "particles per wavelength (along x, and z in 3D)", low=8, high=4096),
           "dx": Param(0.1 / 32, "m", "particle spacing (the default: a wavelength of 0.1 m)", low=0.0, low_open=True),
           "rho0": Param(1.0, "kg/m^3", "density of the lower fluid a", low=0.0, low_open=True),
           "density_ratio": Param(3.0, "", "density of the upper fluid b / that of a (> 1)", low=1e-3, high=1e3),
           "gravity": Param(9.81, "m/s^2", "gravity along -y", low=0.0, low_open=True),
           "nu": Param(1e-3, "m^2/s", "kinematic viscosity of both fluids", low=0.0, low_open=True),
+          "viscosity_ratio": Param(1.0, "", "nu_b / nu_a, the kinematic viscosities (1: equal)", low=0.0,
+                                   low_open=True, high=1e4),
           "depth": Param(1.0, "", "depth of each layer in wavelengths", low=0.0, low_open=True),
           "ka0": Param(0.01, "", "k a0 of the starting mode", low=0.0, low_open=True),
           "k_over_kc": Param(0.0, "", "k / k_c of the PF-SPH surface tension (0: none)", low=0.0),
-          "frames": Param(60, "", "frames stored to the end of the linear phase", low=8, high=100000)}
+          "ka_end": Param(0.5, "", "k a at the end of the run, in e-folds of the exact rate (the linear phase "
+                          f"ends at {LINEAR:g})", low=LINEAR),
+          "frames": Param(60, "", "frames stored", low=8, high=100000)}
 RAYLEIGH_TAYLOR = Scenario("rayleigh_taylor", "heavy fluid over light: one mode's growth against the viscous "
                            "dispersion relation", PARAMS, rayleigh_taylor_setup, rayleigh_taylor_analyse,
                            rayleigh_taylor_check)
