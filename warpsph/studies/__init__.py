@@ -21,4 +21,4 @@ from warpsph.studies.registry import (STUDIES, Study, draw, json_files, keyword_
                                       read_run, register, run_case, run_name, run_study, study_parameters,
                                       study_value, write_json)
 from warpsph.studies import (channels, defaults, diffusion, fluctuations, interfaces, motion, multiphase,  # noqa: F401
-                             porous, slip, taylor_green)  # (they register)
+                             porous, slip, taylor_green, viscosity)  # (they register)
