@@ -13,12 +13,15 @@ slope of log a over the frames with 2 a0 <= a <= 0.1 / k (the linear phase), aga
 PF-SPH surface tension sigma = Delta rho g (k_over_kc / k)^2, k_c = (Delta rho g / sigma)^(1/2): at
 k > k_c the mode does not grow.
 
-The smoothing length is 2 dx (the multiphase scenes' 1.5 dx elsewhere): under the hydrostatic
-pressure the square lattice's rows slide past each other more easily than viscosity alone allows
-at h = 1.5 dx, which at nu = 1e-2 m^2/s grows the mode 26% too fast at 32 and 64 particles per
-wavelength alike (an error of the quadrature, O(Delta / h), not of the resolution), and 2.5% at 2 dx.
+The viscous form is the central one, whose stress is the symmetric mu (grad v + grad v^T): across the
+interface, where mu jumps threefold at equal nu, it keeps mu (du/dy + dv/dx) continuous, Morris's form
+mu du/dy only. The smoothing length is 2 dx (the multiphase scenes' 1.5 dx elsewhere). At nu = 1e-2,
+lambda = 0.1, 32 per wavelength the mode grew 25% too fast with Morris's form at h = 1.5 dx (24% at
+64 per wavelength: an error of the quadrature, O(Delta / h), not of the resolution; 16% more with 3
+Pa more background pressure), 13% with Morris's form at 2 dx and 3% with the central form at 2 dx.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -26,6 +29,7 @@ import numpy as np
 from warpsph.analytic import rayleigh_taylor_mode, rayleigh_taylor_rate
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario
+from warpsph.terms.common import COMMON
 from warpsph.scenarios.multiphase import FLUID_A, FLUID_B, WALLS, layers_setup
 
 LINEAR = 0.1  # k a at the end of the linear phase the fit takes
@@ -125,6 +129,7 @@ def rayleigh_taylor_check(p, results):
 
 
 PARAMS = {**{k: v for k, v in WALLS.items() if k not in ("t_out", "n_y", "sigma", "kT", "seed", "theta0", "slip_length")},
+          "viscous_form": dataclasses.replace(COMMON["viscous_form"], default="central"),
           "h_over_dx": Param(2.0, "", "smoothing length / particle spacing (2: see the module's docstring)", low=0.8,
                              high=3.0),
           "n_x": Param(32, "", "particles per wavelength (along x, and z in 3D)", low=8, high=4096),

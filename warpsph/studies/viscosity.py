@@ -74,12 +74,12 @@ TENSIONS = (0.5, 0.8, 1.25)  # k / k_c (issue 45)
 
 
 def rayleigh_taylor(table: dict, device: str, log=print, resolutions: tuple = (32, 64), tension_at: int = 32,
-                    forms: tuple = ("morris", "central")):
+                    forms: str = "central,morris"):
     """The growth rate of each case at each resolution (particles per wavelength) and viscous form,
     and of nu = 1e-3, lambda = 0.1 with tension at k / k_c = TENSIONS (``tension_at`` per wavelength,
-    Morris's form)."""
+    the central form)."""
     runs = table.setdefault("runs", {})
-    for form in forms:
+    for form in forms.split(","):
         for nu, wavelength in CASES:
             for n in resolutions:
                 over = {"nu": nu, "n_x": n, "dx": wavelength / n, "viscous_form": form}
@@ -93,30 +93,37 @@ def rayleigh_taylor(table: dict, device: str, log=print, resolutions: tuple = (3
 
 
 def chart_rayleigh_taylor(tables: list, axes):
+    growing = [r for r in TENSIONS if r < 1]
     for table in tables:
         runs = table["runs"]
-        for key, r in runs.items():
-            if key.startswith("tension"):
-                continue
+        cases = {k: r for k, r in runs.items() if not k.startswith("tension")}
+        coarsest = min(k.split("_")[-1] for k in cases)
+        for key, r in cases.items():
             form, nu, wavelength, n = key.split("_")
             case = [f"{c[0]:g}_{c[1]:g}" for c in CASES].index(f"{nu}_{wavelength}")
             axes[0].plot(case + (0.1 if form == "central" else -0.1), r["rate"] / r["exact_rate"],
-                         "o" if n == "32" else "s", color="C0" if form == "morris" else "C1",
+                         "o" if n == coarsest else "s", color="C0" if form == "morris" else "C1",
                          label=f"{table['device']}, {form}, {n} per wavelength")
-            if form == "morris" and n == "32":
+            if form == "central" and n == coarsest:
                 axes[1].semilogy(np.asarray(r["time"]) * r["exact_rate"], np.asarray(r["amplitude"]) * 2 * np.pi
-                                 / float(wavelength), label=f"nu = {nu}, lambda = {wavelength}")
+                                 / float(wavelength), label=f"nu = {nu}, lambda = {wavelength}, {n} per wavelength")
+        for k, ratio in enumerate(growing):
+            r = runs.get(f"tension_{ratio:g}")
+            if r:
+                axes[0].plot(len(CASES) + k, r["rate"] / r["exact_rate"], "D", color="C2",
+                             label=f"{table['device']}, central, tension")
     handles, labels = axes[0].get_legend_handles_labels()
     unique = dict(zip(labels, handles))
     axes[0].legend(unique.values(), unique.keys(), fontsize=6)
     axes[0].axhspan(0.9, 1.1, color="0.9")
     axes[0].axhline(1.0, color="k", lw=0.8)
-    axes[0].set_xticks(range(len(CASES)), [f"nu {c[0]:g}\nlambda {c[1]:g}" for c in CASES], fontsize=7)
+    axes[0].set_xticks(range(len(CASES) + len(growing)), [f"nu {c[0]:g}\nlambda {c[1]:g}" for c in CASES]
+                       + [f"k / k_c {r:g}\nnu 0.001" for r in growing], fontsize=7)
     axes[0].set(ylabel="n / n_exact", title="Rayleigh-Taylor growth rate")
     t = np.linspace(0, 4, 50)
     axes[1].semilogy(t, 0.01 * np.exp(t), "k:", label="exp(n_exact t)")
     axes[1].axhline(0.1, color="k", lw=0.8)
-    axes[1].set(xlabel="n_exact t", ylabel="k a", title="amplitude, 32 per wavelength (Morris)")
+    axes[1].set(xlabel="n_exact t", ylabel="k a", title="amplitude (central form)")
     axes[1].legend(fontsize=6)
 
 
