@@ -54,9 +54,10 @@ PARAMS = {
     "n_y": Param(48, "", "particles along y, across the interfaces", low=8, high=4096),
     "dx": Param(1e-5, "m", "particle spacing", low=0.0, low_open=True),
     "rho0": Param(1e3, "kg/m^3", "density of fluid a", low=0.0, low_open=True),
-    "density_ratio": Param(1.0, "", "density of fluid b / density of fluid a (same kinematic viscosity)",
-                           low=1e-3, high=1e3),
-    "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
+    "density_ratio": Param(1.0, "", "density of fluid b / density of fluid a", low=1e-3, high=1e3),
+    "nu": Param(1e-6, "m^2/s", "kinematic viscosity of fluid a", low=0.0, low_open=True),
+    "viscosity_ratio": Param(1.0, "", "kinematic viscosity of fluid b / that of fluid a", low=0.0, low_open=True,
+                             high=1e4),
     "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the a-b interface (its capillary speed is the "
                    "scene's velocity scale, which sets the sound speed)", low=0.0, low_open=True),
     "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
@@ -75,7 +76,7 @@ THERMAL_LAYERS = 4  # layers one spacing thick on each side of an interface with
 THERMAL_BOUND = 0.03  # m <v_a^2> / kB T within 3% in every layer and the bulk (issue 44)
 
 
-def two_fluids(p: dict, *, walls: bool = False, nu_b: float | None = None) -> Model:
+def two_fluids(p: dict, *, walls: bool = False) -> Model:
     """Fluids a and b (and a solid phase) with pairwise forces from sigma and theta0; the equation of
     state's background pressure cancels the pairwise force's bulk pressure, so the initial lattice
     starts near equilibrium; the random stress where the scenario has kT > 0."""
@@ -98,7 +99,8 @@ def two_fluids(p: dict, *, walls: bool = False, nu_b: float | None = None) -> Mo
                              f"hold); allowed: kT < {flow ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=flow / p["mach"], v_max=max(flow, 4 * thermal),
-                  phases=(Phase("a"), Phase("b", rho0=rho_b, nu=nu_b), Phase("solid", solid=True)), seed=p["seed"])
+                  phases=(Phase("a"), Phase("b", rho0=rho_b, nu=p["viscosity_ratio"] * p["nu"]),
+                          Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)
     if tension:
         terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
@@ -321,8 +323,7 @@ def layers_setup(p: dict) -> Setup:
     the layers start at rest in equilibrium."""
     height, interface = p["n_y"] * p["dx"], p["fraction"] * p["n_y"] * p["dx"]
     rho_a, rho_b, g = p["rho0"], p["rho0"] * p["density_ratio"], p["gravity"]
-    s = between_walls(p, two_fluids(p, walls=True, nu_b=p.get("nu_b")),
-                      lambda x: np.where(x[:, 1] < interface, FLUID_A, FLUID_B))
+    s = between_walls(p, two_fluids(p, walls=True), lambda x: np.where(x[:, 1] < interface, FLUID_A, FLUID_B))
     y, phase = s.particles["x"][:, 1], s.particles["phase"]
     pressure = g * np.where(y < interface, rho_b * (height - interface) + rho_a * (interface - y), rho_b * (height - y))
     rho0 = s.model.fluid.densities()[phase]

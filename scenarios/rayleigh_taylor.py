@@ -47,7 +47,8 @@ def tension(p: dict) -> float:
 def exact_rate(p: dict) -> float:
     """The growth rate [1/s] of the viscous interface determinant."""
     return rayleigh_taylor_rate(wavenumber(p), rho_lower=p["rho0"], rho_upper=p["rho0"] * p["density_ratio"],
-                                nu_lower=p["nu"], nu_upper=p["viscosity_ratio"] * p["nu"], g=p["gravity"], sigma=tension(p))
+                                nu_lower=p["nu"], nu_upper=p["viscosity_ratio"] * p["nu"], g=p["gravity"],
+                                sigma=tension(p))
 
 
 def seed_rate(p: dict) -> float:
@@ -77,7 +78,7 @@ def rayleigh_taylor_setup(p: dict):
         raise ParameterError(f"parameter 'depth' = {p['depth']:g} is not allowed: each layer at least a wavelength "
                              "deep (the walls then slow the mode by less than exp(-2 pi)); allowed: depth >= 1")
     height = 2 * p["depth"] * p["n_x"]
-    s = layers_setup({**p, "n_y": height, "nu_b": p["viscosity_ratio"] * p["nu"], "sigma": tension(p), "fraction": 0.5, "kT": 0.0, "seed": 0, "theta0": 90.0,
+    s = layers_setup({**p, "n_y": height, "sigma": tension(p), "fraction": 0.5, "kT": 0.0, "seed": 0, "theta0": 90.0,
                       "slip_length": 0.0, "t_out": (1.0,)})  # t_out: set below
     x, fluid = s.particles["x"], s.particles["phase"] != 2
     xi = p["ka0"] / wavenumber(p) * mode_displacement(p, x[fluid, :2])
@@ -137,9 +138,8 @@ PARAMS = {**{k: v for k, v in WALLS.items() if k not in ("t_out", "n_y", "sigma"
           "rho0": Param(1.0, "kg/m^3", "density of the lower fluid a", low=0.0, low_open=True),
           "density_ratio": Param(3.0, "", "density of the upper fluid b / that of a (> 1)", low=1e-3, high=1e3),
           "gravity": Param(9.81, "m/s^2", "gravity along -y", low=0.0, low_open=True),
-          "nu": Param(1e-3, "m^2/s", "kinematic viscosity of both fluids", low=0.0, low_open=True),
-          "viscosity_ratio": Param(1.0, "", "nu_b / nu_a, the kinematic viscosities (1: equal)", low=0.0,
-                                   low_open=True, high=1e4),
+          "nu": Param(1e-3, "m^2/s", "kinematic viscosity of fluid a (below; b: viscosity_ratio times it)", low=0.0,
+                      low_open=True),
           "depth": Param(1.0, "", "depth of each layer in wavelengths", low=0.0, low_open=True),
           "ka0": Param(0.01, "", "k a0 of the starting mode", low=0.0, low_open=True),
           "k_over_kc": Param(0.0, "", "k / k_c of the PF-SPH surface tension (0: none)", low=0.0),

@@ -5,6 +5,9 @@ import math
 import pytest
 
 from warpsph.analytic import rayleigh_taylor_rate
+from warpsph.params import ParameterError, resolve
+from warpsph.run import run
+from warpsph.scenarios import get_scenario
 
 ATWOOD_HALF = {"rho_lower": 1.0, "rho_upper": 3.0, "g": 9.81}
 
@@ -26,3 +29,29 @@ def test_the_growth_rate_tends_to_the_inviscid_one_and_tension_stops_it_beyond_k
     assert rayleigh_taylor_rate(1.25 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF) == 0.0
     assert 0 < rayleigh_taylor_rate(0.8 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF) < \
         rayleigh_taylor_rate(0.5 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF)
+
+
+@pytest.mark.slow
+def test_the_mode_grows_at_the_viscous_rate_at_32_per_wavelength(tmp_path, device):
+    # nu = 1e-3, lambda = 0.1 (n_exact = 12.659 1/s), the central viscous form, run to k a = 0.1: measured
+    # 12.78 1/s (CPU and H200 alike at k a up to 0.5, +1.0%); Morris's form, missing the stress mu dv/dx that
+    # the interface carries where mu jumps, +2.6% here and +13% at nu = 1e-2; the slip approximation
+    # (A g k + nu^2 k^4)^(1/2) - nu k^2 would be +11%
+    res = run(get_scenario("rayleigh_taylor"), {"ka_end": 0.1, "frames": 20}, out_dir=str(tmp_path), device=device,
+              quiet=True, log=lambda *_: None)
+    print(f"\nRayleigh-Taylor, 32 per wavelength: {res.results['rate']:.4g} 1/s over {res.results['fitted_frames']} "
+          f"frames, exact {res.results['exact_rate']:.4g}")
+    assert res.results["fitted_frames"] >= 10 and abs(res.results["rate"] / res.results["exact_rate"] - 1) < 0.03
+
+
+@pytest.mark.parametrize("overrides, message", [
+    ({"ka0": 0.2}, r"parameter 'ka0' = 0.2 is not allowed: the start must be in the linear phase"),
+    ({"depth": 0.5}, r"parameter 'depth' = 0.5 is not allowed: each layer at least a wavelength deep"),
+    ({"density_ratio": 0.5}, r"parameter 'density_ratio' = 0.5 is not allowed: the upper fluid must be the heavier"),
+    ({"nu": -1e-3}, r"nu"),
+    ({"viscosity_ratio": 0.0}, r"viscosity_ratio"),
+])
+def test_bad_rayleigh_taylor_input_is_named_before_any_work(overrides, message):
+    sc = get_scenario("rayleigh_taylor")
+    with pytest.raises(ParameterError, match=message):
+        sc.setup(resolve(sc.params, overrides))

@@ -63,6 +63,9 @@ VARIANTS = {
     "noise+graph": (GRAPH, "thermal_box", {"kT": 4.11e-21}, ()),  # random stress only
     # two fluids (PF-SPH slab, pairwise force within 3 dx) with the random stress
     "noise+two-phase+graph": (GRAPH, "slab", SLAB_3DX, (RandomStress(kT=4.11e-21),)),
+    # the same with a viscosity per phase (nu_b = 10 nu_a: the a-b pairs' harmonic mean compiled in)
+    "noise+two-phase+viscosities+graph": (GRAPH, "slab", {**SLAB_3DX, "viscosity_ratio": 10.0},
+                                          (RandomStress(kT=4.11e-21),)),
 }
 
 

@@ -242,6 +242,7 @@ TABLES = {  # name: the table's maker
                                                   "contact-angles-r12", "drop-stability", "drop-accuracy-speed",
                                                   "interface-temperature", "kirkwood-buff-3d",
                                                   "surface-tension-temperature")),
+    "viscosity": study_table("Two fluids of different viscosity", ("layered-channels", "rayleigh-taylor")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),
     "motion": study_table("Walls that move along themselves", ("cavity", "taylor-couette")),
     "slip": study_table("Navier slip", ("slip-channels", "slip-channels-order", "slip-startup-order",

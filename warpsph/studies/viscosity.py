@@ -38,7 +38,8 @@ def chart_layered_channels(tables: list, axes):
                 axes[1].semilogy(r["time"], r["l2_error"], marker + "--", label=f"{table['device']}, Couette {ratio}")
             at40 = runs.get(f"poiseuille_{ratio}_40")
             if at40:
-                axes[1].semilogy(at40["time"], at40["l2_error"], marker + "-", label=f"{table['device']}, Poiseuille {ratio}")
+                axes[1].semilogy(at40["time"], at40["l2_error"], marker + "-",
+                                 label=f"{table['device']}, Poiseuille {ratio}")
     axes[0].axhline(0.01, color="k", lw=0.8)
     axes[0].set(xlabel="particles across", ylabel="steady relative L2 error", title="two-layer Poiseuille")
     axes[1].axhline(0.02, color="k", lw=0.8)
@@ -50,7 +51,8 @@ def chart_layered_channels(tables: list, axes):
 def summary_layered_channels(table: dict) -> list:
     runs, rows = table["runs"], []
     for ratio in RATIOS:
-        keyed = sorted((r["overrides"]["n_across"], r) for key, r in runs.items() if key.startswith(f"poiseuille_{ratio}_"))
+        keyed = sorted((r["overrides"]["n_across"], r) for key, r in runs.items()
+                       if key.startswith(f"poiseuille_{ratio}_"))
         ns, steady = [n for n, _ in keyed], [r["l2_error"][-1] for _, r in keyed]
         order = f" (order {convergence_order(ns, steady):.2f})" if len(ns) > 1 else ""
         rows.append((f"two-layer Poiseuille, mu_b / mu_a = {ratio}: steady relative L2 error at "
@@ -141,8 +143,8 @@ def summary_rayleigh_taylor(table: dict) -> list:
     for ratio in TENSIONS:
         r = runs.get(f"tension_{ratio:g}")
         if r:
-            measured = (f"{r['rate'] / r['exact_rate']:.3f} (n_exact = {r['exact_rate']:.4g} 1/s)" if r["exact_rate"] > 0
-                        else f"largest k a {r['checks'][0]['value']:.3g}")
+            measured = (f"{r['rate'] / r['exact_rate']:.3f} (n_exact = {r['exact_rate']:.4g} 1/s)"
+                        if r["exact_rate"] > 0 else f"largest k a {r['checks'][0]['value']:.3g}")
             rows.append((f"Rayleigh-Taylor with tension, k / k_c = {ratio:g}", measured,
                          "within 10%" if r["exact_rate"] > 0 else "no growth (k a <= 2 k a0)"))
     return rows
