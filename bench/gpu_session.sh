@@ -12,6 +12,9 @@
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   motion  the cavity study at $CAVITY across (default 100) and the taylor-couette study, on CUDA
+#   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 64 per
+#           wavelength) and warpsph bench of the two-phase slab with one viscosity and with two, on CUDA
+#   rerun   the studies of $RERUN (default: the GPU ones of the docs since e0aa6d4) on CUDA, in parallel
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
 #   tg3d    the 3D Taylor-Green study (Re = 1600, at $TG3D: default 64,128) on CUDA, its runs kept in
@@ -64,6 +67,23 @@ for step in $WHAT; do
           --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/motion.txt
       timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate taylor-couette --device cuda --out $OUT 2>&1 \
           | grep -v "^Module" | tee -a $OUT/motion.txt ;;
+    viscosity)  # in parallel, each study's log under $OUT
+      timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate layered-channels --device cuda --work ${WORK:-/tmp/work} \
+          --out $OUT > $OUT/layered-channels.txt 2>&1 &
+      timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate rayleigh-taylor --device cuda --work ${WORK:-/tmp/work} \
+          --set tension_at=${TENSION_AT:-64} --out $OUT > $OUT/rayleigh-taylor.txt 2>&1 &
+      $py -m warpsph.cli bench --device cuda --sizes ${AB_SIZE:-1e6} --steps 100 --variants \
+          noise+two-phase+graph,noise+two-phase+viscosities+graph,noise+two-phase+graph,noise+two-phase+viscosities+graph \
+          --out $OUT/viscosities_speed.json > $OUT/viscosities_speed.txt 2>&1
+      wait ;;
+    rerun)  # the stored GPU studies of $RERUN, in parallel, each study's log under $OUT
+      for study in ${RERUN:-cavity taylor-couette disc-pack kirkwood-buff-3d surface-tension-temperature}; do
+        extra=""; [ $study = cavity ] && extra="--set resolutions=${CAVITY:-100}"
+        [ $study = surface-tension-temperature ] && extra="--set warm_up=10000"
+        timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate $study --device cuda --work ${WORK:-/tmp/work} $extra \
+            --out $OUT > $OUT/$study.txt 2>&1 &
+      done
+      wait ;;
     slip)
       $py -m warpsph.cli validate slip-cylinders --device cuda --out $OUT 2>&1 | grep -v "^Module" | tee $OUT/slip.txt ;;
     ensemble)
