@@ -10,13 +10,16 @@ from warpsph.studies.registry import register, run_case
 RATIOS = (1, 10, 100)  # mu_b / mu_a (issue 45)
 
 
-def layered_channels(table: dict, device: str, log=print, resolutions: tuple = (20, 40, 80), couette_at: int = 40):
+def layered_channels(table: dict, device: str, log=print, resolutions: tuple = (20, 40, 80), couette_at: int = 40,
+                     ratios: tuple = RATIOS):
     """Two-layer Poiseuille at each viscosity ratio and resolution, two-layer Couette at ``couette_at``
-    across: the relative L2 error of v_x against the layered start-up at each output time (the last
-    the steady state)."""
+    across (or the finest of ``resolutions``): the relative L2 error of v_x against the layered start-up at each output time (the last
+    the steady state). The viscous step makes ratio 100 at 40 and 80 across GPU runs (1.3 and 5.1
+    million steps)."""
     runs = table.setdefault("runs", {})
-    for ratio in RATIOS:
-        for name, ns in (("poiseuille", resolutions), ("couette", (couette_at,))):
+    couette = couette_at if couette_at in resolutions else max(resolutions)
+    for ratio in ratios:
+        for name, ns in (("poiseuille", resolutions), ("couette", (couette,))):
             for n in ns:
                 r = runs[f"{name}_{ratio}_{n}"] = run_case(name, {"viscosity_ratio": ratio, "n_across": n}, device,
                                                            log)
