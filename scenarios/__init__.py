@@ -11,9 +11,9 @@ from warpsph.scenarios.porous import CYLINDER_ARRAY, DISC_PACK, SPHERE_ARRAY
 from warpsph.scenarios.taylor_couette import TAYLOR_COUETTE
 from warpsph.scenarios.taylor_green import TAYLOR_GREEN
 
-SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX_SCENARIO, THERMAL_BOX, CONCENTRATION_BOX, NONLOCAL_DIFFUSION, SLAB, DROP, WALL_DROP, LAYERS,
-                                   CYLINDER_ARRAY, SPHERE_ARRAY, DISC_PACK, THERMAL_CHANNEL, TAYLOR_GREEN, CAVITY, TAYLOR_COUETTE,
-                                   RAYLEIGH_TAYLOR)}
+SCENARIOS = {s.name: s for s in (POISEUILLE, COUETTE, BOX_SCENARIO, THERMAL_BOX, CONCENTRATION_BOX,
+                                   NONLOCAL_DIFFUSION, SLAB, DROP, WALL_DROP, LAYERS, CYLINDER_ARRAY, SPHERE_ARRAY,
+                                   DISC_PACK, THERMAL_CHANNEL, TAYLOR_GREEN, CAVITY, TAYLOR_COUETTE, RAYLEIGH_TAYLOR)}
 
 
 def get_scenario(name: str):

@@ -129,7 +129,8 @@ def rayleigh_taylor_check(p, results):
                   f"{p['ka0']:g})", grown, 2 * p["ka0"], "the dispersion relation: no growth beyond k_c")]
 
 
-PARAMS = {**{k: v for k, v in WALLS.items() if k not in ("t_out", "n_y", "sigma", "kT", "seed", "theta0", "slip_length")},
+PARAMS = {**{k: v for k, v in WALLS.items()
+             if k not in ("t_out", "n_y", "sigma", "kT", "seed", "theta0", "slip_length")},
           "viscous_form": dataclasses.replace(COMMON["viscous_form"], default="central"),
           "h_over_dx": Param(2.0, "", "smoothing length / particle spacing (2: see the module's docstring)", low=0.8,
                              high=3.0),

@@ -159,7 +159,8 @@ def rayleigh_taylor_mode(y, n: float, k: float, *, rho_lower: float, rho_upper: 
     q1, q2 = np.sqrt(k * k + n / nu_lower), np.sqrt(k * k + n / nu_upper)
     y = np.asarray(y, dtype=np.float64)
     lower, upper = np.minimum(y, 0.0), np.maximum(y, 0.0)
-    w = np.where(y < 0, a1 * np.exp(k * lower) + b1 * np.exp(q1 * lower), a2 * np.exp(-k * upper) + b2 * np.exp(-q2 * upper))
+    w = np.where(y < 0, a1 * np.exp(k * lower) + b1 * np.exp(q1 * lower),
+                 a2 * np.exp(-k * upper) + b2 * np.exp(-q2 * upper))
     dw = np.where(y < 0, k * a1 * np.exp(k * lower) + q1 * b1 * np.exp(q1 * lower),
                   -k * a2 * np.exp(-k * upper) - q2 * b2 * np.exp(-q2 * upper))
     scale = a1 + b1

@@ -13,9 +13,9 @@ RATIOS = (1, 10, 100)  # mu_b / mu_a (issue 45)
 def layered_channels(table: dict, device: str, log=print, resolutions: tuple = (20, 40, 80), couette_at: int = 40,
                      ratios: tuple = RATIOS):
     """Two-layer Poiseuille at each viscosity ratio and resolution, two-layer Couette at ``couette_at``
-    across (or the finest of ``resolutions``): the relative L2 error of v_x against the layered start-up at each output time (the last
-    the steady state). The viscous step makes ratio 100 at 40 and 80 across GPU runs (1.3 and 5.1
-    million steps)."""
+    across (or the finest of ``resolutions``): the relative L2 error of v_x against the layered
+    start-up at each output time (the last the steady state). The viscous step makes ratio 100 at
+    40 and 80 across GPU runs (1.3 and 5.1 million steps)."""
     runs = table.setdefault("runs", {})
     couette = couette_at if couette_at in resolutions else max(resolutions)
     for ratio in ratios:

@@ -13,8 +13,8 @@ and a pair of two phases the harmonic mean 2 mu_a mu_b / (mu_a + mu_b) (Morris 2
 2006): across a flat interface the pair's friction is then that of two half-gaps in series, so
 the shear stress is continuous there (the mean of the two would carry the larger viscosity's
 stress into the other fluid). That is compiled in only when the phases' mu differ; a fluid-solid
-pair takes the fluid particle's mu, as does its random partner (the same gamma_ij). The viscosity is renormalised
-on the initial lattice so that the operator's Laplacian is exact there (``renormalise``): the
+pair takes the fluid particle's mu, as does its random partner (the same gamma_ij). The viscosity
+is renormalised on the initial lattice so that the operator's Laplacian is exact there (``renormalise``): the
 seed's quadrature error C2 (Delta/h) vanishes on a lattice.
 """
 
