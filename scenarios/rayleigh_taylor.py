@@ -6,9 +6,9 @@ Fluid a (rho0, below) and fluid b (density_ratio rho0 > rho0, above) each fill `
 wavelengths, each particle at its hydrostatic density (``layers``). One mode of wavelength L = n_x
 dx starts as the viscous eigenmode (warpsph.analytic.rayleigh_taylor_mode) of interface amplitude
 a0, k a0 = ``ka0``: every particle displaced by xi = a0 (-(Dw / k) sin(k x), w cos(k x)) and moving
-at n xi. The interface's amplitude a(t) is the mean of the Fourier modes (2 / N) sum (y_i - y_row) cos(k x_i)
-of the two rows of particles beside it, followed as they move; the growth rate is the
-slope of log a over the frames with 2 a0 <= a <= 0.1 / k (the linear phase), against the root of the
+at n xi. The interface's amplitude a(t) is a0 plus the fluid's displacement since the start projected
+on the eigenmode's shape s_i = xi_i / a0 (a0 + sum d_i . s_i / sum |s_i|^2); the growth rate is the slope of
+log a over the frames with 2 a0 <= a <= 0.1 / k (the linear phase), against the root of the
 4 x 4 interface determinant (warpsph.analytic.rayleigh_taylor_rate). With ``k_over_kc`` > 0 the
 PF-SPH surface tension sigma = Delta rho g (k_over_kc / k)^2, k_c = (Delta rho g / sigma)^(1/2): at
 k > k_c the mode does not grow.

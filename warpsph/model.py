@@ -77,6 +77,11 @@ class Fluid:
         """Reference density of each phase [kg/m^d] (solids: the fluid's)."""
         return np.array([self.rho0 if ph.rho0 is None else ph.rho0 for ph in self.phases], dtype=float)
 
+    def viscosities(self, nu: float) -> np.ndarray:
+        """Kinematic viscosity of each phase [m^2/s]: its own, or ``nu`` (the viscosity term's; a
+        solid's too)."""
+        return np.array([nu if ph.nu is None or ph.solid else ph.nu for ph in self.phases], dtype=float)
+
     def solid(self) -> np.ndarray:
         """1 for each solid phase, 0 for each fluid one."""
         return np.array([int(ph.solid) for ph in self.phases], dtype=np.int32)

@@ -146,7 +146,7 @@ class Viscosity(Term):
     central: bool = False  # the central form (along r_ij: the symmetric stress) rather than Morris's
 
     def key(self, model) -> tuple:
-        return (phase_dependent(model), self.central)
+        return (phase_dependent(model.fluid, self.nu), self.central)
 
     def check(self, model):
         if not self.nu > 0:
@@ -157,12 +157,8 @@ class Viscosity(Term):
                 raise ParameterError(f"viscosity of phase {ph.name!r}: nu = {ph.nu!r} m^2/s is not allowed: must be "
                                      "> 0 and finite")
 
-    def phase_nu(self, model) -> np.ndarray:
-        """Kinematic viscosity of each phase [m^2/s]: its own or the term's (a solid's: the term's)."""
-        return np.array([self.nu if ph.nu is None or ph.solid else ph.nu for ph in model.fluid.phases])
-
     def dt_limits(self, model) -> dict:
-        return {"viscous": CFL_VISCOUS * model.fluid.h ** 2 / float(self.phase_nu(model).max())}
+        return {"viscous": CFL_VISCOUS * model.fluid.h ** 2 / float(model.fluid.viscosities(self.nu).max())}
 
     def constants(self, model, device):
         f = model.fluid
@@ -171,11 +167,11 @@ class Viscosity(Term):
         k.nu = self.nu
         k.eta2 = ETA2 * f.h ** 2
         k.dim = float(f.dim)
-        k.phase_mu = wp.array((f.densities() * self.phase_nu(model)).astype(np.float32), dtype=float, device=device)
+        k.phase_mu = wp.array((f.densities() * model.fluid.viscosities(self.nu)).astype(np.float32), dtype=float, device=device)
         return k
 
     def hooks(self, model) -> Hooks:
-        return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model), self.central),
+        return Hooks(pair_fields={"gamma": float}, prepare=friction(phase_dependent(model.fluid, self.nu), self.central),
                      pair=viscous_force(self.central))
 
     def stages(self, model) -> tuple:
@@ -196,11 +192,10 @@ class Viscosity(Term):
         initial lattice."""
         moment = values.get("viscous_moment", 1.0)
         k.mu = model.fluid.rho0 * self.nu / moment
-        k.phase_mu.assign((model.fluid.densities() * self.phase_nu(model) / moment).astype(np.float32))
+        k.phase_mu.assign((model.fluid.densities() * model.fluid.viscosities(self.nu) / moment).astype(np.float32))
 
 
-def phase_dependent(model) -> bool:
-    """Fluid phases of different dynamic viscosity rho0_k nu_k."""
-    fluid = model.fluid.solid() == 0
-    mu = model.fluid.densities() * model.term("viscosity").phase_nu(model)
-    return len(set(mu[fluid])) > 1
+def phase_dependent(fluid, nu: float) -> bool:
+    """Fluid phases of different dynamic viscosity rho0_k nu_k (``nu``: the term's)."""
+    mu = fluid.densities() * fluid.viscosities(nu)
+    return len(set(mu[fluid.solid() == 0])) > 1

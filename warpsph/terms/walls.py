@@ -289,12 +289,12 @@ def velocity_for_force(i: int, particles: Any, constants: Any, control: Any):
 class Walls(Boundary):
     """Solids of particles (phases with ``solid``), no-slip or Navier walls; ``bodies``:
     warpsph.geometry.Body, indexed by the particles' ``body`` field. Its inputs: the body force g and
-    the random stress's kT (the friction's noise); each phase's nu from the viscosity term
-    (Viscosity.phase_nu: the ghost's curvature)."""
+    the random stress's kT (the friction's noise); each phase's nu (Fluid.viscosities of the viscosity's
+    nu: the ghost's curvature)."""
 
     name = "walls"
     requires = ("viscosity",)
-    inputs = {"g": "body_force.g", "kT": "random_stress.kT", "central": "viscosity.central"}
+    inputs = {"g": "body_force.g", "nu": "viscosity.nu", "kT": "random_stress.kT", "central": "viscosity.central"}
     FIELDS = (Field("wall_normal", wp.vec3, "", "a solid particle's unit outward normal (into the fluid)"),
               Field("wall_cap", wp.vec2, "", "the factors (at most 1) the rate caps put on a fluid particle's wall "
                     "friction in the last force pass, normal and tangential (Solver.body_forces)", primary=False),
@@ -339,7 +339,7 @@ class Walls(Boundary):
         inputs = model.inputs(self)
         k.dmin = WALL_DMIN * model.fluid.dx
         k.g = wp.vec3(*(inputs["g"] if inputs["g"] is not None else (0.0, 0.0, 0.0)))
-        k.phase_nu = wp.array(model.term("viscosity").phase_nu(model).astype(np.float32), dtype=float, device=device)
+        k.phase_nu = wp.array(model.fluid.viscosities(inputs["nu"]).astype(np.float32), dtype=float, device=device)
         k.kT = inputs["kT"] or 0.0
         k.body_motion = wp.zeros((3, max(len(self.bodies), 1)), dtype=wp.vec3, device=device)
         k.body_inv_slip = wp.array([inverse_slip(b.slip) for b in self.bodies] or [0.0], dtype=float, device=device)
