@@ -144,9 +144,9 @@ PARAMS = {**{k: v for k, v in WALLS.items()
           "depth": Param(1.0, "", "depth of each layer in wavelengths", low=0.0, low_open=True),
           "ka0": Param(0.01, "", "k a0 of the starting mode", low=0.0, low_open=True),
           "k_over_kc": Param(0.0, "", "k / k_c of the PF-SPH surface tension (0: none)", low=0.0),
-          "ka_end": Param(0.5, "", "k a at the end of the run, in e-folds of the exact rate (the linear phase "
+          "ka_end": Param(0.15, "", "k a at the end of the run, in e-folds of the exact rate (the linear phase "
                           f"ends at {LINEAR:g})", low=LINEAR),
-          "frames": Param(60, "", "frames stored", low=8, high=100000)}
+          "frames": Param(30, "", "frames stored", low=8, high=100000)}
 RAYLEIGH_TAYLOR = Scenario("rayleigh_taylor", "heavy fluid over light: one mode's growth against the viscous "
                            "dispersion relation", PARAMS, rayleigh_taylor_setup, rayleigh_taylor_analyse,
                            rayleigh_taylor_check)

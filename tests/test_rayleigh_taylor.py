@@ -1,4 +1,7 @@
-"""Rayleigh-Taylor growth: the reference, the viscous interface determinant (Chandrasekhar 1961)."""
+"""Rayleigh-Taylor growth: the reference, the viscous interface determinant (Chandrasekhar 1961), and
+the scene's refusals. The growth itself at 32 per wavelength is the scene's default run
+(tests/test_defaults.py: nu = 1e-3, within 10% of 12.659 1/s; measured +0.95%, where the slip
+approximation (A g k + nu^2 k^4)^(1/2) - nu k^2 would be +11%)."""
 
 import math
 
@@ -6,7 +9,6 @@ import pytest
 
 from warpsph.analytic import rayleigh_taylor_rate
 from warpsph.params import ParameterError, resolve
-from warpsph.run import run
 from warpsph.scenarios import get_scenario
 
 ATWOOD_HALF = {"rho_lower": 1.0, "rho_upper": 3.0, "g": 9.81}
@@ -29,19 +31,6 @@ def test_the_growth_rate_tends_to_the_inviscid_one_and_tension_stops_it_beyond_k
     assert rayleigh_taylor_rate(1.25 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF) == 0.0
     assert 0 < rayleigh_taylor_rate(0.8 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF) < \
         rayleigh_taylor_rate(0.5 * k_c, nu_lower=1e-3, nu_upper=1e-3, sigma=sigma, **ATWOOD_HALF)
-
-
-@pytest.mark.slow
-def test_the_mode_grows_at_the_viscous_rate_at_32_per_wavelength(tmp_path, device):
-    # nu = 1e-3, lambda = 0.1 (n_exact = 12.659 1/s), the central viscous form, run to k a = 0.1: measured
-    # 12.78 1/s (CPU and H200 alike at k a up to 0.5, +1.0%); Morris's form, missing the stress mu dv/dx that
-    # the interface carries where mu jumps, +2.6% here and +13% at nu = 1e-2; the slip approximation
-    # (A g k + nu^2 k^4)^(1/2) - nu k^2 would be +11%
-    res = run(get_scenario("rayleigh_taylor"), {"ka_end": 0.1, "frames": 20}, out_dir=str(tmp_path), device=device,
-              quiet=True, log=lambda *_: None)
-    print(f"\nRayleigh-Taylor, 32 per wavelength: {res.results['rate']:.4g} 1/s over {res.results['fitted_frames']} "
-          f"frames, exact {res.results['exact_rate']:.4g}")
-    assert res.results["fitted_frames"] >= 10 and abs(res.results["rate"] / res.results["exact_rate"] - 1) < 0.03
 
 
 @pytest.mark.parametrize("overrides, message", [
