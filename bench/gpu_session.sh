@@ -12,7 +12,7 @@
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   motion  the cavity study at $CAVITY across (default 100) and the taylor-couette study, on CUDA
-#   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 64 per
+#   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 32,64 per
 #           wavelength) and warpsph bench of the two-phase slab with one viscosity and with two, on CUDA
 #   rerun   the studies of $RERUN (default: the GPU ones of the docs since e0aa6d4) on CUDA, in parallel
 #   slip    the slip-cylinders study on CUDA
@@ -71,7 +71,7 @@ for step in $WHAT; do
       timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate layered-channels --device cuda --work ${WORK:-/tmp/work} \
           --out $OUT > $OUT/layered-channels.txt 2>&1 &
       timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate rayleigh-taylor --device cuda --work ${WORK:-/tmp/work} \
-          --set tension_at=${TENSION_AT:-64} --out $OUT > $OUT/rayleigh-taylor.txt 2>&1 &
+          --set tension_at=${TENSION_AT:-32,64} --out $OUT > $OUT/rayleigh-taylor.txt 2>&1 &
       $py -m warpsph.cli bench --device cuda --sizes ${AB_SIZE:-1e6} --steps 100 --variants \
           noise+two-phase+graph,noise+two-phase+viscosities+graph,noise+two-phase+graph,noise+two-phase+viscosities+graph \
           --out $OUT/viscosities_speed.json > $OUT/viscosities_speed.txt 2>&1

@@ -6,12 +6,13 @@ Fluid a (rho0, below) and fluid b (density_ratio rho0 > rho0, above) each fill `
 wavelengths, each particle at its hydrostatic density (``layers``). One mode of wavelength L = n_x
 dx starts as the viscous eigenmode (warpsph.analytic.rayleigh_taylor_mode) of interface amplitude
 a0, k a0 = ``ka0``: every particle displaced by xi = a0 (-(Dw / k) sin(k x), w cos(k x)) and moving
-at n xi. The interface's amplitude a(t) is a0 plus the fluid's displacement since the start projected
+at n xi (a mode that does not grow: displaced by the tension-free eigenmode, at rest). The interface's amplitude a(t) is a0 plus the fluid's displacement since the start projected
 on the eigenmode's shape s_i = xi_i / a0 (a0 + sum d_i . s_i / sum |s_i|^2); the growth rate is the slope of
 log a over the frames with 2 a0 <= a <= 0.1 / k (the linear phase), against the root of the
 4 x 4 interface determinant (warpsph.analytic.rayleigh_taylor_rate). With ``k_over_kc`` > 0 the
 PF-SPH surface tension sigma = Delta rho g (k_over_kc / k)^2, k_c = (Delta rho g / sigma)^(1/2): at
-k > k_c the mode does not grow.
+k > k_c the mode does not grow (an oscillation that viscosity damps stays below a0; the check allows
+NO_GROWTH a0).
 
 The viscous form is the central one, whose stress is the symmetric mu (grad v + grad v^T): across the
 interface, where mu jumps threefold at equal nu, it keeps mu (du/dy + dv/dx) continuous, Morris's form
@@ -83,7 +84,8 @@ def rayleigh_taylor_setup(p: dict):
     x, fluid = s.particles["x"], s.particles["phase"] != 2
     xi = p["ka0"] / wavenumber(p) * mode_displacement(p, x[fluid, :2])
     x[fluid, :2] += xi
-    s.particles["v"][fluid, :2] = seed_rate(p) * xi
+    if exact_rate(p) > 0:  # a growing mode starts on its eigenmode; a stable one from rest
+        s.particles["v"][fluid, :2] = exact_rate(p) * xi
     # e-folds of the rate that take k a from ka0 to ka_end (of the tension-free rate where the mode does not grow)
     end = math.log(p["ka_end"] / p["ka0"]) / seed_rate(p)
     s.t_out = tuple(end * (np.arange(p["frames"]) + 1) / p["frames"])
@@ -115,6 +117,8 @@ def rayleigh_taylor_analyse(p, frames) -> dict:
 
 
 RATE_BOUND = 0.10  # the 10% of the exact viscous root
+NO_GROWTH = 1.5  # k a / k a0 of a mode beyond k_c: at most 1 (a damped oscillation), half again for the lattice's
+# rearrangement at the interface, whose displacements (~0.05 dx) are the start's a0 at 32 per wavelength
 
 
 def rayleigh_taylor_check(p, results):
@@ -126,7 +130,7 @@ def rayleigh_taylor_check(p, results):
                       "the viscous dispersion relation's root (Chandrasekhar 1961)")]
     grown = float(np.max(np.abs(results["amplitude"])) * wavenumber(p))
     return [Check(f"largest k a over the run (k / k_c = {p['k_over_kc']:g}: the mode does not grow; started at "
-                  f"{p['ka0']:g})", grown, 2 * p["ka0"], "the dispersion relation: no growth beyond k_c")]
+                  f"{p['ka0']:g})", grown, NO_GROWTH * p["ka0"], "the dispersion relation: no growth beyond k_c")]
 
 
 PARAMS = {**{k: v for k, v in WALLS.items()

@@ -5,6 +5,7 @@ Rayleigh-Taylor growth rate against the viscous dispersion relation, with and wi
 import numpy as np
 
 from warpsph.measure import convergence_order
+from warpsph.scenarios.rayleigh_taylor import NO_GROWTH
 from warpsph.studies.registry import register, run_case
 
 RATIOS = (1, 10, 100)  # mu_b / mu_a (issue 45)
@@ -78,11 +79,11 @@ CASES = ((1e-4, 0.1), (1e-3, 0.1), (1e-2, 0.1), (1e-2, 0.05))
 TENSIONS = (0.5, 0.8, 1.25)  # k / k_c (issue 45)
 
 
-def rayleigh_taylor(table: dict, device: str, log=print, resolutions: tuple = (32, 64), tension_at: int = 32,
+def rayleigh_taylor(table: dict, device: str, log=print, resolutions: tuple = (32, 64), tension_at: tuple = (32, 64),
                     forms: str = "central,morris"):
     """The growth rate of each case at each resolution (particles per wavelength) and viscous form,
-    and of nu = 1e-3, lambda = 0.1 with tension at k / k_c = TENSIONS (``tension_at`` per wavelength,
-    the central form)."""
+    and of nu = 1e-3, lambda = 0.1 with tension at k / k_c = TENSIONS (at each of ``tension_at``
+    per wavelength, the central form)."""
     runs = table.setdefault("runs", {})
     for form in forms.split(","):
         for nu, wavelength in CASES:
@@ -92,9 +93,10 @@ def rayleigh_taylor(table: dict, device: str, log=print, resolutions: tuple = (3
                 log(f"Rayleigh-Taylor, {form}, nu = {nu:g}, lambda = {wavelength:g}, {n} per wavelength: "
                     f"{r['rate']:.4g} / {r['exact_rate']:.4g} 1/s ({r['wall_s']:.0f} s)")
     for ratio in TENSIONS:
-        over = {"nu": 1e-3, "n_x": tension_at, "dx": 0.1 / tension_at, "k_over_kc": ratio}
-        r = runs[f"tension_{ratio:g}"] = run_case("rayleigh_taylor", over, device, log)
-        log(f"Rayleigh-Taylor, k / k_c = {ratio:g}: {r['rate']:.4g} / {r['exact_rate']:.4g} 1/s")
+        for n in tension_at:
+            over = {"nu": 1e-3, "n_x": n, "dx": 0.1 / n, "k_over_kc": ratio}
+            r = runs[f"tension_{ratio:g}_{n}"] = run_case("rayleigh_taylor", over, device, log)
+            log(f"Rayleigh-Taylor, k / k_c = {ratio:g}, {n} per wavelength: {r['rate']:.4g} / {r['exact_rate']:.4g} 1/s")
 
 
 def chart_rayleigh_taylor(tables: list, axes):
@@ -113,10 +115,10 @@ def chart_rayleigh_taylor(tables: list, axes):
                 axes[1].semilogy(np.asarray(r["time"]) * r["exact_rate"], np.asarray(r["amplitude"]) * 2 * np.pi
                                  / float(wavelength), label=f"nu = {nu}, lambda = {wavelength}, {n} per wavelength")
         for k, ratio in enumerate(growing):
-            r = runs.get(f"tension_{ratio:g}")
-            if r:
-                axes[0].plot(len(CASES) + k, r["rate"] / r["exact_rate"], "D", color="C2",
-                             label=f"{table['device']}, central, tension")
+            for key, r in runs.items():
+                if key.startswith(f"tension_{ratio:g}_"):
+                    axes[0].plot(len(CASES) + k, r["rate"] / r["exact_rate"], "D" if key.endswith(coarsest) else "v",
+                                 color="C2", label=f"{table['device']}, central, tension, {key.split('_')[-1]} per wavelength")
     handles, labels = axes[0].get_legend_handles_labels()
     unique = dict(zip(labels, handles))
     axes[0].legend(unique.values(), unique.keys(), fontsize=6)
@@ -144,12 +146,15 @@ def summary_rayleigh_taylor(table: dict) -> list:
                              f"{found[0][1]['exact_rate']:.4g} 1/s)",
                              " / ".join(f"{r['rate'] / r['exact_rate']:.3f}" for _, r in found), "within 10%"))
     for ratio in TENSIONS:
-        r = runs.get(f"tension_{ratio:g}")
-        if r:
-            measured = (f"{r['rate'] / r['exact_rate']:.3f} (n_exact = {r['exact_rate']:.4g} 1/s)"
-                        if r["exact_rate"] > 0 else f"largest k a {r['checks'][0]['value']:.3g}")
-            rows.append((f"Rayleigh-Taylor with tension, k / k_c = {ratio:g}", measured,
-                         "within 10%" if r["exact_rate"] > 0 else "no growth (k a <= 2 k a0)"))
+        found = sorted((int(k.split("_")[-1]), r) for k, r in runs.items() if k.startswith(f"tension_{ratio:g}_"))
+        if found:
+            growing = found[0][1]["exact_rate"] > 0
+            measured = " / ".join(f"{r['rate'] / r['exact_rate']:.3f}" if growing else f"{r['checks'][0]['value']:.3g}"
+                                  for _, r in found)
+            rows.append((f"Rayleigh-Taylor with tension, k / k_c = {ratio:g}: "
+                         + (f"n / n_exact (n_exact = {found[0][1]['exact_rate']:.4g} 1/s)" if growing
+                            else "largest k a") + f" at {' / '.join(str(n) for n, _ in found)} per wavelength",
+                         measured, "within 10%" if growing else f"no growth (k a <= {NO_GROWTH:g} k a0)"))
     return rows
 
 
