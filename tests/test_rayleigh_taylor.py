@@ -37,8 +37,8 @@ def test_the_growth_rate_tends_to_the_inviscid_one_and_tension_stops_it_beyond_k
     ({"ka0": 0.2}, r"parameter 'ka0' = 0.2 is not allowed: the start must be in the linear phase"),
     ({"depth": 0.5}, r"parameter 'depth' = 0.5 is not allowed: each layer at least a wavelength deep"),
     ({"density_ratio": 0.5}, r"parameter 'density_ratio' = 0.5 is not allowed: the upper fluid must be the heavier"),
-    ({"nu": -1e-3}, r"nu"),
-    ({"viscosity_ratio": 0.0}, r"viscosity_ratio"),
+    ({"nu": -1e-3}, r"parameter 'nu' = -0.001 \[m\^2/s\] is not allowed: must be > 0"),
+    ({"viscosity_ratio": 0.0}, r"parameter 'viscosity_ratio' = 0.0 is not allowed: must be > 0 and <= 10000"),
 ])
 def test_bad_rayleigh_taylor_input_is_named_before_any_work(overrides, message):
     sc = get_scenario("rayleigh_taylor")

@@ -38,12 +38,11 @@ def check(table: dict):
 
 
 # the central viscous form damps a pair's relative velocity along the pair only: its velocities stay
-# correlated longer, and its layers need 800 frames for a statistical error below 1%. The 2D no-slip
-# channel is the scene's default run (tests/test_defaults.py)
-@pytest.mark.parametrize("overrides", [{"dim": 3, "n_across": 10, "n_along": 8, "frames": 400},
+# correlated longer, and its layers need 800 frames for a statistical error below 1%
+@pytest.mark.parametrize("overrides", [{}, {"dim": 3, "n_across": 10, "n_along": 8, "frames": 400},
                                        {"slip_length": 1e-4}, {"slip_length": math.inf},
                                        {"viscous_form": "central", "frames": 800}],
-                         ids=["3d", "2d-navier-slip-0.1H", "2d-free-slip", "2d-central"])
+                         ids=["2d", "3d", "2d-navier-slip-0.1H", "2d-free-slip", "2d-central"])
 def test_channel_at_rest_stays_at_kT_next_to_both_walls(tmp_path, overrides):
     res = run(get_scenario("thermal_channel"), overrides, out_dir=str(tmp_path), device="cpu", quiet=True,
               log=lambda *_: None)
