@@ -88,7 +88,8 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
     tension = p["sigma"] > 0  # without it (Rayleigh-Taylor without tension) no pairwise force
     # the capillary velocity sqrt(|p_int| / rho) of the lighter fluid bounds the flow speed, or the
     # gravity wave speed sqrt(g H) across the walls; Mach from the common parameter. A particle's own
-    # speed reaches 4 thermal speeds (kB T / m)^(1/2), which the neighbour lists' schedule must cover
+    # speed reaches 5 thermal speeds (kB T / m)^(1/2) (in 1e9 particle-steps, beyond the 4 of a small
+    # run: the capillary-wave ensembles), which the neighbour lists' schedule must cover
     rho_b = p["rho0"] * p["density_ratio"]
     gravity = p.get("gravity", 0.0)
     flow = max(math.sqrt(abs(forces.bulk_pressure) / min(p["rho0"], rho_b)), math.sqrt(gravity * p["n_y"] * dx))
@@ -98,7 +99,7 @@ def two_fluids(p: dict, *, walls: bool = False) -> Model:
                              f"{thermal:.3g} m/s reaches the capillary speed {flow:.3g} m/s (the interfaces would not "
                              f"hold); allowed: kT < {flow ** 2 * min(p['rho0'], rho_b) * dx ** dim:.3g} J")
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
-                  sound_speed=flow / p["mach"], v_max=max(flow, 4 * thermal),
+                  sound_speed=flow / p["mach"], v_max=max(flow, 5 * thermal),
                   phases=(Phase("a"), Phase("b", rho0=rho_b, nu=p["viscosity_ratio"] * p["nu"]),
                           Phase("solid", solid=True)), seed=p["seed"])
     terms = fluid_terms(p, nu=p["nu"], p_background=-forces.bulk_pressure)

@@ -13,7 +13,7 @@ import pytest
 
 from warpsph import docs
 from warpsph.provenance import blob_sha1
-from warpsph.studies import STUDIES
+from warpsph.studies import get_study
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -163,7 +163,7 @@ STUDY_FILES = sorted(glob.glob(os.path.join(ROOT, "docs", "figures", "*.json")))
 def test_every_study_result_records_where_it_comes_from(path):
     table = json.loads(read(path))
     study = os.path.basename(path).rsplit(".", 2)[0]
-    assert study in STUDIES and table["study"] == study
+    assert get_study(study).name == study and table["study"] == study
     for key in ("commit", "date", "device", "device_name", "parameters"):
         assert table.get(key) not in (None, "", "unknown"), key
 

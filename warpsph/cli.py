@@ -164,10 +164,9 @@ def cmd_info(args) -> int:
 
 
 def cmd_validate(args) -> int:
-    from warpsph.studies import STUDIES, draw, run_study
+    from warpsph.studies import draw, get_study, run_study
 
-    if args.study not in STUDIES:
-        raise ParameterError(f"unknown study {args.study!r}; available: {', '.join(sorted(STUDIES))}")
+    get_study(args.study)
     if args.chart_only:
         draw(args.study, args.out)
         return 0
@@ -306,7 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the timings there (JSON, with their provenance)")
     p.set_defaults(func=cmd_bench)
     p = sub.add_parser("validate", parents=[common], help="run a validation study and draw its chart")
-    p.add_argument("study", help="channel-convergence, fdt-timestep, ... (warpsph.studies.STUDIES)")
+    p.add_argument("study", help="channel-convergence, fdt-timestep, ... (warpsph.studies.all_studies)")
     p.add_argument("--out", type=Folder(), default="docs/figures", help="folder for the PNG (default: docs/figures)")
     p.add_argument("--device", type=Device(), default=None)
     p.add_argument("--set", action="append", metavar="NAME=VALUE",

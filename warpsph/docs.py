@@ -24,7 +24,7 @@ import re
 from typing import Callable
 
 from warpsph.provenance import changed
-from warpsph.studies import STUDIES, json_files
+from warpsph.studies import get_study, json_files
 
 BLOCK = re.compile(r"(<!-- results: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /results: (?P=name) -->)", re.S)
 HISTORY = "docs/history.md"
@@ -129,7 +129,7 @@ def study_results(root: str, names, make: Callable | None = None) -> list:
         def result(table, name=name):
             return Result(table.get("command", f"warpsph validate {name}"),
                           table["device_name"] if table["device"].startswith("cuda") else "CPU", table["commit"],
-                          str(table["date"]), (make or STUDIES[name].summary)(table))
+                          str(table["date"]), (make or get_study(name).summary)(table))
 
         out += results(root, [f"docs/figures/{f}" for f in json_files(name, figures)] if os.path.isdir(figures)
                        else [], result)
@@ -241,7 +241,7 @@ TABLES = {  # name: the table's maker
     "multiphase": study_table("Multiphase flow", ("slab-shapes", "young-laplace", "contact-angles",
                                                   "contact-angles-r12", "drop-stability", "drop-accuracy-speed",
                                                   "interface-temperature", "kirkwood-buff-3d",
-                                                  "surface-tension-temperature")),
+                                                  "surface-tension-temperature", "capillary-waves")),
     "viscosity": study_table("Two fluids of different viscosity", ("layered-channels", "rayleigh-taylor")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),
     "motion": study_table("Walls that move along themselves", ("cavity", "taylor-couette")),

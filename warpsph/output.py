@@ -46,10 +46,13 @@ def write_setup(path: str, name: str, params: dict, header: dict):
 
 def defined_in(scenario) -> dict:
     """{"defined_in": the source file of a scenario of one's own}; {} for one of warpsph's."""
-    from warpsph.scenarios import SCENARIOS
+    from warpsph.scenarios import get_scenario
 
-    if SCENARIOS.get(scenario.name) is scenario:
-        return {}
+    try:
+        if get_scenario(scenario.name) is scenario:
+            return {}
+    except ValueError:  # a name of its own
+        pass
     function = scenario.setup or scenario.runner
     return {"defined_in": os.path.abspath(inspect.getsourcefile(function) or function.__module__)}
 

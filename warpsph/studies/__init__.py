@@ -13,12 +13,11 @@ study longer than a session or a job finishes over several. ``run_study`` writes
 model, the study's parameters and the code record (``write_json``) beside the numbers (and each
 run's commit), and
 ``OUT/<study>.png`` from every device's file found; ``--chart-only`` redraws it (a GPU machine
-without matplotlib computes, a desktop draws). The study modules register
-themselves here, one topic each.
+without matplotlib computes, a desktop draws). Each study module (one topic)
+registers its studies; ``get_study`` imports only the module of the one asked for
+(warpsph.discovery), so a study's code record holds its own module and not the others'.
 """
 
-from warpsph.studies.registry import (STUDIES, Study, draw, json_files, keyword_parameters, provenance,  # noqa: F401
-                                      read_run, register, run_case, run_name, run_study, study_parameters,
-                                      study_value, write_json)
-from warpsph.studies import (channels, defaults, diffusion, fluctuations, interfaces, motion, multiphase,  # noqa: F401
-                             porous, slip, taylor_green, viscosity)  # (they register)
+from warpsph.studies.registry import (STUDIES, Study, all_studies, draw, get_study, json_files,  # noqa: F401
+                                      keyword_parameters, provenance, read_run, register, run_case, run_name,
+                                      run_study, study_parameters, study_value, write_json)

@@ -4,6 +4,7 @@ kept and read back, or continued from its checkpoint), their stored results and 
 
 from dataclasses import dataclass
 import datetime
+import hashlib
 import inspect
 import json
 import os
@@ -19,6 +20,7 @@ import numpy as np
 import warp as wp
 
 from warpsph import __version__
+from warpsph.discovery import import_all, import_defining
 from warpsph.io import read_checkpoint
 from warpsph.params import ParameterError, resolve
 from warpsph.provenance import code, commit, device_name
@@ -41,6 +43,25 @@ _work: str | None = None  # the folder of the running study's runs (run_study's 
 
 def register(name: str, compute, chart, panels: int = 1, summary=None):
     STUDIES[name] = Study(name, compute, chart, panels, summary)
+
+
+def get_study(name: str) -> Study:
+    """The study called ``name``, only its module imported (warpsph.discovery); a clear error lists
+    the ones there are."""
+    if name not in STUDIES:
+        import_defining("warpsph.studies", "register", name, "study")
+    return STUDIES[name]
+
+
+def all_studies() -> dict:
+    """{name: Study} of every study (each module imported)."""
+    import_all("warpsph.studies", "register")
+    return STUDIES
+
+
+def work_folder() -> str | None:
+    """The running study's folder of kept runs (``run_study(..., work=DIR)``), or None."""
+    return _work
 
 
 def study_value(name: str, text: str, parameter: inspect.Parameter):
@@ -104,12 +125,20 @@ def provenance(compute, device: str, values: dict) -> dict:
             "warp": wp.__version__, "parameters": {**parameters, **values}}
 
 
+NAME_LIMIT = 200  # characters of a run's folder name (file systems allow 255)
+
+
 def run_name(scenario: str, overrides: dict) -> str:
-    """The folder name of a study's run: scenario and overrides, e.g. ``cylinder_array,mach=0.05,n_diameter=80``."""
+    """The folder name of a study's run: scenario and overrides, e.g. ``cylinder_array,mach=0.05,n_diameter=80``,
+    or, where that is longer than NAME_LIMIT, the scenario and a digest of it."""
     def text(v):
         return ":".join(map(str, v)) if isinstance(v, (tuple, list)) else str(v)
 
-    return ",".join([scenario] + [f"{k}={text(v)}" for k, v in sorted(overrides.items())])
+    name = ",".join([scenario] + [f"{k}={text(v)}" for k, v in sorted(overrides.items())])
+    if len(name) <= NAME_LIMIT:
+        return name
+    # too long for a file name (output times, say): the scenario and a digest of the rest
+    return f"{scenario},{hashlib.sha1(name.encode()).hexdigest()[:16]}"
 
 
 def read_run(folder: str, scenario) -> dict | None:
@@ -193,7 +222,7 @@ def draw(name: str, out: str, log=print):
         with open(os.path.join(out, f)) as fh:
             tables.append(json.load(fh))
     plt = pyplot()
-    study = STUDIES[name]
+    study = get_study(name)
     fig, ax = plt.subplots(1, study.panels, figsize=(6 * study.panels, 4.5), squeeze=False)
     study.chart(tables, ax[0])
     save(fig, os.path.join(out, f"{name}.png"))
@@ -209,9 +238,7 @@ def run_study(name: str, out: str, device: str, log=print, settings=(), work: st
     (``NAME=VALUE`` strings), write its JSON, draw its chart if matplotlib is there. ``work``: keep
     its runs in ``work/<study>.<device>/`` (run_case)."""
     global _work
-    if name not in STUDIES:
-        raise ValueError(f"unknown study {name!r}; available: {', '.join(sorted(STUDIES))}")
-    study = STUDIES[name]
+    study = get_study(name)
     values = study_parameters(study.compute, settings)
     table = {"study": name, **provenance(study.compute, device, values),
              "command": " ".join([f"warpsph validate {name}"] + [f"--set {s}" for s in settings or ()])}
