@@ -12,10 +12,9 @@ enhanced); G <= -1 would make the smallest mode grow and is refused.
 The height of each column (one spacing wide) is fluid a's smoothed fraction integrated across a
 band round the interface (warpsph.interface_modes), its modes h_q = L^-(d-1) int h(x) exp(-i q.x) dx
 divided by the smoothing's transfer W(q), against equipartition: <|h_q|^2> = kB T / (L^(d-1)
-(sigma q^2 + (rho_a - rho_b) g)) for q h_int < 1. The default kB T / (n_eq eps) = 0.05 keeps the
-PF-SPH particles a liquid that rearranges within the waves' times (at 0.01 a tenth of the
-neighbour bonds break in 20 ms; at 0.05 most of them), so the interface is a fluid's and not an
-elastic lattice's.
+(sigma q^2 + (rho_a - rho_b) g)) for q h_int < 1. The default kB T / (n_eq eps) = 0.05 is warm
+enough for the PF-SPH particles to trade neighbours within the waves' correlation time: the
+interface is then a liquid's, not that of the elastic lattice a colder run keeps.
 """
 
 import math
@@ -24,14 +23,12 @@ import numpy as np
 
 from warpsph.interface_modes import (autocorrelation_time, column_heights, height_modes, smoothing_transfer,
                                      wavevectors)
-from warpsph.measure import block_mean
 from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import Check, Scenario, Setup
 from warpsph.scenarios.multiphase import FLUID_A, SOLID, WALLS, layers_setup
 
 BAND = 6  # spacings beyond h_int on each side of the interface that the height's band reaches
 SMOOTHING = 1.0  # width of the height's gaussian / dx
-BLOCKS = 10  # block means for the standard errors of one run
 
 
 def gravity_of(p: dict) -> float:
@@ -78,8 +75,10 @@ def mode_theory(p: dict, q: np.ndarray, sigma: float) -> np.ndarray:
 def capillary_waves_analyse(p, frames, sigma: float | None = None) -> dict:
     """R_q(t) = |h_q|^2 / W(q)^2 over equipartition's <|h_q|^2> (``sigma``, default the prescribed
     one) at each frame after the first, averaged over the modes of each shell of |q| (one q_min
-    wide) with q h_int < 1; its mean, block-mean standard error and integrated autocorrelation time
-    [frames] per shell."""
+    wide) with q h_int < 1; per shell its mean, integrated autocorrelation time [frames] and the
+    mean's standard error under equipartition, where each mode's |h_q|^2 is exponential (relative
+    variance 1): (modes x independent samples)^(-1/2). One run holds a few correlation times, too
+    few for an error from the scatter (the study takes that over its members)."""
     g = frames["particles/all"]
     dim, dx, n = p["dim"], p["dx"], p["n_x"]
     indices, q = wavevectors(n, dim, dx)
@@ -89,7 +88,8 @@ def capillary_waves_analyse(p, frames, sigma: float | None = None) -> dict:
     q_min = 2 * math.pi / (n * dx)
     shell = np.rint(norm / q_min).astype(int)
     shells = np.unique(shell)
-    scale = mode_theory(p, norm, p["sigma"] if sigma is None else sigma) * smoothing_transfer(q, SMOOTHING * dx, dim) ** 2
+    sigma = p["sigma"] if sigma is None else sigma
+    scale = mode_theory(p, norm, sigma) * smoothing_transfer(q, SMOOTHING * dx, dim) ** 2
     later = np.nonzero(g["position/time"][:] > g["position/time"][0])[0]
     series = []
     for k in later:
@@ -98,12 +98,13 @@ def capillary_waves_analyse(p, frames, sigma: float | None = None) -> dict:
         r = np.abs(height_modes(heights, indices)) ** 2 / scale
         series.append([r[shell == s].mean() for s in shells])
     series = np.array(series)
-    mean, error = block_mean(series, BLOCKS)
     tau = np.array([autocorrelation_time(series[:, j]) for j in range(len(shells))])
-    return {"q": shells * q_min, "modes_per_shell": np.array([np.sum(shell == s) for s in shells]),
-            "ratio_series": series, "ratio": mean, "ratio_error": error, "correlation_frames": tau,
-            "mean_ratio": float(series.mean()), "mean_ratio_error": float(block_mean(series.mean(axis=1), BLOCKS)[1]),
-            "independent_samples": len(later) / (2 * float(tau[0]))}
+    modes = np.array([np.sum(shell == s) for s in shells])
+    samples = len(later) / (2 * tau)
+    return {"q": shells * q_min, "modes_per_shell": modes, "ratio_series": series, "ratio": series.mean(axis=0),
+            "ratio_error": 1 / np.sqrt(samples * modes), "correlation_frames": tau,
+            "mean_ratio": float(series.mean()), "mean_ratio_error": float(1 / np.sqrt(np.sum(samples * modes))),
+            "independent_samples": float(samples[0])}
 
 
 MEAN_BOUND = 0.05  # the modes' mean R_q within 5% (issue 44), plus 3 standard errors of that mean
@@ -115,9 +116,10 @@ def capillary_waves_check(p, results):
     q = ", ".join(f"{x:.3g}" for x in results["q"])
     mean_error = results["mean_ratio_error"]
     theory = "equipartition of the interface's modes at the prescribed sigma (capillary-wave theory)"
-    return [Check(f"largest |R_q - 1| / its standard error, R_q = <|h_q|^2> L^(d-1) (sigma q^2 + Delta rho g) / kB T "
-                  f"over the modes with q h_int < 1 (q = {q} 1/m; {results['independent_samples']:.0f} independent "
-                  f"samples of the smallest)", float(np.max(np.abs(ratio - 1) / error)), MODE_BOUND, theory),
+    return [Check(f"largest |R_q - 1| / its standard error under equipartition, R_q = <|h_q|^2> L^(d-1) "
+                  f"(sigma q^2 + Delta rho g) / kB T over the modes with q h_int < 1 (q = {q} 1/m; "
+                  f"{results['independent_samples']:.0f} independent samples of the smallest)",
+                  float(np.max(np.abs(ratio - 1) / error)), MODE_BOUND, theory),
             Check(f"|mean R_q - 1| (bound: 5% + 3 standard errors of {mean_error:.3g})",
                   abs(results["mean_ratio"] - 1), MEAN_BOUND + 3 * mean_error, theory)]
 
@@ -137,5 +139,6 @@ PARAMS = {**WALLS,
                       "dx and shape in 2D: a thermal speed of 0.32 the capillary speed)", low=0.0),
           "seed": Param(1, "", "seed of the random stress", low=0),
           "t_out": output_times(tuple(round(0.02 + k * 1e-3, 7) for k in range(31)))}
-CAPILLARY_WAVES = Scenario("capillary_waves", "a flat interface at kB T between walls: its modes against capillary-wave "
-                           "theory", PARAMS, capillary_waves_setup, capillary_waves_analyse, capillary_waves_check)
+CAPILLARY_WAVES = Scenario("capillary_waves", "a flat interface at kB T between walls: its modes against "
+                           "capillary-wave theory", PARAMS, capillary_waves_setup, capillary_waves_analyse,
+                           capillary_waves_check)

@@ -26,7 +26,8 @@ def test_a_sinusoidal_interface_in_a_random_liquid_gives_its_modes_amplitude():
             heights = column_heights(x, phase, 0, 2, dx, n, 1, (ny * dx / 2 - 12 * dx, ny * dx / 2 + 12 * dx), 2 * dx)
             measured.append(abs(height_modes(heights, indices)[m - 1]) / (a / 2))
         transfer = smoothing_transfer(q[m - 1:m], 2 * dx, 2)[0]
-        assert transfer == pytest.approx(math.exp(-(q[m - 1, 0] * 2 * dx) ** 2 / 2), rel=2e-2)  # the cut-off at 3 s: up to 1.3% here
+        # the gaussian's transform, but for its cut-off at 3 s (up to 1.3% here)
+        assert transfer == pytest.approx(math.exp(-(q[m - 1, 0] * 2 * dx) ** 2 / 2), rel=2e-2)
         assert np.mean(measured) / transfer == pytest.approx(1.0, abs=0.04)  # Poisson scatter 0.03 a layout
 
 

@@ -78,3 +78,4 @@ def autocorrelation_time(series) -> float:
     corr = np.correlate(a, a, "full")[len(a) - 1:] / np.dot(a, a)
     negative = np.nonzero(corr < 0)[0]
     return 0.5 + float(np.sum(corr[1:negative[0] if len(negative) else len(corr)]))
+

@@ -95,7 +95,8 @@ def capillary_waves(table: dict, device: str, log=print, dim: int = 2, n_x: int 
         particles = row["particles"]
         table.setdefault("runs", []).append(row)
         log(f"capillary-waves G = {G:g}: R_q = {np.round(row['ratio'], 3).tolist()} +- "
-            f"{np.round(row['ratio_error'], 3).tolist()}; mean {row['mean_ratio']:.4f} +- {row['mean_ratio_error']:.4f}; "
+            f"{np.round(row['ratio_error'], 3).tolist()}; mean {row['mean_ratio']:.4f} +- "
+            f"{row['mean_ratio_error']:.4f}; "
             f"{row['independent_samples']:.0f} samples; {row['wall_s']:.0f} s")
     reference = time_warpsph(members * particles, dim=dim, device=wp.get_device(device), steps=200, options=GRAPH,
                              scenario="slab", overrides=SLAB_3DX, terms=(RandomStress(kT=4.11e-21),))
