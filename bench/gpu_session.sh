@@ -17,7 +17,7 @@
 #           holding their rows (read back) for the JSON
 #   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 32,64 per
 #           wavelength) and warpsph bench of the two-phase slab with one viscosity and with two, on CUDA
-#   rerun   the studies of $RERUN (default: the GPU ones of the docs since e0aa6d4) on CUDA, in parallel
+#   rerun   the studies of $RERUN (default: the GPU ones of the docs with a code record) on CUDA, in parallel
 #   slip    the slip-cylinders study on CUDA
 #   regularise  warpsph bench of the regularisation terms against continuity+graph at 1e6 in 3D
 #   tg3d    the 3D Taylor-Green study (Re = 1600, at $TG3D: default 64,128) on CUDA, its runs kept in
@@ -91,9 +91,14 @@ for step in $WHAT; do
           --out $OUT/viscosities_speed.json > $OUT/viscosities_speed.txt 2>&1
       wait ;;
     rerun)  # the stored GPU studies of $RERUN, in parallel, each study's log under $OUT
-      for study in ${RERUN:-cavity taylor-couette disc-pack kirkwood-buff-3d surface-tension-temperature}; do
-        extra=""; [ $study = cavity ] && extra="--set resolutions=${CAVITY:-100}"
-        [ $study = surface-tension-temperature ] && extra="--set warm_up=10000"
+      for study in ${RERUN:-cavity taylor-couette disc-pack kirkwood-buff-3d surface-tension-temperature \
+                   layered-channels rayleigh-taylor}; do
+        case $study in
+          cavity) extra="--set resolutions=${CAVITY:-100}" ;;
+          surface-tension-temperature) extra="--set warm_up=10000" ;;
+          layered-channels) extra="--set resolutions=20,40,80 --set ratios=1,10,100" ;;
+          *) extra="" ;;
+        esac
         timeout -s TERM ${LIMIT:-540} $py -m warpsph.cli validate $study --device cuda --work ${WORK:-/tmp/work} $extra \
             --out $OUT > $OUT/$study.txt 2>&1 &
       done

@@ -12,7 +12,7 @@ import warp as wp
 
 from warpsph.bench import GRAPH, SLAB_3DX, time_warpsph
 from warpsph.params import resolve
-from warpsph.run import run_batch
+from warpsph.run import advance_runs
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.capillary_waves import MEAN_BOUND, MODE_BOUND, gravity_of, mode_theory
 from warpsph.scenarios.multiphase import pair_energy
@@ -21,6 +21,7 @@ from warpsph.studies.registry import register, run_case, work_folder
 from warpsph.terms.random_stress import RandomStress
 
 DENSITY_RATIO = {0.0: 1.0, 0.5: 0.5, -0.5: 2.0}  # rho_b / rho_a (fluid b above) of each gravity number
+NO_CHECKPOINT = 10 ** 12  # steps between checkpoints: none
 SAMPLES_BOUND = 1000  # independent samples of the slowest mode, members and time together (issue 44)
 
 
@@ -57,8 +58,9 @@ def ensemble(scene, over: dict, members: int, device: str, sigma_ratio: float) -
             return row
     p = resolve(scene.params, over)
     with tempfile.TemporaryDirectory() as tmp:
-        runs = run_batch(scene, over, range(1, members + 1), out_dir=tmp, device=device, quiet=True,
-                         log=lambda *_: None)
+        # a batched ensemble (run_batch) without checkpoints: each is a write of every member
+        runs = advance_runs(scene, over, list(range(1, members + 1)), out_dir=tmp, device=device,
+                            checkpoint_every=NO_CHECKPOINT, quiet=True, log=lambda *_: None)
     particles = len(runs[0].final["x"])
     row = combine([r.results for r in runs], p, sigma_ratio * p["sigma"])
     row.update(G=over["G"], density_ratio=over["density_ratio"], gravity=gravity_of(p), overrides=over,
