@@ -133,26 +133,40 @@ def fit_lei(x, sigma, error) -> dict:
 
 
 CHI2_BOUND = 2.0  # chi^2 per degree of freedom of the fit of Lei et al.'s form (issue 44)
+FALL = 0.2  # the fit's range ends where sigma has fallen by 20% from the coldest point's (issue 44)
+ANNEAL_X = 0.025  # below this kB T / (n eps) the warm-up grows as 1 / x: the lattice anneals more slowly
+
+
+def fitted(runs: list) -> list:
+    """The runs, coldest first, up to the last before sigma has fallen by more than FALL."""
+    runs = sorted(runs, key=lambda r: r["kT_over_n_eps"])
+    coldest = runs[0]["mean_sigma_over_prescribed"]
+    end = next((k for k, r in enumerate(runs) if r["mean_sigma_over_prescribed"] < (1 - FALL) * coldest), len(runs))
+    return runs[:end]
 
 
 def surface_tension_temperature(table: dict, device: str, log=print, dim: int = 2, n_x: int = 24, n_y: int = 48,
                                 ratios: tuple = (0.005, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.175, 0.2),
                                 warm_up: int = 2000, frames: int = 600, every: int = 10):
     """sigma_KB / sigma (the kinetic part in the stress) of the slab at kB T = x n eps for each x of
-    ``ratios``, with each shape (x = 1/2: the thermal speed at the capillary speed, refused), and the
-    fit of sigma0 (1 - b x^2)^2, sigma0 and b both fitted."""
+    ``ratios``, with each shape (x = 1/2: the thermal speed at the capillary speed, refused), after
+    ``warm_up`` steps (times ANNEAL_X / x below ANNEAL_X), and the fit of sigma0 (1 - b x^2)^2,
+    sigma0 and b both fitted, over the temperatures up to a fall of FALL (``fitted``)."""
     for shape in ("gaussian", "cosine"):
         runs = table.setdefault("runs", {}).setdefault(shape, [])
         for x in ratios:
-            over = thermal_slab_overrides(dim, n_x, n_y, frames, x, shape=shape, warm_up=warm_up, every=every)
+            steps = round(warm_up * max(1.0, ANNEAL_X / x))
+            over = thermal_slab_overrides(dim, n_x, n_y, frames, x, shape=shape, warm_up=steps, every=every)
             r = run_case("slab", over, device, log)
             runs.append({k: r[k] for k in ("kT_over_n_eps", "mean_sigma_over_prescribed", "sigma_error", "wall_s",
                                            "commit")})
             log(f"surface-tension-temperature, {shape}, x = {x:g}: sigma / sigma_prescribed = "
                 f"{r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}; {r['wall_s']:.0f} s")
-        table.setdefault("fits", {})[shape] = fit_lei([r["kT_over_n_eps"] for r in runs],
-                                                      [r["mean_sigma_over_prescribed"] for r in runs],
-                                                      [r["sigma_error"] for r in runs])
+        used = fitted(runs)
+        table.setdefault("fits", {})[shape] = {**fit_lei([r["kT_over_n_eps"] for r in used],
+                                                         [r["mean_sigma_over_prescribed"] for r in used],
+                                                         [r["sigma_error"] for r in used]),
+                                               "fitted": len(used)}
         log(f"surface-tension-temperature, {shape}: {table['fits'][shape]}")
 
 
@@ -160,13 +174,18 @@ def chart_surface_tension_temperature(tables: list, axes):
     (ax,) = axes
     for table in tables:
         for (shape, runs), marker in zip(table["runs"].items(), "os"):
-            x = np.array([r["kT_over_n_eps"] for r in runs])
-            ax.errorbar(x, [r["mean_sigma_over_prescribed"] for r in runs], yerr=[r["sigma_error"] for r in runs],
-                        fmt=marker, label=f"{table['device']}, {shape}")
             fit = table["fits"][shape]
-            grid = np.linspace(0, x.max(), 100)
+            runs = sorted(runs, key=lambda r: r["kT_over_n_eps"])
+            used = fit.get("fitted", len(runs))  # a result from before the fit's range: all of them
+            for part, face in ((runs[:used], None), (runs[used:], "none")):
+                if part:
+                    ax.errorbar([r["kT_over_n_eps"] for r in part], [r["mean_sigma_over_prescribed"] for r in part],
+                                yerr=[r["sigma_error"] for r in part], fmt=marker, mfc=face,
+                                label=f"{table['device']}, {shape}" + (" (beyond the fit)" if face else ""))
+            grid = np.linspace(0, runs[used - 1]["kT_over_n_eps"], 100)
             ax.plot(grid, fit["sigma0"] * (1 - fit["b"] * grid**2) ** 2, "-",
-                    label=f"sigma0 (1 - b x^2)^2: b = {fit['b']:.2f} +- {fit['b_error']:.2f}")
+                    label=f"{shape}, {table['device']}: b = {fit['b']:.2f} +- {fit['b_error']:.2f}, "
+                          f"chi^2/dof {fit['chi2_per_dof']:.2f}")
     ax.set(xlabel="kB T / (n eps)", ylabel="sigma / sigma (prescribed, kB T = 0)",
            title="surface tension against temperature (slab, Kirkwood-Buff)")
     ax.legend(fontsize=7)
@@ -175,11 +194,12 @@ def chart_surface_tension_temperature(tables: list, axes):
 def summary_surface_tension_temperature(table: dict) -> list:
     rows = []
     for shape, fit in table["fits"].items():
-        x = [r["kT_over_n_eps"] for r in table["runs"][shape]]
-        rows.append((f"sigma(kB T), {shape} shape, {len(x)} temperatures kB T / (n eps) = {min(x):g} ... {max(x):g}: "
-                     f"chi^2 per degree of freedom of sigma0 (1 - b x^2)^2 (b = {fit['b']:.3f} +- {fit['b_error']:.3f}, "
-                     f"sigma0 / sigma = {fit['sigma0']:.4f} +- {fit['sigma0_error']:.4f})", f"{fit['chi2_per_dof']:.2f}",
-                     f"{CHI2_BOUND:g}"))
+        x = sorted(r["kT_over_n_eps"] for r in table["runs"][shape])[:fit.get("fitted")]
+        span = f" (to a fall of {FALL:.0%})" if "fitted" in fit else ""  # (a result from before the fit's range)
+        rows.append((f"sigma(kB T), {shape} shape, {len(x)} temperatures kB T / (n eps) = {min(x):g} ... {max(x):g}"
+                     f"{span}: chi^2 per degree of freedom of sigma0 (1 - b x^2)^2 (b = {fit['b']:.3f} +- "
+                     f"{fit['b_error']:.3f}, sigma0 / sigma = {fit['sigma0']:.4f} +- {fit['sigma0_error']:.4f})",
+                     f"{fit['chi2_per_dof']:.2f}", f"{CHI2_BOUND:g}"))
     return rows
 
 
