@@ -20,7 +20,7 @@ from warpsph.params import ParameterError, resolve
 from warpsph.run import run
 from warpsph.scenarios import get_scenario
 from warpsph.scenarios.multiphase import FLAT_BOUND, frame_stresses, second_half
-from warpsph.studies.interfaces import thermal_slab_overrides
+from warpsph.studies.interfaces import fitted, thermal_slab_overrides
 from warpsph.terms import Hooks, register
 from warpsph.terms.random_stress import RandomStress
 
@@ -153,3 +153,11 @@ def test_the_normal_pressure_profile_is_irving_and_kirkwoods_line_distribution()
     # the same float64 sums taken in another order: equal to round-off (a wrong sign, a plane's share of the
     # layer or the offset P(0) is off by order 1)
     np.testing.assert_allclose(measured, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
+
+
+def test_the_sigma_fit_ends_before_a_fall_of_twenty_percent():
+    """surface-tension-temperature fits the temperatures, coldest first, up to the last whose sigma
+    is within 20% of the coldest's (the issue's range), in any order they were measured."""
+    runs = [{"kT_over_n_eps": x, "mean_sigma_over_prescribed": s}
+            for x, s in ((0.1, 0.85), (0.005, 1.0), (0.05, 0.95), (0.15, 0.79), (0.2, 0.9))]
+    assert [r["kT_over_n_eps"] for r in fitted(runs)] == [0.005, 0.05, 0.1]
