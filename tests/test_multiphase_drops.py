@@ -6,7 +6,7 @@ import pytest
 
 from warpsph.params import ParameterError, resolve
 from warpsph.scenarios import get_scenario
-from warpsph.studies.multiphase import depinning_kT, drop_laplace, drop_overrides, laplace_summary, wall_angle
+from warpsph.studies.multiphase import depinning_kT, drop_laplace, drop_overrides, wall_angle
 from warpsph.studies.relax import relax
 
 
@@ -24,8 +24,9 @@ def settled_angle(theta0: float, start: str, slip_length: float = 0.0, steps: in
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("theta0, slip_length, steps", [(120.0, 0.0, 6000), (60.0, 2e-5, 4000)],
-                         ids=["120", "60-navier-slip-2dx"])
+# (beading up to 120 on no-slip walls, 6000 steps, was here too: the contact-angles-r12 study
+# keeps it, 121.4 on the CPU, with 30, 60, 90 and 150; CI's time limit took it out of the tests)
+@pytest.mark.parametrize("theta0, slip_length, steps", [(60.0, 2e-5, 4000)], ids=["60-navier-slip-2dx"])
 def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length, steps):
     # A block (theta = 90 at the start) spreads to theta0 = 60 or beads up to 120: Young's law on
     # both sides of 90, with the contact line moving outward and inward. The spreading block at 60
@@ -48,19 +49,8 @@ def test_thermal_drop_settles_to_youngs_angle(theta0, slip_length, steps):
     assert abs(theta - theta0) < 5.0
 
 
-@pytest.mark.slow
-def test_drop_with_a_ten_times_lighter_outer_fluid_holds_the_laplace_jump():
-    # density ratio 1:10 (fluid b ten times lighter, its sound speed sqrt(10) higher, the time step
-    # smaller): the drop stays stable and its pressure jump, the mean over the second half of 4000
-    # steps, stays within 25% of sigma / R. The jump still rings with the box's sound waves, between
-    # -1.0 and 2.2 sigma / R with a period of about 300 steps, and creeps (the converged slope is in
-    # the young-laplace study): sampled every 100 steps it reads 0.92 (every 400 steps, as this test
-    # did, 0.83: five samples of the ringing)
-    run = relax("drop", drop_overrides(10, density_ratio=0.1), "cpu", 4000, 40, drop_laplace)
-    assert not run["failure"], run["failure"]
-    ratio = laplace_summary(run, 1e-5)["ratio"]
-    print(f"\ndensity ratio 0.1, R = 10 dx: dp R / sigma = {ratio:.3f}")
-    assert abs(ratio - 1.0) < 0.25
+# (the drop in a ten times lighter outer fluid, 4000 steps, was here too: the young-laplace study
+# keeps density ratio 0.1, bench.agreement its run; CI's time limit took it out of the tests)
 
 
 @pytest.mark.parametrize("name, overrides, message", [

@@ -120,7 +120,9 @@ def test_no_slip_is_exact_off_the_lattice(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("slip, n_R", [(0.0, 8), (0.1, 12)], ids=["no-slip", "slip-0.1R"])
+# (the slipping pipe, l = 0.1 R at R = 12 dx, 62 s, was here too: the slip-cylinders study keeps
+# the curved Navier walls; CI's time limit took it out of the tests)
+@pytest.mark.parametrize("slip, n_R", [(0.0, 8)], ids=["no-slip"])
 def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
     # steady flow along a pipe of radius R = n_R dx (3D, a concave wall cut across the lattice)
     # against u = F (R^2 - r^2 + 2 R l) / (4 nu), l the slip length (Navier walls,
