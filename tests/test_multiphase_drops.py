@@ -1,6 +1,6 @@
-"""PF-SPH drops (issue 5): static contact angles on both sides of 90 with thermal motion, density ratio,
-bad input. The full studies (R/dx 10-30, five angles, 3D) are ``warpsph validate young-laplace |
-contact-angles``."""
+"""PF-SPH drops (issue 5): the static contact angle with thermal motion on slipping walls, the
+relaxation's wall-clock limit, bad input. The full studies (R/dx 10-30, five angles, 3D, density ratios) are
+``warpsph validate young-laplace | contact-angles | contact-angles-r12``."""
 
 import pytest
 

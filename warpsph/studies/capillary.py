@@ -90,15 +90,17 @@ def capillary_waves(table: dict, device: str, log=print, dim: int = 2, n_x: int 
     log(f"capillary-waves: slab sigma_KB / sigma = {sigma_ratio:.4f} +- {slab['sigma_error']:.4f} at kB T / (n eps) "
         f"= {slab['kT_over_n_eps']:.3g}")
     t_out = ",".join(f"{warm_up + k * interval:.7g}" for k in range(frames + 1))
+    particles = 0
     for G in gravity_numbers:
         over = {**base, "G": G, "density_ratio": DENSITY_RATIO[G], "t_out": t_out}
         row = ensemble(scene, over, members, device, sigma_ratio)
+        particles = row["particles"]
         table.setdefault("runs", []).append(row)
         log(f"capillary-waves G = {G:g}: R_q = {np.round(row['ratio'], 3).tolist()} +- "
             f"{np.round(row['ratio_error'], 3).tolist()}; mean {row['mean_ratio']:.4f} +- "
-            f"{row['mean_ratio_error']:.4f}; {row['independent_samples']:.0f} samples; {row['wall_s']:.0f} s")
-    particles = members * table["runs"][-1]["particles"]
-    reference = time_warpsph(particles, dim=dim, device=wp.get_device(device), steps=200, options=GRAPH,
+            f"{row['mean_ratio_error']:.4f}; "
+            f"{row['independent_samples']:.0f} samples; {row['wall_s']:.0f} s")
+    reference = time_warpsph(members * particles, dim=dim, device=wp.get_device(device), steps=200, options=GRAPH,
                              scenario="slab", overrides=SLAB_3DX, terms=(RandomStress(kT=4.11e-21),))
     table["reference"] = {"variant": "noise+two-phase+graph", "particles": reference["particles"],
                           "ns_per_particle_step": 1e9 * reference["s_per_step"] / reference["particles"]}
