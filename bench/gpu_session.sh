@@ -12,9 +12,10 @@
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   motion  the cavity study at $CAVITY across (default 100) and the taylor-couette study, on CUDA
-#   capillary  the capillary-waves study on CUDA (with $CAPILLARY_SET, e.g. "--set frames=24"): its three
-#           gravity numbers in parallel, each with its own --work, then the study once more over one --work
-#           holding their rows (read back) for the JSON
+#   capillary  the capillary-waves study on CUDA (with $CAPILLARY_SET, e.g. "--set frames=24"): the gravity
+#           numbers of $GRAVITY_NUMBERS (default 0 0.5 -0.5) in parallel, each with its own --work (stopped
+#           after $LIMIT s, default 450), then, once all three rows are there, the study over one --work
+#           holding them (read back) for the JSON
 #   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 32,64 per
 #           wavelength) and warpsph bench of the two-phase slab with one viscosity and with two, on CUDA
 #   rerun   the studies of $RERUN (default: the GPU ones of the docs with a code record) on CUDA, in parallel
@@ -60,16 +61,17 @@ for step in $WHAT; do
     check)
       $py bench/gpu_check.py $OUT 2>&1 | tail -3 ;;
     capillary)
-      for G in 0 0.5 -0.5; do
-        $py -m warpsph.cli validate capillary-waves --device cuda --out /tmp/capillary_$G --work /tmp/capillary_work_$G \
-            --set gravity_numbers=$G ${CAPILLARY_SET:-} > $OUT/capillary_$G.txt 2>&1 &
+      for G in ${GRAVITY_NUMBERS:-0 0.5 -0.5}; do  # a row already under its --work is read back at once
+        timeout -s TERM ${LIMIT:-450} $py -m warpsph.cli validate capillary-waves --device cuda --out /tmp/capillary_$G \
+            --work /tmp/capillary_work_$G --set gravity_numbers=$G ${CAPILLARY_SET:-} > $OUT/capillary_$G.txt 2>&1 &
       done
       wait
       mkdir -p /tmp/capillary_work/capillary-waves.cuda
       for G in 0 0.5 -0.5; do cp -r /tmp/capillary_work_$G/capillary-waves.cuda/. /tmp/capillary_work/capillary-waves.cuda/; done
-      $py -m warpsph.cli validate capillary-waves --device cuda --out $OUT --work /tmp/capillary_work ${CAPILLARY_SET:-} \
-          2>&1 | tail -8 \
-          | tee $OUT/capillary.txt ;;
+      if [ $(ls /tmp/capillary_work/capillary-waves.cuda/G_*.json 2>/dev/null | wc -l) = 3 ]; then
+        $py -m warpsph.cli validate capillary-waves --device cuda --out $OUT --work /tmp/capillary_work ${CAPILLARY_SET:-} \
+            2>&1 | tail -8 | tee $OUT/capillary.txt
+      fi ;;
     solids)
       $py -m warpsph.cli bench --solids 80 --device cuda --steps 200 --out $OUT/solids_speed.json 2>&1 | tail -3 \
           | tee $OUT/solids.txt
