@@ -16,11 +16,18 @@ WARM_UP = 1000  # steps before the first frame: the slab starts at rest and the 
 
 
 def thermal_slab_overrides(dim: int, n_x: int, n_y: int, frames: int, kT_over_n_eps: float = 0.005, seed: int = 3,
-                           shape: str = "gaussian", warm_up: int = WARM_UP, every: int = 5) -> dict:
+                           shape: str = "gaussian", warm_up: int = WARM_UP, every: int = 5,
+                           h_int_over_dx: float | None = None) -> dict:
     """The slab's overrides for kB T = ``kT_over_n_eps`` n eps (0.005: a thermal speed of 0.1 the
-    capillary speed) and ``frames`` frames ``every`` steps apart after ``warm_up`` steps."""
+    capillary speed) and ``frames`` frames ``every`` steps apart after ``warm_up`` steps; with
+    ``h_int_over_dx`` beyond the kernel's support (3 h), h grows to h_int / 3 (the neighbour search's
+    radius)."""
     slab = get_scenario("slab")
     over = {"dim": dim, "n_x": n_x, "n_y": n_y, "seed": seed, "shape": shape}
+    if h_int_over_dx is not None:
+        over["h_int_over_dx"] = h_int_over_dx
+        if h_int_over_dx > 3 * slab.params["h_over_dx"].default:
+            over["h_over_dx"] = h_int_over_dx / 3
     over["kT"] = kT_over_n_eps * pair_energy(resolve(slab.params, over))
     dt = min(slab.setup(resolve(slab.params, over)).model.dt_limits().values())
     over["t_out"] = ",".join(f"{(warm_up + every * k) * dt:.9g}" for k in range(1, frames + 1))
@@ -66,30 +73,38 @@ def summary_interface_temperature(table: dict) -> list:
 
 register("interface-temperature", interface_temperature, chart_interface_temperature, 1, summary_interface_temperature)
 
-KB_BOUND = 0.05  # |sigma_KB / sigma - 1| in 3D at kB T / (n eps) <= 0.01, each shape (issue 44)
+KB_BOUND = 0.05  # |sigma_KB / sigma - 1| in 3D at kB T / (n eps) <= 0.01, each shape, finest h_int (issue 44)
 
 
 def kirkwood_buff_3d(table: dict, device: str, log=print, n_x: int = 12, n_y: int = 36, kT_over_n_eps: float = 0.01,
-                     warm_up: int = 3000, frames: int = 200, every: int = 10):
-    """The 3D slab (n_x x n_y x n_x) at kB T = kT_over_n_eps n eps with each shape: sigma_KB / sigma and
-    the normal pressure P_N(y) in layers one spacing thick, over ``frames`` frames ``every`` steps
-    apart after ``warm_up`` steps (the cosine shape's slab settles in about 2500)."""
+                     warm_up: int = 3000, frames: int = 200, every: int = 10, resolutions: tuple = (4.5, 6.0)):
+    """The 3D slab (n_x x n_y x n_x) at kB T = kT_over_n_eps n eps with each shape at each h_int / dx
+    of ``resolutions``: sigma_KB / sigma and the normal pressure P_N(y) in layers one spacing thick,
+    over ``frames`` frames ``every`` steps apart after ``warm_up`` steps (the cosine shape's slab
+    settles in about 2500). The prescription's lattice sums converge as h_int / dx grows (its
+    quadrature error, the seed's O(Delta / h)): the bound holds at the finest."""
     for shape in ("gaussian", "cosine"):
-        over = thermal_slab_overrides(3, n_x, n_y, frames, kT_over_n_eps, shape=shape, warm_up=warm_up, every=every)
-        r = table.setdefault("runs", {})[shape] = run_case("slab", over, device, log)
-        flat = np.abs(np.subtract(r["normal_pressure"], np.mean(r["normal_pressure"]))) / r["normal_pressure_error"]
-        log(f"kirkwood-buff-3d, {shape}: sigma_KB / sigma = {r['mean_sigma_over_prescribed']:.4f} +- "
-            f"{r['sigma_error']:.4f}, P_N(y) within {flat.max():.2f} standard errors; {r['wall_s']:.0f} s")
+        for h_int in resolutions:
+            over = thermal_slab_overrides(3, n_x, n_y, frames, kT_over_n_eps, shape=shape, warm_up=warm_up,
+                                          every=every, h_int_over_dx=h_int)
+            r = run_case("slab", over, device, log)
+            r.update(shape=shape, h_int_over_dx=h_int)
+            table.setdefault("runs", []).append(r)
+            flat = np.abs(np.subtract(r["normal_pressure"], np.mean(r["normal_pressure"]))) / r["normal_pressure_error"]
+            log(f"kirkwood-buff-3d, {shape}, h_int = {h_int:g} dx: sigma_KB / sigma = "
+                f"{r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}, P_N(y) within {flat.max():.2f} "
+                f"standard errors; {r['wall_s']:.0f} s")
 
 
 def chart_kirkwood_buff_3d(tables: list, axes):
     (ax,) = axes
     for table in tables:
-        for shape, r in table["runs"].items():
+        for r in table["runs"]:
             profile, error = np.asarray(r["normal_pressure"]), np.asarray(r["normal_pressure_error"])
             layers = np.arange(len(profile)) + 0.5
             ax.errorbar(layers, profile / profile.mean(), yerr=error / profile.mean(), fmt="o-", ms=3,
-                        label=f"{table['device']}, {shape}: sigma_KB / sigma = {r['mean_sigma_over_prescribed']:.3f}")
+                        label=f"{table['device']}, {r['shape']}, h_int = {r['h_int_over_dx']:g} dx: sigma_KB / sigma = "
+                              f"{r['mean_sigma_over_prescribed']:.3f}")
             n_y = len(profile)
     for y in (n_y / 4, 3 * n_y / 4):
         ax.axvline(y, color="0.6", ls=":")
@@ -101,14 +116,15 @@ def chart_kirkwood_buff_3d(tables: list, axes):
 
 def summary_kirkwood_buff_3d(table: dict) -> list:
     rows = []
-    for shape, r in table["runs"].items():
-        ratio = r["kT_over_n_eps"]
-        rows.append((f"3D slab, {shape} shape, kB T / (n eps) = {ratio:.3g}: |sigma_KB / sigma - 1|",
-                     f"{abs(r['mean_sigma_over_prescribed'] - 1):.4f} (statistical error {r['sigma_error']:.4f})",
-                     f"{KB_BOUND:.0%}"))
+    finest = max(r["h_int_over_dx"] for r in table["runs"])
+    for r in table["runs"]:
+        what = f"3D slab, {r['shape']} shape, h_int = {r['h_int_over_dx']:g} dx"
+        bound = f"{KB_BOUND:.0%}" if r["h_int_over_dx"] == finest else "-"
+        rows.append((f"{what}, kB T / (n eps) = {r['kT_over_n_eps']:.3g}: |sigma_KB / sigma - 1|",
+                     f"{abs(r['mean_sigma_over_prescribed'] - 1):.4f} (statistical error {r['sigma_error']:.4f})", bound))
         flat = np.abs(np.subtract(r["normal_pressure"], np.mean(r["normal_pressure"]))) / r["normal_pressure_error"]
-        rows.append((f"3D slab, {shape} shape: largest |P_N(y) - <P_N>| / standard error over the "
-                     f"{len(flat)} layers, kinetic part included", f"{flat.max():.2f}", f"{FLAT_BOUND:g}"))
+        rows.append((f"{what}: largest |P_N(y) - <P_N>| / standard error over the {len(flat)} layers, kinetic part "
+                     "included", f"{flat.max():.2f}", f"{FLAT_BOUND:g}"))
     return rows
 
 
