@@ -241,6 +241,7 @@ TABLES = {  # name: the table's maker
     "multiphase": study_table("Multiphase flow", ("slab-shapes", "young-laplace", "contact-angles",
                                                   "contact-angles-r12", "drop-stability", "drop-accuracy-speed",
                                                   "interface-temperature", "kirkwood-buff-3d",
+                                                  "kirkwood-buff-resolution",
                                                   "surface-tension-temperature", "capillary-waves")),
     "viscosity": study_table("Two fluids of different viscosity", ("layered-channels", "rayleigh-taylor")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),

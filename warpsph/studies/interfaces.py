@@ -131,6 +131,53 @@ def summary_kirkwood_buff_3d(table: dict) -> list:
 register("kirkwood-buff-3d", kirkwood_buff_3d, chart_kirkwood_buff_3d, 1, summary_kirkwood_buff_3d)
 
 
+def kirkwood_buff_resolution(table: dict, device: str, log=print, n_x: int = 24, n_y: int = 48,
+                             kT_over_n_eps: float = 0.01, resolutions: tuple = (3.0, 4.5, 6.0), warm_up: int = 5000,
+                             frames: int = 400, every: int = 10):
+    """sigma_KB / sigma of the 2D slab at kB T = kT_over_n_eps n eps with each shape at each h_int / dx
+    of ``resolutions``: how the prescription's error (its T_ab integrals for sums over the particles)
+    falls as the pair force's range spans more spacings."""
+    for shape in ("gaussian", "cosine"):
+        for h_int in resolutions:
+            over = thermal_slab_overrides(2, n_x, n_y, frames, kT_over_n_eps, shape=shape, warm_up=warm_up,
+                                          every=every, h_int_over_dx=h_int)
+            r = run_case("slab", over, device, log)
+            table.setdefault("runs", []).append({"shape": shape, "h_int_over_dx": h_int, "wall_s": r["wall_s"],
+                                                 **{k: r[k] for k in ("mean_sigma_over_prescribed", "sigma_error",
+                                                                      "kT_over_n_eps")}})
+            log(f"kirkwood-buff-resolution, {shape}, h_int = {h_int:g} dx: sigma_KB / sigma = "
+                f"{r['mean_sigma_over_prescribed']:.4f} +- {r['sigma_error']:.4f}; {r['wall_s']:.0f} s")
+
+
+def chart_kirkwood_buff_resolution(tables: list, axes):
+    (ax,) = axes
+    for table in tables:
+        for shape, marker in (("gaussian", "o"), ("cosine", "s")):
+            runs = [r for r in table["runs"] if r["shape"] == shape]
+            h = np.array([r["h_int_over_dx"] for r in runs])
+            ax.errorbar(h, [r["mean_sigma_over_prescribed"] for r in runs], yerr=[r["sigma_error"] for r in runs],
+                        fmt=marker + "-", label=f"{table['device']}, {shape}")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.axhspan(0.95, 1.05, color="0.9")
+    ax.set(xlabel="h_int / dx", ylabel="sigma_KB / sigma",
+           title="2D slab at kB T / (n eps) = 0.01: the prescription against the pair force's range")
+    ax.legend(fontsize=7)
+
+
+def summary_kirkwood_buff_resolution(table: dict) -> list:
+    rows = []
+    for shape in ("gaussian", "cosine"):
+        runs = [r for r in table["runs"] if r["shape"] == shape]
+        rows.append((f"2D slab, {shape} shape, kB T / (n eps) = {runs[0]['kT_over_n_eps']:.3g}: sigma_KB / sigma at "
+                     + ", ".join(f"{r['h_int_over_dx']:g}" for r in runs) + " dx",
+                     ", ".join(f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.3f}" for r in runs), "-"))
+    return rows
+
+
+register("kirkwood-buff-resolution", kirkwood_buff_resolution, chart_kirkwood_buff_resolution, 1,
+         summary_kirkwood_buff_resolution)
+
+
 def fit_lei(x, sigma, error) -> dict:
     """Weighted least squares of sigma(x) = sigma0 (1 - b x^2)^2 (Lei et al.; x = kB T / (n eps)):
     linear in x^2 for sigma^(1/2) = A + B x^2 (A = sigma0^(1/2), B = -b A), with the errors of
