@@ -239,7 +239,7 @@ TABLES = {  # name: the table's maker
     "fluctuations": study_table("Fluctuating hydrodynamics", ("equilibrium", "fdt-timestep")),
     "nonlocal": study_table("Nonlocal diffusion", ("nonlocal-errors",)),
     "multiphase": study_table("Multiphase flow", ("slab-shapes", "young-laplace", "contact-angles",
-                                                  "contact-angles-r12", "drop-stability", "drop-accuracy-speed",
+                                                  "contact-angles-r12", "grain-angles", "drop-stability", "drop-accuracy-speed",
                                                   "interface-temperature", "kirkwood-buff-3d",
                                                   "kirkwood-buff-resolution",
                                                   "surface-tension-temperature", "capillary-waves")),
