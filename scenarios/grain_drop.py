@@ -18,7 +18,7 @@ from warpsph.domain import Domain
 from warpsph.geometry import Ball, Body
 from warpsph.grain_angle import grain_contact_angle
 from warpsph.model import Model
-from warpsph.params import Param, ParameterError
+from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
 from warpsph.scenarios.multiphase import CONTACT_ANGLE_BOUND, FLUID_A, FLUID_B, SOLID, WALL_DROP_PARAMS, two_fluids
 from warpsph.terms.walls import Walls
@@ -84,7 +84,9 @@ def grain_drop_check(p, results):
 
 
 PARAMS = {**{k: v for k, v in WALL_DROP_PARAMS.items() if k not in ("start", "n_y", "gravity", "slip_length")},
-          "n_x": Param(108, "", "particles along each side of the periodic box", low=8, high=4096),
+          "n_x": Param(76, "", "particles along each side of the periodic box", low=8, high=4096),
+          "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
+                          high=179.999),
           "kT": Param(2.45e-12, "J", "thermal energy of the random stress (0: none); the default, a thermal speed "
                       "(kB T / m)^(1/2) of 0.2 the capillary speed at the default sigma and dx (twice wall_drop's), "
                       "frees the line on the lattice-cut curved wall, which pins it at 0.1 (theta0 = 60 stopped at "
@@ -92,7 +94,10 @@ PARAMS = {**{k: v for k, v in WALL_DROP_PARAMS.items() if k not in ("start", "n_
           "start_angle": Param(90.0, "degrees", "contact angle of the starting disc (ball) with the grain",
                                low=0.0, low_open=True, high=179.999),
           "grain_ratio": Param(3.0, "", "grain radius R_c / drop radius R_d", low=0.0, low_open=True),
-          "drop_radius": Param(1.2e-4, "m", "radius R_d of the drop's starting disc (ball)",
-                               low=0.0, low_open=True)}
+          "drop_radius": Param(8e-5, "m", "radius R_d of the drop's starting disc (ball)",
+                               low=0.0, low_open=True),
+          # 1000 steps: the default (theta0 = start_angle) checks that the drop holds its angle; the
+          # study grain-angles lets the line move to theta0 from either side
+          "t_out": output_times(tuple(round(k * 1.375e-3, 7) for k in range(1, 11)))}
 GRAIN_DROP = Scenario("grain_drop", "a drop of fluid a on a solid disc (sphere) settling to the static contact angle "
                       "theta0", PARAMS, grain_drop_setup, grain_drop_analyse, grain_drop_check)
