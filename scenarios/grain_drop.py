@@ -58,8 +58,8 @@ def grain_drop_setup(p: dict) -> Setup:
 
 
 def grain_drop_analyse(p, frames) -> dict:
-    """The contact angle [degrees] at each stored time after the start, and its mean over the last
-    fifth of those times."""
+    """The contact angle [degrees] at each stored time after the start, and its mean over the second
+    half of those times (the drop's capillary oscillation and the thermal scatter averaged)."""
     g = frames["particles/all"]
     times = g["position/time"][:]
     later = np.nonzero(times > 0)[0]
@@ -72,19 +72,19 @@ def grain_drop_analyse(p, frames) -> dict:
         except ValueError:  # the drop spread over the grain or left it
             angles.append(math.nan)
     angles = np.array(angles)
-    return {"time": times[later], "theta": angles, "settled_theta": float(angles[-max(len(angles) // 5, 1):].mean())}
+    return {"time": times[later], "theta": angles, "settled_theta": float(angles[len(angles) // 2:].mean())}
 
 
 def grain_drop_check(p, results):
     t = results["time"]
-    first = t[-max(len(t) // 5, 1)]
+    first = t[len(t) // 2]
     return [Check(f"|theta - theta0| [degrees] on a grain of R_c = {p['grain_ratio']:g} R_d, theta the contact "
                   f"angle's mean over t = {first:g} ... {t[-1]:g} s", abs(results["settled_theta"] - p["theta0"]),
                   CONTACT_ANGLE_BOUND, f"Young's law, the static angle theta0 = {p['theta0']:g} degrees")]
 
 
 PARAMS = {**{k: v for k, v in WALL_DROP_PARAMS.items() if k not in ("start", "n_y", "gravity", "slip_length")},
-          "n_x": Param(76, "", "particles along each side of the periodic box", low=8, high=4096),
+          "n_x": Param(60, "", "particles along each side of the periodic box", low=8, high=4096),
           "theta0": Param(90.0, "degrees", "static contact angle (in fluid a) on the solid", low=0.0, low_open=True,
                           high=179.999),
           "kT": Param(2.45e-12, "J", "thermal energy of the random stress (0: none); the default, a thermal speed "
@@ -93,11 +93,12 @@ PARAMS = {**{k: v for k, v in WALL_DROP_PARAMS.items() if k not in ("start", "n_
                       "65.8 from a start at 80.4)", low=0.0),
           "start_angle": Param(90.0, "degrees", "contact angle of the starting disc (ball) with the grain",
                                low=0.0, low_open=True, high=179.999),
-          "grain_ratio": Param(3.0, "", "grain radius R_c / drop radius R_d", low=0.0, low_open=True),
+          "grain_ratio": Param(2.0, "", "grain radius R_c / drop radius R_d", low=0.0, low_open=True),
           "drop_radius": Param(8e-5, "m", "radius R_d of the drop's starting disc (ball)",
                                low=0.0, low_open=True),
-          # 1000 steps: the default (theta0 = start_angle) checks that the drop holds its angle; the
-          # study grain-angles lets the line move to theta0 from either side
-          "t_out": output_times(tuple(round(k * 1.375e-3, 7) for k in range(1, 11)))}
+          # 2000 steps, about five capillary times of the default drop: the default (theta0 = start_angle)
+          # checks that the drop holds its angle; the study grain-angles lets the line move to theta0
+          # from either side
+          "t_out": output_times(tuple(round(k * 1.375e-3, 7) for k in range(1, 21)))}
 GRAIN_DROP = Scenario("grain_drop", "a drop of fluid a on a solid disc (sphere) settling to the static contact angle "
                       "theta0", PARAMS, grain_drop_setup, grain_drop_analyse, grain_drop_check)

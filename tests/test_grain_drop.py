@@ -31,5 +31,5 @@ def test_the_angle_of_a_lattice_cap_on_a_disc_is_read_within_2_degrees(theta):
 
 def test_a_box_too_small_for_the_grain_and_the_drop_is_refused():
     sc = get_scenario("grain_drop")
-    with pytest.raises(ParameterError, match=r"parameter 'n_x' = 60 is not allowed: the grain and the drop"):
-        sc.setup(resolve(sc.params, {"n_x": 60}))
+    with pytest.raises(ParameterError, match=r"parameter 'n_x' = 50 is not allowed: the grain and the drop"):
+        sc.setup(resolve(sc.params, {"n_x": 50}))
