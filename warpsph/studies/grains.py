@@ -10,7 +10,7 @@ from warpsph.studies.multiphase import SETTLED
 from warpsph.studies.registry import register
 from warpsph.studies.relax import relax
 
-START_OFFSET = 25.0  # degrees: the starting discs meet the grain at theta0 -+ this
+START_OFFSET = 20.0  # degrees: the starting discs meet the grain at theta0 -+ this
 
 
 def grain_angle(solver, p: dict) -> float:
@@ -22,8 +22,8 @@ def grain_angle(solver, p: dict) -> float:
                                p["h_int_over_dx"] * p["dx"])
 
 
-def grain_angles(table: dict, device: str, log=print, angles=(60, 90, 120), radius_dx: int = 12,
-                 grain_ratio: float = 3.0, steps: int = 10000, samples: int = 50):
+def grain_angles(table: dict, device: str, log=print, angles=(60, 90, 120), radius_dx: int = 10,
+                 grain_ratio: float = 3.0, steps: int = 8000, samples: int = 50):
     """The settled angle of a drop of R_d = radius_dx spacings on a disc of R_c = grain_ratio R_d for
     each theta0 of ``angles``, started at theta0 - START_OFFSET and theta0 + START_OFFSET (the
     scene's kB T frees the line); the angle is the mean of the two starts' (each the mean of the
