@@ -10,19 +10,22 @@ from warpsph.studies.multiphase import SETTLED
 from warpsph.studies.registry import register
 from warpsph.studies.relax import relax
 
-START_OFFSET = 20.0  # degrees: the starting discs meet the grain at theta0 -+ this
+START_OFFSET = 15.0  # degrees: the starting discs meet the grain at theta0 -+ this
 
 
 def grain_angle(solver, p: dict) -> float:
     """Contact angle [degrees] inside fluid a of the drop on the grain now (the layer h_int round the
-    grain left out)."""
+    grain left out); NaN while the cap lies within that layer (a low start, before it recedes)."""
     x = solver.state.x.numpy()[:, :p["dim"]]
     ball = grain(p)
-    return grain_contact_angle(x, solver.state.phase.numpy(), FLUID_A, FLUID_B, p["dx"], ball.centre, ball.radius,
-                               p["h_int_over_dx"] * p["dx"])
+    try:
+        return grain_contact_angle(x, solver.state.phase.numpy(), FLUID_A, FLUID_B, p["dx"], ball.centre, ball.radius,
+                                   p["h_int_over_dx"] * p["dx"])
+    except ValueError:
+        return float("nan")
 
 
-def grain_angles(table: dict, device: str, log=print, angles=(60, 90, 120), radius_dx: int = 10,
+def grain_angles(table: dict, device: str, log=print, angles=(60, 90, 120), radius_dx: int = 12,
                  grain_ratio: float = 3.0, steps: int = 8000, samples: int = 50):
     """The settled angle of a drop of R_d = radius_dx spacings on a disc of R_c = grain_ratio R_d for
     each theta0 of ``angles``, started at theta0 - START_OFFSET and theta0 + START_OFFSET (the
@@ -38,7 +41,7 @@ def grain_angles(table: dict, device: str, log=print, angles=(60, 90, 120), radi
             run = relax("grain_drop", over, device, steps, samples, grain_angle)
             v = np.asarray(run["values"])
             fifth = max(len(v) // 5, 1)
-            last, before = float(v[-fifth:].mean()), float(v[-2 * fifth:-fifth].mean())
+            last, before = float(np.nanmean(v[-fifth:])), float(np.nanmean(v[-2 * fifth:-fifth]))
             sides.append({"start": start, "theta": last, "drift": last - before, "settled": abs(last - before) < SETTLED,
                           "series": run["values"], "steps": run["steps"], "wall_s": run["wall_s"],
                           "failure": run["failure"]})
