@@ -17,6 +17,7 @@ enough for the PF-SPH particles to trade neighbours within the waves' correlatio
 interface is then a liquid's, not that of the elastic lattice a colder run keeps.
 """
 
+from dataclasses import replace
 import math
 
 import numpy as np
@@ -63,7 +64,8 @@ def capillary_waves_setup(p: dict) -> Setup:
     if p["n_y"] < 2 * reach:
         raise ParameterError(f"parameter 'n_y' = {p['n_y']} is not allowed: each layer must hold the height's band, "
                              f"its gaussian and a kernel support beyond them; allowed: n_y >= {math.ceil(2 * reach)}")
-    return layers_setup({**p, "gravity": gravity_of(p), "fraction": 0.5})
+    # the frames keep what the heights need: an ensemble's frames cost more than its steps
+    return replace(layers_setup({**p, "gravity": gravity_of(p), "fraction": 0.5}), frame_fields=("position", "species"))
 
 
 def mode_theory(p: dict, q: np.ndarray, sigma: float) -> np.ndarray:
