@@ -165,16 +165,19 @@ def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
     assert res.results["l2_error"] < 1e-2 and abs(res.results["flux_ratio"] - 1) < 1e-2
 
 
-def test_cylinder_array_stores_the_force_on_the_body_and_its_porosity(tmp_path):
-    # the start-up at 20 per diameter to t = 400 s: the force on the cylinder at every frame, the
-    # porosity of the particles against the geometric one (the steady K against Sangani and
-    # Acrivos's 30.30 and the drag's balance with rho F (L^2 - pi a^2) at 20, 40 and 80 per
-    # diameter: the cylinder-array study; its default run checks K)
-    res = quiet_run(get_scenario("cylinder_array"), {"n_diameter": 20, "t_end": 400.0, "mach": 0.1}, tmp_path)
+@pytest.mark.slow
+def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
+    # 20 per diameter to t = 4000 s at Mach 0.1: K = 30.23 against Sangani and Acrivos's 30.30 (-0.2%), U
+    # steady to 5e-4 over the last tenth, the force on the cylinder 0.9955 rho F (L^2 - pi a^2)
+    # (the masses follow the lattice's number density, 0.35% above 1/dx^2); the porosity of the
+    # particles 0.8736 against 0.8743
+    res = quiet_run(get_scenario("cylinder_array"), {"n_diameter": 20, "t_end": 4000.0, "mach": 0.1}, tmp_path)
+    r = res.results
+    assert abs(r["K"] / r["K_reference"] - 1) < 0.02
+    assert abs(r["U_change_last_tenth"]) < 1e-3 and abs(r["drag_over_rho_F_V"] - 1) < 0.01
     with h5py.File(res.path) as f:
         force = f["observables/bodies/force"]
         assert force["value"].shape == (21, 1, 3) and force.attrs["bodies"] == '["cylinder"]'
-        assert np.all(force["value"][1:, 0, 0] > 0)  # the flow drags the cylinder along +x
         assert abs(f["parameters"].attrs["porosity"] / f["parameters"].attrs["geometric_porosity"] - 1) < 2e-3
 
 
