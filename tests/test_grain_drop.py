@@ -16,7 +16,9 @@ def test_the_angle_of_a_lattice_cap_on_a_disc_is_read_within_2_degrees(theta):
     # a disc of R_d = 12 dx whose circle meets a grain of R_c = 36 dx at theta inside it, its lattice
     # points: read 61.4, 90.1, 119.3, 148.9 by the geometric circle fit on the arc left above the
     # excluded layer of 4.5 dx (Kasa's algebraic fit, biased on a short arc, reads 63.6 at 60). At 30
-    # degrees the whole cap lies within that layer
+    # degrees the whole cap lies within that layer. The bound, 2 degrees: the lattice's staircase
+    # leaves up to 1.4 here, and a fit with the Kasa bias (3.6 at 60) or a wrong sign in the
+    # triangle's cosine (the angle in fluid b) fails at 60, 120 and 150
     dx, r_d, r_c, side = 1.0, 12.0, 36.0, 120.0
     x = lattice([120, 120], dx, (0.0, 0.0, 0.0))[:, :2]
     centre = np.array([side / 2, side / 2 - r_d])
