@@ -1,6 +1,6 @@
 """Solids of any shape (warpsph.geometry, warpsph.terms.walls): the geometry layer, no-slip on
-walls off the lattice and curved, Stokes drag of the cylinder array, moving bodies, forces on
-bodies, and bad input."""
+walls off the lattice and curved, moving bodies, forces on bodies, and bad input (the cylinder
+array's Stokes drag and the force on its body: tests/test_defaults.py, on the scene's default run)."""
 
 import math
 
@@ -163,22 +163,6 @@ def test_a_curved_wall_hagen_poiseuille(tmp_path, slip, n_R):
 
     res = quiet_run(Scenario("pipe", "", POISEUILLE.params, setup, analyse), {"dim": 3}, tmp_path)
     assert res.results["l2_error"] < 1e-2 and abs(res.results["flux_ratio"] - 1) < 1e-2
-
-
-@pytest.mark.slow
-def test_cylinder_array_drag_and_the_force_on_the_body(tmp_path):
-    # 20 per diameter to t = 4000 s at Mach 0.1: K = 30.23 against Sangani and Acrivos's 30.30 (-0.2%), U
-    # steady to 5e-4 over the last tenth, the force on the cylinder 0.9955 rho F (L^2 - pi a^2)
-    # (the masses follow the lattice's number density, 0.35% above 1/dx^2); the porosity of the
-    # particles 0.8736 against 0.8743
-    res = quiet_run(get_scenario("cylinder_array"), {"n_diameter": 20, "t_end": 4000.0, "mach": 0.1}, tmp_path)
-    r = res.results
-    assert abs(r["K"] / r["K_reference"] - 1) < 0.02
-    assert abs(r["U_change_last_tenth"]) < 1e-3 and abs(r["drag_over_rho_F_V"] - 1) < 0.01
-    with h5py.File(res.path) as f:
-        force = f["observables/bodies/force"]
-        assert force["value"].shape == (21, 1, 3) and force.attrs["bodies"] == '["cylinder"]'
-        assert abs(f["parameters"].attrs["porosity"] / f["parameters"].attrs["geometric_porosity"] - 1) < 2e-3
 
 
 @pytest.mark.slow

@@ -123,6 +123,13 @@ def assign(src: wp.array(dtype=Any), dst: wp.array(dtype=Any)):
     dst[k] = src[k]
 
 
+# the element types of the state's fields (warpsph.terms.base.Field), declared at once: each overload
+# a launch adds later rebuilds the whole module (nine builds of it in a fresh run, 2 s each on a CPU)
+for _dtype in (float, wp.int32, wp.vec2, wp.vec3):
+    wp.overload(gather, {"src": wp.array(dtype=_dtype), "dst": wp.array(dtype=_dtype)})
+    wp.overload(assign, {"src": wp.array(dtype=_dtype), "dst": wp.array(dtype=_dtype)})
+
+
 @wp.kernel
 def keep_members(sorted_ids: wp.array(dtype=wp.int32), member: wp.array(dtype=wp.int32),
                  rebuild: wp.array(dtype=wp.int32), order: wp.array(dtype=wp.int32)):
