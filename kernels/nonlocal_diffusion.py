@@ -80,7 +80,7 @@ def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles:
 
 @wp.func
 def moment_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
-    out[i] = sums / constants.dim
+    out.values[i] = sums / constants.dim
 
 
 @wp.func

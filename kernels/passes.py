@@ -12,6 +12,7 @@ neighbour's x, n, v and P from its record (``neighbour_v(particles, j)``, ``Neig
 """
 
 from dataclasses import dataclass
+from functools import cache
 from typing import Any
 
 import warp as wp
@@ -161,6 +162,21 @@ def structure(name: str, fields: dict):
 SEARCHES = {"lists": NeighbourList, "cells": NeighbourCells}  # search -> the struct a pass takes
 
 
+@cache
+def pass_result(dtype):
+    """The struct that carries a neighbour pass's result array (``values``, element ``dtype``). In a
+    struct, not an argument of its own: Warp compiles a second CPU entry of a kernel whose array
+    arguments are all 1D (its contiguous-stride specialisation), a fifth of a model's CPU build."""
+    return structure(f"PassResult_{wp.types.type_repr(dtype).replace('.', '_')}", {"values": wp.array(dtype=dtype)})
+
+
+def result_of(values: wp.array):
+    """The pass result struct holding the array ``values``."""
+    result = pass_result(values.dtype)()
+    result.values = values
+    return result
+
+
 @wp.func
 def search_start(q: wp.vec3, g: Cells) -> wp.vec3i:
     """The first cell (unwrapped) of a search around position q (in cell units) along each axis:
@@ -223,8 +239,8 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
     come within the search radius of i's position at the last build ("cells": no list in memory;
     a range of places per row of cells, ``row_of_cells``), visited in the order of the list's
     query and so summed in the same order: the same numbers bit for bit. ``types`` (PassTypes)
-    holds the struct types of the model; ``out`` is the pass's own result array (diagnostics),
-    element type ``out_dtype``. ``index_ahead`` (lists): the next entry's index is loaded before
+    holds the struct types of the model; ``out`` carries the pass's own result array (diagnostics),
+    ``out.values``, element type ``out_dtype`` (``pass_result``). ``index_ahead`` (lists): the next entry's index is loaded before
     the present entry's pair work, so that its load, from a list that streams from memory, waits
     for no pair; a pass whose pair work bounds it by instruction issue (the pair noise's Philox)
     only pays for the load's few instructions (bench/NOTES.md)."""
@@ -242,7 +258,7 @@ def neighbour_pass(*, module: str, name: str, types, select, begin, pair, finish
 
     @wp.kernel(module=module, name=name, enable_backward=False, cuda_max_registers=max_registers)
     def kernel(nl: Neighbours, particles: Particles, constants: Constants, control: Control,
-               out: wp.array(dtype=out_dtype)):
+               out: pass_result(out_dtype)):
         i = wp.tid()
         if wp.static(select)(i, particles, constants):
             sums = wp.static(begin)(i, particles, constants, control)

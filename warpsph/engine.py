@@ -325,7 +325,7 @@ def virial_functions(module: str, virials, pair_of) -> PassFunctions:
         kept = PairSums()
         kept.virial = sums.virial
         kept.force = sums.force
-        out[i] = kept
+        out.values[i] = kept
 
     return PassFunctions(begin=None, pair=virial_pair, finish=virial_finish)
 

@@ -19,7 +19,7 @@ from warpsph.kernels import nonlocal_diffusion as nd
 from warpsph.kernels.geometry import PeriodicBox
 from warpsph.kernels.integrate import advance_clock
 from warpsph.kernels.nonlocal_diffusion import DIRICHLET, INTERIOR
-from warpsph.kernels.passes import PassTypes, neighbour_pass, particle_pass, structure
+from warpsph.kernels.passes import PassTypes, neighbour_pass, particle_pass, result_of, structure
 from warpsph.kernels.smoothing import get_kernel
 from warpsph.neighbours import NeighbourGrid, VerletList, make_box
 from warpsph.params import ParameterError
@@ -132,9 +132,9 @@ def solve(p: DiffusionProblem, *, device, t_end: float | None = None, steady_tol
     c.step = wp.zeros(1, dtype=wp.int32, device=device)
     if renormalise:  # make the operator's second moment exact on the particles (interior median)
         moment = wp.zeros(n, dtype=float, device=device)
-        wp.launch(moment_kernel, dim=n, inputs=[nl, s, m, c, moment], device=device)
+        wp.launch(moment_kernel, dim=n, inputs=[nl, s, m, c, result_of(moment)], device=device)
         m.scale = 1.0 / float(np.median(moment.numpy()[p.kind == INTERIOR]))
-    no_out = wp.empty(0, dtype=float, device=device)
+    no_out = result_of(wp.empty(0, dtype=float, device=device))
     plan = [wp.launch(rate_kernel, dim=n, inputs=[nl, s, m, c, no_out], device=device, record_cmd=True),
             wp.launch(clock_kernel, dim=1, inputs=[s, m, c], device=device, record_cmd=True),
             wp.launch(update_kernel, dim=n, inputs=[s, m, c], device=device, record_cmd=True)]

@@ -30,7 +30,7 @@ import warp as wp
 from warpsph.diagnostics import Diagnostics, InstabilityError  # noqa: F401 (Solver.check raises it)
 from warpsph.domain import Domain
 from warpsph.engine import kernels_of
-from warpsph.kernels.passes import SEARCHES
+from warpsph.kernels.passes import SEARCHES, result_of
 from warpsph.neighbours import CellList, NeighbourGrid, VerletList, make_box
 from warpsph.parallel.whole import WholeDomain
 from warpsph.params import ParameterError
@@ -101,7 +101,7 @@ class Solver(Diagnostics):
         self.control.fault = wp.zeros(5, dtype=wp.int32, device=self.device)
         self.control.trigger = wp.zeros(1, dtype=float, device=self.device)  # the list's trigger [m] at this dt
         self._clock = (None, None)  # host copy of (dt, step)
-        self._no_out = wp.empty(0, dtype=float, device=self.device)
+        self._no_out = result_of(wp.empty(0, dtype=float, device=self.device))
         self.builds = 0  # list builds so far
         self.set_state(state)
 
@@ -127,7 +127,7 @@ class Solver(Diagnostics):
     def _launch(self, kernel, *, neighbours: bool, dim=None, out=None, record: bool = False):
         inputs = [self.particles, self.constants, self.control]
         if neighbours:
-            inputs = [self.neighbours.struct(), *inputs, self._no_out if out is None else out]
+            inputs = [self.neighbours.struct(), *inputs, self._no_out if out is None else result_of(out)]
         return wp.launch(kernel, dim=self.decomposition.owned(self) if dim is None else dim, inputs=inputs, device=self.device,
                          record_cmd=record)
 

@@ -103,7 +103,7 @@ def moment_pair(sums: float, i: int, j: int, r_ij: wp.vec3, r: float, particles:
 
 @wp.func
 def moment_finish(sums: float, i: int, particles: Any, constants: Any, control: Any, out: Any):
-    out[i] = sums / constants.viscosity.dim
+    out.values[i] = sums / constants.viscosity.dim
 
 
 @wp.func
@@ -130,7 +130,7 @@ def central_moment_pair(sums: wp.vec3, i: int, j: int, r_ij: wp.vec3, r: float, 
 def central_moment_finish(sums: wp.vec3, i: int, particles: Any, constants: Any, control: Any, out: Any):
     # the shear viscosity of the central form along the lattice's own axes over mu: in 2D those of the
     # neighbourhood's fourth moment, (sum t - |sum t exp(4 i phi)|) / d; in 3D the coordinate axes (a cubic lattice)
-    out[i] = (sums[0] - wp.sqrt(sums[1] * sums[1] + sums[2] * sums[2])) / constants.viscosity.dim
+    out.values[i] = (sums[0] - wp.sqrt(sums[1] * sums[1] + sums[2] * sums[2])) / constants.viscosity.dim
 
 
 @register
