@@ -80,7 +80,7 @@ def test_one_slab_in_this_process_is_the_run_on_the_device(name, overrides, boun
     # neighbour across the seam, its halo the periodic images it sends itself at every list build
     # (the particles cross the seam: 132 steps at v_rms dt ~ 1 dx). The same pairs summed in
     # another order: float32 rounding, measured 1.1e-7 (Poiseuille) and 1.0e-5 (the box, whose flow
-    # amplifies it: 1 against 2 ranks 1.6e-5, test_restart_from_two_ranks_on_one_and_two_ranks);
+    # amplifies it: 1 against 2 ranks 1.6e-5, restart_from_two_ranks_on_one_and_two_ranks);
     # a halo short of the list radius leaves the seam's particles without neighbours, O(1) off
     from mpi4py import MPI
 
@@ -129,11 +129,9 @@ def test_two_ranks_with_the_continuity_equation_equal_one_rank(name, overrides, 
         assert "continuity" in f["parameters"].attrs["terms"]
 
 
-@pytest.fixture(scope="module")
-def box_runs(tmp_path_factory):
+def box_runs(root):
     """A box with migrations on 2 ranks: uninterrupted; stopped at step 67 (between list builds);
     resumed on 2 ranks; resumed on 1 rank; and a 1-rank run stopped at 67 resumed on 2 ranks."""
-    root = tmp_path_factory.mktemp("box")
     mpi_run("box", BOX, root / "full")
     mpi_run("box", BOX, root / "half", "--stop-step", "67")
     ckpt = root / "half" / "box.checkpoint.h5"
@@ -146,9 +144,16 @@ def box_runs(tmp_path_factory):
 
 
 @pytest.mark.mpi
-@pytest.mark.slow  # the box's five runs (box_runs): 16 s of CPU time
-def test_migration_conserves_particles_and_momentum(box_runs):
-    root, _ = box_runs
+@pytest.mark.slow  # the box's five runs (box_runs): 16 s of CPU time, once for the three checks (one test, so
+# that no two workers make them each)
+def test_a_box_on_two_ranks_migrates_and_restarts_on_either_rank_count(tmp_path):
+    root, resumed1 = box_runs(tmp_path)
+    migration_conserves_particles_and_momentum(root)
+    restart_from_two_ranks_on_one_and_two_ranks(root, resumed1)
+    restart_from_one_rank_on_two_ranks(root)
+
+
+def migration_conserves_particles_and_momentum(root):
     path = str(root / "full" / "box.h5")
     x, v = frames(path, "position"), frames(path, "velocity")
     with h5py.File(path) as f:
@@ -167,10 +172,7 @@ def test_migration_conserves_particles_and_momentum(box_runs):
     assert drift < 1e-6  # pair forces across the slab edges are antisymmetric (float32 sums: ~1e-8)
 
 
-@pytest.mark.mpi
-@pytest.mark.slow
-def test_restart_from_two_ranks_on_one_and_two_ranks(box_runs):
-    root, resumed1 = box_runs
+def restart_from_two_ranks_on_one_and_two_ranks(root, resumed1):
     full = str(root / "full" / "box.h5")
     half = frames(str(root / "half" / "box.h5.part"), "velocity")
     with h5py.File(root / "half" / "box.checkpoint.h5") as f:
@@ -185,10 +187,7 @@ def test_restart_from_two_ranks_on_one_and_two_ranks(box_runs):
     assert relative(frames(full, "velocity")[-1], half[-1]) > 1e-3  # it did move on after the stop
 
 
-@pytest.mark.mpi
-@pytest.mark.slow
-def test_restart_from_one_rank_on_two_ranks(box_runs):
-    root, _ = box_runs
+def restart_from_one_rank_on_two_ranks(root):
     d = relative(frames(str(root / "full" / "box.h5"), "velocity")[-1],
                  frames(str(root / "one_half" / "box.h5"), "velocity")[-1])
     print(f"\nrestart of a 1-rank checkpoint on 2 ranks: velocity max|d|/max = {d:.1e}")
