@@ -131,7 +131,8 @@ def test_two_ranks_with_the_continuity_equation_equal_one_rank(name, overrides, 
 
 def box_runs(root):
     """A box with migrations on 2 ranks: uninterrupted; stopped at step 67 (between list builds);
-    resumed on 2 ranks; resumed on 1 rank; and a 1-rank run stopped at 67 resumed on 2 ranks."""
+    resumed on 2 ranks; resumed on 1 rank; and a 1-rank run stopped at 67 resumed on 2 ranks; all
+    under ``root``, the run resumed on 1 rank returned."""
     mpi_run("box", BOX, root / "full")
     mpi_run("box", BOX, root / "half", "--stop-step", "67")
     ckpt = root / "half" / "box.checkpoint.h5"
@@ -140,17 +141,17 @@ def box_runs(root):
     resumed1 = run(get_scenario("box"), BOX, out_dir=str(root / "resumed1"), restart=str(ckpt), **QUIET)
     run(get_scenario("box"), BOX, out_dir=str(root / "one_half"), stop_step=67, **QUIET)
     mpi_run("box", BOX, root / "one_half", "--restart", str(root / "one_half" / "box.checkpoint.h5"))
-    return root, resumed1
+    return resumed1
 
 
 @pytest.mark.mpi
-@pytest.mark.slow  # the box's five runs (box_runs): 16 s of CPU time, once for the three checks (one test, so
-# that no two workers make them each)
+@pytest.mark.slow  # the box's five runs (box_runs): 16 s of CPU time
 def test_a_box_on_two_ranks_migrates_and_restarts_on_either_rank_count(tmp_path):
-    root, resumed1 = box_runs(tmp_path)
-    migration_conserves_particles_and_momentum(root)
-    restart_from_two_ranks_on_one_and_two_ranks(root, resumed1)
-    restart_from_one_rank_on_two_ranks(root)
+    # one test for the three checks of the same five runs, so that no two workers each make them
+    resumed1 = box_runs(tmp_path)
+    migration_conserves_particles_and_momentum(tmp_path)
+    restart_from_two_ranks_on_one_and_two_ranks(tmp_path, resumed1)
+    restart_from_one_rank_on_two_ranks(tmp_path)
 
 
 def migration_conserves_particles_and_momentum(root):
