@@ -94,7 +94,7 @@ WALL_DROP_STARTS = {30: ("film", "block"), 60: ("film", "block"), 90: ("film", "
 
 def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dims=(2, 3),
                    angles=(30, 60, 90, 120, 150), thermal_speed: float = 0.1, radius_dx: int = 20,
-                   radii_3d=(10, 15), max_wall_s: float = math.inf):
+                   radii_3d=(10, 15), max_wall_s: float = math.inf, slip_length_dx: float = 0.0):
     """Static contact angle of a wall drop for theta0 = 30 ... 150 degrees (2D, R = radius_dx dx in
     a box of 6 R by 2.4 R, ``steps`` steps) and 60, 90, 120 (3D, R = each of ``radii_3d`` dx, box
     4 R by 2.4 R, steps / 2 (R / 10)^2: the viscous time grows as R^2), each relaxed from two
@@ -102,11 +102,14 @@ def contact_angles(table: dict, device: str, log=print, steps: int = 100000, dim
     contact line (spreading stops above theta0, receding below, 10-15 degrees apart); a random
     stress at a thermal speed of ``thermal_speed`` times the capillary speed frees it, and both
     starts settle to one angle. The measured angle is the mean of the two settled angles (each the
-    mean over the last fifth of the run), half their difference its uncertainty."""
+    mean over the last fifth of the run), half their difference its uncertainty. The walls slip
+    with Navier slip length ``slip_length_dx`` dx (0: no slip)."""
     groups = [(2, radius_dx, (30, 60, 90, 120, 150), steps)] + [(3, r, (60, 90, 120), int(steps / 2 * (r / 10) ** 2))
                                                                for r in radii_3d]
+    table["slip_length_dx"] = slip_length_dx
     for dim, radius, thetas, dim_steps in groups:
-        box = {"n_x": (6 if dim == 2 else 4) * radius, "n_y": int(2.4 * radius), "drop_radius": radius * 1e-5}
+        box = {"n_x": (6 if dim == 2 else 4) * radius, "n_y": int(2.4 * radius), "drop_radius": radius * 1e-5,
+               "slip_length": slip_length_dx * 1e-5}
         cases = [(theta, start) for theta in thetas if dim in dims and theta in angles
                  for start in WALL_DROP_STARTS[theta]]
         runs = []
@@ -333,7 +336,8 @@ def summary_contact_angles(table: dict) -> list:
     for dim, radius in groups:
         angles = sorted((r for r in table["angles"].values() if (r["dim"], r["radius_dx"]) == (dim, radius)),
                         key=lambda r: r["theta0"])
-        rows.append((f"thermal contact angles, {dim}D, R = {radius} dx: theta0 = " + " / ".join(
+        walls = f" on Navier walls of slip length {table['slip_length_dx']:g} dx" if table.get("slip_length_dx") else ""
+        rows.append((f"thermal contact angles{walls}, {dim}D, R = {radius} dx: theta0 = " + " / ".join(
             f"{r['theta0']}" for r in angles), " / ".join(f"{r['theta']:.1f}" for r in angles) +
             f" (starts within {max(2 * r['hysteresis'] for r in angles):.1f} degrees)", "5 degrees"))
     return rows
@@ -363,5 +367,8 @@ register("contact-angles", contact_angles, chart_contact_angles, 2, summary_cont
 # the same at R = 12 dx, 2D, 6000 steps: a CPU run of about 20 minutes
 register("contact-angles-r12", partial(contact_angles, steps=6000, dims=(2,), radius_dx=12), chart_contact_angles, 2,
          summary_contact_angles)
+# the 2D drop at 60 on walls that slip by 2 dx (the contact line slides; warpsph.terms.navier_slip with its noise)
+register("contact-angles-slip", partial(contact_angles, steps=6000, dims=(2,), angles=(60,), radius_dx=12,
+                                        slip_length_dx=2.0), chart_contact_angles, 2, summary_contact_angles)
 register("drop-stability", drop_stability, chart_drop_stability, 2, summary_drop_stability)
 register("drop-accuracy-speed", drop_accuracy_speed, chart_drop_accuracy_speed, 1, summary_drop_accuracy_speed)
