@@ -12,10 +12,10 @@
 #   bench   warpsph bench at $SIZES3 of $VARIANTS, $STEPS steps (default 50)
 #   solids  warpsph bench --solids 80, and the cylinder-array, sphere-array and disc-pack studies on CUDA
 #   motion  the cavity study at $CAVITY across (default 100) and the taylor-couette study, on CUDA
-#   capillary  the capillary-waves study on CUDA (with $CAPILLARY_SET, e.g. "--set frames=24"): the gravity
-#           numbers of $GRAVITY_NUMBERS (default 0 0.5 -0.5) in parallel, each with its own --work (stopped
-#           after $LIMIT s, default 450), then, once all three rows are there, the study over one --work
-#           holding them (read back) for the JSON
+#   capillary  $CAPILLARY_STUDY (default capillary-waves) on CUDA (with $CAPILLARY_SET, e.g. "--set frames=24"): its
+#           gravity numbers in parallel, each stopped after $LIMIT s (default 450), rows carried in under
+#           .gpu/capillary/ read back and rows made returned under $OUT/capillary/; once all are there the
+#           study over them for the JSON
 #   viscosity  the layered-channels and rayleigh-taylor studies (tension at $TENSION_AT, default 32,64 per
 #           wavelength) and warpsph bench of the two-phase slab with one viscosity and with two, on CUDA
 #   rerun   the studies of $RERUN (default: the GPU ones of the docs with a code record) on CUDA, in parallel
@@ -61,15 +61,33 @@ for step in $WHAT; do
     check)
       $py bench/gpu_check.py $OUT 2>&1 | tail -3 ;;
     capillary)
-      for G in ${GRAVITY_NUMBERS:-0 0.5 -0.5}; do  # a row already under its --work is read back at once
-        timeout -s TERM ${LIMIT:-450} $py -m warpsph.cli validate capillary-waves --device cuda --out /tmp/capillary_$G \
+      # $CAPILLARY_STUDY (default capillary-waves) at each gravity number of $GRAVITY_NUMBERS (default
+      # $GRAVITY_ALL, default "0 0.5 -0.5") in parallel, each stopped after $LIMIT s, the first started
+      # $SLAB_S s ahead to run the slab that the others read back. Rows carried in under
+      # .gpu/capillary/$study are read back; rows made come back under $OUT/capillary/$study; once every
+      # row of $GRAVITY_ALL is there, the study over all of them writes its JSON.
+      study=${CAPILLARY_STUDY:-capillary-waves}
+      all=${GRAVITY_ALL:-0 0.5 -0.5}
+      work=/tmp/capillary_work/$study.cuda
+      mkdir -p $work $OUT/capillary/$study
+      cp .gpu/capillary/$study/G_*.json $work/ 2>/dev/null
+      lead=yes
+      for G in ${GRAVITY_NUMBERS:-$all}; do
+        [ -f $work/G_$G.json ] && continue
+        mkdir -p /tmp/capillary_work_$G/$study.cuda
+        cp -r $work/slab* /tmp/capillary_work_$G/$study.cuda/ 2>/dev/null
+        timeout -s TERM ${LIMIT:-450} $py -m warpsph.cli validate $study --device cuda --out /tmp/capillary_$G \
             --work /tmp/capillary_work_$G --set gravity_numbers=$G ${CAPILLARY_SET:-} > $OUT/capillary_$G.txt 2>&1 &
+        if [ $lead = yes ]; then
+          lead=no; sleep ${SLAB_S:-60}; cp -r /tmp/capillary_work_$G/$study.cuda/slab* $work/ 2>/dev/null
+        fi
       done
       wait
-      mkdir -p /tmp/capillary_work/capillary-waves.cuda
-      for G in 0 0.5 -0.5; do cp -r /tmp/capillary_work_$G/capillary-waves.cuda/. /tmp/capillary_work/capillary-waves.cuda/; done
-      if [ $(ls /tmp/capillary_work/capillary-waves.cuda/G_*.json 2>/dev/null | wc -l) = 3 ]; then
-        $py -m warpsph.cli validate capillary-waves --device cuda --out $OUT --work /tmp/capillary_work ${CAPILLARY_SET:-} \
+      for G in $all; do cp /tmp/capillary_work_$G/$study.cuda/G_$G.json $work/ 2>/dev/null; done
+      cp $work/G_*.json $OUT/capillary/$study/ 2>/dev/null
+      missing=0; for G in $all; do [ -f $work/G_$G.json ] || missing=1; done
+      if [ $missing = 0 ]; then
+        $py -m warpsph.cli validate $study --device cuda --out $OUT --work /tmp/capillary_work ${CAPILLARY_SET:-} \
             2>&1 | tail -8 | tee $OUT/capillary.txt
       fi ;;
     solids)

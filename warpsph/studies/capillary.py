@@ -2,6 +2,7 @@
 g)), at three gravity numbers (the scene ``capillary_waves``), sigma the Kirkwood-Buff tension of the
 slab at the same kB T; the members of each run batched on one device."""
 
+from functools import partial
 import json
 import math
 import os
@@ -74,13 +75,20 @@ def ensemble(scene, over: dict, members: int, device: str, sigma_ratio: float) -
     return row
 
 
-def capillary_waves(table: dict, device: str, log=print, dim: int = 2, n_x: int = 256, n_y: int = 64,
+def capillary_waves(table: dict, device: str, log=print, dim: int = 2, n_x: int = 96, n_y: int = 36,
                     members: int = 64, gravity_numbers: tuple = (0.0, 0.5, -0.5), kT_over_n_eps: float = 0.05,
-                    nu: float = 5e-7, warm_up: float = 0.25, interval: float = 0.04, frames: int = 50,
+                    nu: float = 4.33e-7, warm_up: float = 0.15, interval: float = 0.01, frames: int = 120,
                     slab_frames: int = 400):
     """R_q of each gravity number's ``members`` batched runs (``frames`` frames ``interval`` s apart
     after ``warm_up`` s), the slab's Kirkwood-Buff sigma at the same kB T = kT_over_n_eps n eps,
-    and the time per particle-step against noise+two-phase+graph in the same process."""
+    and the time per particle-step against noise+two-phase+graph in the same process.
+
+    The cost of N independent samples of the slowest mode is N 2 tau (particles / dt): its
+    correlation time tau grows as L^(3/2) (omega0^2 = sigma q^3 / (rho_a + rho_b)) and the
+    particles as L, so the box is the smallest with three modes of q h_int < 1 in 2D (96
+    spacings; 256 spacings 64 deep would cost about 20 times as much), each layer 18 spacings deep (n_y >= 33
+    holds the height's band), and nu damps its smallest mode about critically
+    (2 nu q^2 ~ omega0), which makes tau shortest."""
     scene = get_scenario("capillary_waves")
     base = {"dim": dim, "n_x": n_x, "n_y": n_y, "nu": nu}
     base["kT"] = kT_over_n_eps * pair_energy(resolve(scene.params, base))
@@ -132,9 +140,10 @@ def summary_capillary_waves(table: dict) -> list:
     reference = table["reference"]["ns_per_particle_step"]
     for run in table["runs"]:
         r, e = np.asarray(run["ratio"]), np.asarray(run["ratio_error"])
-        what = f"capillary waves, G = {run['G']:g}, {len(r)} modes with q h_int < 1, {run['members']} members"
+        what = (f"capillary waves, {run['dim']}D, G = {run['G']:g}, {len(r)} {'modes' if run['dim'] == 2 else 'shells'} "
+                f"with q h_int < 1, {run['members']} members")
         rows.append((f"{what}: independent samples of the smallest mode", f"{run['independent_samples']:.0f}",
-                     f"at least {SAMPLES_BOUND}"))
+                     f"at least {SAMPLES_BOUND}" if run["dim"] == 2 else "-"))
         rows.append((f"{what}: largest |R_q - 1| / standard error", f"{np.max(np.abs(r - 1) / e):.2f}",
                      f"{MODE_BOUND:g}"))
         rows.append((f"{what}: |mean R_q - 1| (+- {run['mean_ratio_error']:.3f})", f"{abs(run['mean_ratio'] - 1):.4f}",
@@ -146,3 +155,7 @@ def summary_capillary_waves(table: dict) -> list:
 
 
 register("capillary-waves", capillary_waves, chart_capillary_waves, 2, summary_capillary_waves)
+# 3D at G = 0: a box of 48 x 48 (two shells of |q| with q h_int < 1), nu critical for its smallest mode
+register("capillary-waves-3d", partial(capillary_waves, dim=3, n_x=48, gravity_numbers=(0.0,), members=16,
+                                       nu=3.06e-7, warm_up=0.05, interval=0.0025, frames=40),
+         chart_capillary_waves, 2, summary_capillary_waves)
