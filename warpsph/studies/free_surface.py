@@ -37,7 +37,7 @@ def summary_free_surface_tension(table: dict) -> list:
     for r in table["runs"]:
         rows.append((f"free slab (2D, {r['shape']} shape, h_int = 4.5 dx, {r['thickness']} spacings thick, kB T = 0): "
                      "sigma_KB / T_aa relaxed (on the initial lattice)",
-                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.3f} "
+                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f} "
                      f"({r['lattice_sigma_over_prescribed']:.3f})", "study: the pressure's surface excess"))
         rows.append((f"free slab ({r['shape']}, {r['thickness']} thick): normal pressure / |p_int|; bulk n / n0 - 1; "
                      "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.4f} +- "
