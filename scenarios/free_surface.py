@@ -4,10 +4,11 @@
 The liquid's particles attract one another by the pairwise force of strength s_aa and nothing lies
 beyond the surface. Its tension is the liquid's own specific interfacial energy against vacuum,
 T_aa = -c n^2 s_aa lambda (warpsph.pairwise_parameters), set by ``sigma``. The number density
-follows the continuity equation from n0, summed afresh at list builds only where the kernel is full
-(a summation would halve it at the surface: warpsph.terms.free_continuity); the equation of state's background pressure is the pairwise force's cohesion, so the bulk
-starts at rest at rho0 and the surface is free of stress. The viscosity is renormalised on the bulk
-(the median particle's moment).
+follows the continuity equation from n0, summed afresh at list builds only where the kernel is
+full (a summation would halve it at the surface: warpsph.terms.free_continuity); the equation of
+state's background pressure is the pairwise force's cohesion, so the bulk starts at rest at rho0
+and the surface is free of stress. The viscosity is renormalised on the bulk (the median
+particle's moment).
 
 ``free_slab``: a band of liquid n_y spacings thick across a periodic box, vacuum above and below:
 two flat free surfaces, the Kirkwood-Buff sigma = (L_y / 2) <P_N - P_T> over the whole box.
@@ -30,7 +31,7 @@ from warpsph.terms.free_continuity import FreeContinuity
 from warpsph.terms.pairwise import Pairwise
 from warpsph.terms.random_stress import RandomStress
 
-LIQUID, SOLID = 0, 1
+LIQUID = 0
 
 
 def free_surface_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid: float, h_int: float, dim: int,
@@ -49,13 +50,13 @@ def free_surface_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid
 
 
 def liquid(p: dict) -> Model:
-    """The pairwise liquid of ``sigma`` (and a solid phase), n by the continuity equation without
-    summation, the background pressure cancelling the cohesion; the random stress where kT > 0."""
+    """The pairwise liquid of ``sigma``, n by free_continuity, the background pressure cancelling the
+    cohesion; the random stress where kT > 0."""
     dim, dx = p["dim"], p["dx"]
     n = 1.0 / dx ** dim
     h_int = p["h_int_over_dx"] * dx
-    forces = free_surface_strengths(sigma=p["sigma"], theta0_deg=p["theta0"], n=n, n_solid=n, h_int=h_int, dim=dim,
-                                    shape=p["shape"])
+    forces = free_surface_strengths(sigma=p["sigma"], theta0_deg=90.0, n=n, n_solid=n, h_int=h_int, dim=dim,
+                                    shape=p["shape"])  # the liquid's own strength: no solid here
     capillary = math.sqrt(abs(forces.bulk_pressure) / p["rho0"])  # the flow's speed scale
     thermal = math.sqrt(p["kT"] / (p["rho0"] * dx ** dim))
     if thermal >= capillary:
@@ -66,10 +67,10 @@ def liquid(p: dict) -> Model:
     # 2 v_c, with nothing outside to slow it: the neighbour lists' schedule covers 3 v_c
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=capillary / p["mach"], v_max=max(3 * capillary, 5 * thermal),
-                  phases=(Phase("liquid"), Phase("solid", solid=True)), seed=p["seed"])
+                  phases=(Phase("liquid"),), seed=p["seed"])
     terms = [FreeContinuity() if t.name == "continuity" else t
              for t in fluid_terms({**p, "density": "continuity"}, nu=p["nu"], p_background=-forces.bulk_pressure)]
-    terms.append(Pairwise(shape=p["shape"], strength=tuple(map(tuple, forces.s)), h_int=h_int, sigma=p["sigma"]))
+    terms.append(Pairwise(shape=p["shape"], strength=((forces.s[0, 0],),), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
         terms.append(RandomStress(kT=p["kT"]))
     return Model(fluid=fluid, terms=terms)
@@ -143,8 +144,6 @@ PARAMS = {
     "rho0": Param(1e3, "kg/m^3", "density of the liquid", low=0.0, low_open=True),
     "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
     "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the liquid against vacuum", low=0.0, low_open=True),
-    "theta0": Param(90.0, "degrees", "static contact angle (in the liquid) on a solid", low=0.0, low_open=True,
-                    high=179.999),
     "shape": Param("gaussian", "", "pairwise-force shape function", choices=("gaussian", "cosine")),
     "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing", low=1.0, high=9.0),
     "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
