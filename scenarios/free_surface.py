@@ -23,10 +23,10 @@ from warpsph.geometry import lattice
 from warpsph.measure import block_mean
 from warpsph.model import Fluid, Model, Phase
 from warpsph.pairwise_parameters import PairwiseForces, pairwise_strengths
-from warpsph.params import Param, ParameterError, output_times
+from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario, Setup
-from warpsph.scenarios.multiphase import frame_stresses, second_half
-from warpsph.terms.common import COMMON, fluid_terms
+from warpsph.scenarios.multiphase import PARAMS as TWO_FLUIDS, frame_stresses, second_half
+from warpsph.terms.common import fluid_terms
 from warpsph.terms.free_continuity import FreeContinuity
 from warpsph.terms.pairwise import Pairwise
 from warpsph.terms.random_stress import RandomStress
@@ -69,7 +69,8 @@ def liquid(p: dict) -> Model:
                   sound_speed=capillary / p["mach"], v_max=max(3 * capillary, 5 * thermal),
                   phases=(Phase("liquid"),), seed=p["seed"])
     terms = [FreeContinuity() if t.name == "continuity" else t
-             for t in fluid_terms({**p, "density": "continuity"}, nu=p["nu"], p_background=-forces.bulk_pressure)]
+             for t in fluid_terms({**p, "density": "continuity", "delta": 0.0}, nu=p["nu"],
+                                  p_background=-forces.bulk_pressure)]
     terms.append(Pairwise(shape=p["shape"], strength=((forces.s[0, 0],),), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
         terms.append(RandomStress(kT=p["kT"]))
@@ -134,21 +135,14 @@ def free_slab_check(p, results):
                   BULK_BOUND, "the bulk's pressure balances the cohesion at n0 (the background pressure -p_int)")]
 
 
-PARAMS = {
-    **COMMON,
-    "h_over_dx": Param(1.5, "", "smoothing length / particle spacing (support 4.5 dx with the quintic spline)",
-                       low=0.8, high=3.0),
-    "n_x": Param(24, "", "particles along x (and z in 3D)", low=4, high=4096),
-    "n_y": Param(24, "", "particles across the slab", low=4, high=4096),
-    "dx": Param(1e-5, "m", "particle spacing", low=0.0, low_open=True),
-    "rho0": Param(1e3, "kg/m^3", "density of the liquid", low=0.0, low_open=True),
-    "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
-    "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the liquid against vacuum", low=0.0, low_open=True),
-    "shape": Param("gaussian", "", "pairwise-force shape function", choices=("gaussian", "cosine")),
-    "h_int_over_dx": Param(4.5, "", "pairwise-force cut-off / particle spacing", low=1.0, high=9.0),
-    "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
-    "seed": Param(0, "", "seed of the random stress", low=0),
-    "t_out": output_times(tuple(round(k * 1e-3, 6) for k in range(1, 13))),
-}
+# the number density is free_continuity's, and density diffusion does not keep a pairwise liquid's pressures
+PARAMS = {**{k: v for k, v in TWO_FLUIDS.items()
+             if k not in ("density", "delta", "density_ratio", "viscosity_ratio", "theta0")},
+          "n_y": Param(24, "", "particles across the slab", low=4, high=4096),
+          "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
+          "rho0": Param(1e3, "kg/m^3", "density of the liquid", low=0.0, low_open=True),
+          "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the liquid against vacuum (T_aa)", low=0.0,
+                         low_open=True),
+          "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0)}
 FREE_SLAB = Scenario("free_slab", "a periodic band of pairwise liquid in vacuum: two flat free surfaces", PARAMS,
                      free_slab_setup, free_slab_analyse, free_slab_check)
