@@ -2,13 +2,15 @@
 2005; the seed's "free surface and multiphase flow problems").
 
 The liquid's particles attract one another by the pairwise force of strength s_aa and nothing lies
-beyond the surface. Its tension is the liquid's own specific interfacial energy against vacuum,
-T_aa = -c n^2 s_aa lambda (warpsph.pairwise_parameters), set by ``sigma``. The number density
-follows the continuity equation from n0, summed afresh at list builds only where the kernel is
-full (a summation would halve it at the surface: warpsph.terms.free_continuity); the equation of
-state's background pressure is the pairwise force's cohesion, so the bulk starts at rest at rho0
-and the surface is free of stress. The viscosity is renormalised on the bulk (the median
-particle's moment).
+beyond the surface. The pairs' own share of the tension is the liquid's specific interfacial
+energy against vacuum, T_aa = -c n^2 s_aa lambda (warpsph.pairwise_parameters). The number density
+is summed, so it falls at the surface where the kernel is empty, and the equation of state, whose
+background pressure cancels the pairwise force's cohesion in the bulk, pulls the surface's
+particles in: the pressure's pair force adds a surface excess of its own. The flat free slab's
+Kirkwood-Buff tension is then a fixed multiple of T_aa at a given kernel, h, shape and h_int,
+``tension_factor`` (the study free-surface-tension measures it), and s_aa is set so that
+tension_factor T_aa = ``sigma``. The continuity equation would leave the surface's density free
+but lets the particles heat up at low viscosity (docs/multiphase.md).
 
 ``free_slab``: a band of liquid n_y spacings thick across a periodic box, vacuum above and below:
 two flat free surfaces, the Kirkwood-Buff sigma = (L_y / 2) <P_N - P_T> over the whole box.
@@ -23,26 +25,28 @@ from warpsph.geometry import lattice
 from warpsph.measure import block_mean
 from warpsph.model import Fluid, Model, Phase
 from warpsph.pairwise_parameters import PairwiseForces, pairwise_strengths
-from warpsph.params import Param, ParameterError
+from warpsph.params import Param, ParameterError, output_times
 from warpsph.scenario import Check, Scenario, Setup
 from warpsph.scenarios.multiphase import PARAMS as TWO_FLUIDS, frame_stresses, second_half
 from warpsph.terms.common import fluid_terms
-from warpsph.terms.free_continuity import FreeContinuity
 from warpsph.terms.pairwise import Pairwise
 from warpsph.terms.random_stress import RandomStress
 
 LIQUID = 0
+TENSION_FACTOR = 1.79  # sigma_KB / T_aa of the flat free slab, 2D, gaussian, quintic h = 1.5 dx, h_int = 4.5 dx,
+# kB T = 0 (the study free-surface-tension, docs/multiphase.md)
 
 
 def free_surface_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid: float, h_int: float, dim: int,
-                           shape: str = "gaussian") -> PairwiseForces:
+                           shape: str = "gaussian", tension_factor: float = 1.0) -> PairwiseForces:
     """s_ab of a liquid (number density n [1/m^d]) with a free surface and a solid (n_solid): the
-    liquid's tension against vacuum is its own energy, sigma = T_aa, so s_aa = sigma / (c n^2
-    |lambda|); Young's law against vacuum, sigma_sv - sigma_sl = sigma cos(theta0) with sigma_sv =
-    T_ss = 0 and sigma_sl = T_aa - 2 T_sa, gives T_sa = T_aa (1 + cos(theta0)) / 2, so
+    liquid's tension against vacuum is tension_factor T_aa (its pairs' own energy T_aa, and the
+    pressure's surface excess), so s_aa = sigma / (tension_factor c n^2 |lambda|); Young's law
+    against vacuum, sigma_sv - sigma_sl = sigma cos(theta0) with sigma_sv = T_ss = 0 and sigma_sl =
+    T_aa - 2 T_sa in the pairs' energies, gives T_sa = T_aa (1 + cos(theta0)) / 2, so
     s_sa = s_aa (n / n_solid) (1 + cos(theta0)) / 2 (phase order: liquid, solid)."""
-    two = pairwise_strengths(sigma=2 * sigma, theta0_deg=theta0_deg, n=n, n_solid=n_solid, h_int=h_int, dim=dim,
-                             shape=shape, ratio_ab=0.0)  # two fluids alike: sigma_ab = 2 T_aa
+    two = pairwise_strengths(sigma=2 * sigma / tension_factor, theta0_deg=theta0_deg, n=n, n_solid=n_solid,
+                             h_int=h_int, dim=dim, shape=shape, ratio_ab=0.0)  # two fluids alike: sigma_ab = 2 T_aa
     s_aa = two.s[0, 0]
     s_sa = s_aa * (n / n_solid) * (1 + math.cos(math.radians(theta0_deg))) / 2
     return PairwiseForces(s=np.array([[s_aa, s_sa], [s_sa, 0.0]]), bulk_pressure=two.bulk_pressure, sigma=sigma,
@@ -50,13 +54,13 @@ def free_surface_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid
 
 
 def liquid(p: dict) -> Model:
-    """The pairwise liquid of ``sigma``, n by free_continuity, the background pressure cancelling the
+    """The pairwise liquid of tension ``sigma``, n summed, the background pressure cancelling the
     cohesion; the random stress where kT > 0."""
     dim, dx = p["dim"], p["dx"]
     n = 1.0 / dx ** dim
     h_int = p["h_int_over_dx"] * dx
     forces = free_surface_strengths(sigma=p["sigma"], theta0_deg=90.0, n=n, n_solid=n, h_int=h_int, dim=dim,
-                                    shape=p["shape"])  # the liquid's own strength: no solid here
+                                    shape=p["shape"], tension_factor=p["tension_factor"])  # no solid here
     capillary = math.sqrt(abs(forces.bulk_pressure) / p["rho0"])  # the flow's speed scale
     thermal = math.sqrt(p["kT"] / (p["rho0"] * dx ** dim))
     if thermal >= capillary:
@@ -68,9 +72,8 @@ def liquid(p: dict) -> Model:
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=capillary / p["mach"], v_max=max(3 * capillary, 5 * thermal),
                   phases=(Phase("liquid"),), seed=p["seed"])
-    terms = [FreeContinuity() if t.name == "continuity" else t
-             for t in fluid_terms({**p, "density": "continuity", "delta": 0.0}, nu=p["nu"],
-                                  p_background=-forces.bulk_pressure)]
+    terms = fluid_terms({**p, "density": "summation", "delta": 0.0}, nu=p["nu"], p_background=-forces.bulk_pressure,
+                        free_surface=True)
     terms.append(Pairwise(shape=p["shape"], strength=((forces.s[0, 0],),), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
         terms.append(RandomStress(kT=p["kT"]))
@@ -120,29 +123,35 @@ def free_slab_analyse(p, frames) -> dict:
             "bulk_n_over_n0": float(np.median(n)), "surface_n_over_n0": float(np.median(n[outermost]))}
 
 
-BULK_BOUND = 0.005  # |n_bulk / n0 - 1|: half the 1% by which the cohesion |p_int| = rho c^2 / 100 (Mach 0.1)
-# would compress the bulk were the surface's pressure not free
+SLAB_BOUND = 0.02  # |sigma_KB / sigma - 1| of the default slab: the tension factor's scatter over the slab's
+# thickness and the frames (free-surface-tension) is well inside it; the other shape moves sigma_KB by several %
 
 
 def free_slab_check(p, results):
-    """Mechanical equilibrium with vacuum: the normal pressure zero within 3 standard errors, and the
-    bulk at n0 (its equation-of-state pressure balancing the cohesion)."""
+    """The Kirkwood-Buff tension against sigma (the tension factor's calibration) and mechanical
+    equilibrium with vacuum: the normal pressure zero within 3 standard errors."""
     t = f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s"
-    return [Check(f"|P_N| / its standard error, P_N the slab's normal pressure over {t} (|p_int| = "
+    return [Check(f"|sigma_KB / sigma - 1|, sigma_KB = (L_y / 2) <P_N - P_T> over {t} (tension factor "
+                  f"{p['tension_factor']:g})", abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUND,
+                  f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}"),
+            Check(f"|P_N| / its standard error, P_N the slab's normal pressure over {t} (|p_int| = "
                   f"{results['cohesion']:.3g} Pa)", abs(results["normal_pressure"]) / results["normal_pressure_error"],
-                  3.0, "mechanical equilibrium: the normal stress of vacuum, zero"),
-            Check(f"|n / n0 - 1| of the bulk at t = {results['time'][-1]:g} s", abs(results["bulk_n_over_n0"] - 1),
-                  BULK_BOUND, "the bulk's pressure balances the cohesion at n0 (the background pressure -p_int)")]
+                  3.0, "mechanical equilibrium: the normal stress of vacuum, zero")]
 
 
-# the number density is free_continuity's, and density diffusion does not keep a pairwise liquid's pressures
+# the number density is summed: density diffusion (which needs the continuity equation) is not among them
 PARAMS = {**{k: v for k, v in TWO_FLUIDS.items()
              if k not in ("density", "delta", "density_ratio", "viscosity_ratio", "theta0")},
           "n_y": Param(24, "", "particles across the slab", low=4, high=4096),
           "nu": Param(1e-6, "m^2/s", "kinematic viscosity", low=0.0, low_open=True),
           "rho0": Param(1e3, "kg/m^3", "density of the liquid", low=0.0, low_open=True),
-          "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the liquid against vacuum (T_aa)", low=0.0,
+          "sigma": Param(1e-5, "N/m (3D), N (2D)", "surface tension of the liquid against vacuum", low=0.0,
                          low_open=True),
-          "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0)}
+          "tension_factor": Param(TENSION_FACTOR, "", "the flat free surface's sigma_KB / T_aa at this kernel, h, "
+                                  "shape and h_int (the default: free-surface-tension's, 2D, gaussian, h = 1.5 dx, "
+                                  "h_int = 4.5 dx)", low=0.0, low_open=True),
+          "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
+          # 4860 steps; the tension is taken over the second half, once the surface has contracted
+          "t_out": output_times(tuple(round(0.024 + k * 2e-3, 6) for k in range(9)))}
 FREE_SLAB = Scenario("free_slab", "a periodic band of pairwise liquid in vacuum: two flat free surfaces", PARAMS,
                      free_slab_setup, free_slab_analyse, free_slab_check)

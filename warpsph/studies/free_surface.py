@@ -1,18 +1,19 @@
-"""The tension of a free PF-SPH surface against its prescription sigma = T_aa: the flat free slab's
-Kirkwood-Buff integral, on the initial lattice and once its surface has relaxed, for each shape
-and two thicknesses (``free_slab``, kB T = 0)."""
+"""The tension factor of a free PF-SPH surface: the flat free slab's Kirkwood-Buff tension over the
+pairs' own energy T_aa (``free_slab`` at tension_factor = 1, kB T = 0), for each shape and two
+thicknesses."""
 
 from warpsph.studies.registry import register, run_case
 
 SLABS = (("gaussian", 24), ("gaussian", 48), ("cosine", 24))  # (shape, particles across the slab)
 
 
-def free_surface_tension(table: dict, device: str, log=print, frames: int = 40, interval: float = 5e-4):
+def free_surface_tension(table: dict, device: str, log=print, frames: int = 40, interval: float = 1e-3):
     """sigma_KB / T_aa of each slab of SLABS over ``frames`` frames ``interval`` s apart (the second
     half averaged), and on the initial lattice."""
     t_out = ",".join(f"{(k + 1) * interval:.6g}" for k in range(frames))
     for shape, thickness in SLABS:
-        r = run_case("free_slab", {"shape": shape, "n_y": thickness, "t_out": t_out}, device, log)
+        r = run_case("free_slab", {"shape": shape, "n_y": thickness, "tension_factor": 1.0, "t_out": t_out}, device,
+                     log)
         r.update(shape=shape, thickness=thickness)
         table.setdefault("runs", []).append(r)
         log(f"free-surface-tension, {shape}, {thickness} thick: sigma_KB / T_aa = {r['mean_sigma_over_prescribed']:.4f}"
@@ -27,8 +28,8 @@ def chart_free_surface_tension(tables: list, axes):
             ax.plot(r["time"], r["sigma_over_prescribed"], "o-", ms=3, color=f"C{k}", label=label)
             ax.axhline(r["lattice_sigma_over_prescribed"], color=f"C{k}", ls=":")
     ax.axhline(1.0, color="k", lw=0.8)
-    ax.set(xlabel="t [s]", ylabel="sigma_KB / T_aa", ylim=(0, 1.2),
-           title="free slab, kB T = 0: Kirkwood-Buff tension (dotted: on the initial lattice)")
+    ax.set(xlabel="t [s]", ylabel="sigma_KB / T_aa", ylim=(0, 2.2),
+           title="free slab, kB T = 0: Kirkwood-Buff tension over T_aa (dotted: on the initial lattice)")
     ax.legend(fontsize=7)
 
 
@@ -36,13 +37,13 @@ def summary_free_surface_tension(table: dict) -> list:
     rows = []
     for r in table["runs"]:
         rows.append((f"free slab (2D, {r['shape']} shape, h_int = 4.5 dx, {r['thickness']} spacings thick, kB T = 0): "
-                     "sigma_KB / T_aa relaxed (on the initial lattice)",
+                     "tension factor sigma_KB / T_aa, settled (on the initial lattice)",
                      f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f} "
                      f"({r['lattice_sigma_over_prescribed']:.3f})", "study: the pressure's surface excess"))
         rows.append((f"free slab ({r['shape']}, {r['thickness']} thick): normal pressure / |p_int|; bulk n / n0 - 1; "
                      "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.4f} +- "
                      f"{r['normal_pressure_error'] / r['cohesion']:.4f}; {r['bulk_n_over_n0'] - 1:.4f}; "
-                     f"{r['surface_n_over_n0']:.4f}", "0 within 3 standard errors; 0.005; -"))
+                     f"{r['surface_n_over_n0']:.4f}", "0 within 3 standard errors; -; -"))
     return rows
 
 
