@@ -96,8 +96,8 @@ def free_slab_analyse(p, frames) -> dict:
     """At each stored time of the second half: the Kirkwood-Buff tension over sigma and the normal
     pressure P_N [Pa] (P the sum of the particle stresses over the box, vacuum included; P_N of a
     flat slab is uniform, so the box's P_yy is it); their means with the standard errors of block
-    means; the same tension on the initial lattice (before the surface relaxes); the number density
-    over n0 of the bulk (the median particle's) and of the outermost rows at the last frame."""
+    means; the number density over n0 of the bulk (the median particle's) and of the outermost rows
+    at the last frame."""
     setup = free_slab_setup(p)
     g = frames["particles/all"]
     times = g["position/time"][:]
@@ -106,18 +106,18 @@ def free_slab_analyse(p, frames) -> dict:
     side_x, side_y = setup.domain.hi[0], setup.domain.hi[1]
     area = side_x ** (dim - 1)
     ratios, normal = [], []
-    for kinetic, virial, _ in frame_stresses(setup, frames, [0, *later]):
+    for kinetic, virial, _ in frame_stresses(setup, frames, later):
         pressure = (kinetic + virial).sum(axis=0) / (area * side_y)
         ratios.append(0.5 * side_y * (pressure[1] - np.delete(pressure, 1).mean()) / p["sigma"])
         normal.append(pressure[1])
     blocks = min(10, len(later))
-    sigma, sigma_error = block_mean(np.array(ratios[1:]), blocks)
-    p_n, p_n_error = block_mean(np.array(normal[1:]), blocks)
+    sigma, sigma_error = block_mean(np.array(ratios), blocks)
+    p_n, p_n_error = block_mean(np.array(normal), blocks)
     n = g["number_density/value"][later[-1]].astype(np.float64) * p["dx"] ** dim
     y = g["position/value"][later[-1]][:, 1]
     outermost = (y < y.min() + 0.5 * p["dx"]) | (y > y.max() - 0.5 * p["dx"])
-    return {"time": times[later], "sigma_over_prescribed": np.array(ratios[1:]), "mean_sigma_over_prescribed": float(sigma),
-            "sigma_error": float(sigma_error), "lattice_sigma_over_prescribed": float(ratios[0]),
+    return {"time": times[later], "sigma_over_prescribed": np.array(ratios), "mean_sigma_over_prescribed": float(sigma),
+            "sigma_error": float(sigma_error),
             "normal_pressure": float(p_n), "normal_pressure_error": float(p_n_error),
             "cohesion": float(abs(setup.model.term("pressure").p_background)),
             "bulk_n_over_n0": float(np.median(n)), "surface_n_over_n0": float(np.median(n[outermost]))}

@@ -9,7 +9,7 @@ SLABS = (("gaussian", 24), ("gaussian", 48), ("cosine", 24))  # (shape, particle
 
 def free_surface_tension(table: dict, device: str, log=print, frames: int = 40, interval: float = 1e-3):
     """sigma_KB / T_aa of each slab of SLABS over ``frames`` frames ``interval`` s apart (the second
-    half averaged), and on the initial lattice."""
+    half averaged)."""
     t_out = ",".join(f"{(k + 1) * interval:.6g}" for k in range(frames))
     for shape, thickness in SLABS:
         r = run_case("free_slab", {"shape": shape, "n_y": thickness, "tension_factor": 1.0, "t_out": t_out}, device,
@@ -17,7 +17,7 @@ def free_surface_tension(table: dict, device: str, log=print, frames: int = 40, 
         r.update(shape=shape, thickness=thickness)
         table.setdefault("runs", []).append(r)
         log(f"free-surface-tension, {shape}, {thickness} thick: sigma_KB / T_aa = {r['mean_sigma_over_prescribed']:.4f}"
-            f" +- {r['sigma_error']:.4f} (initial lattice {r['lattice_sigma_over_prescribed']:.4f}); {r['wall_s']:.0f} s")
+            f" +- {r['sigma_error']:.4f}; {r['wall_s']:.0f} s")
 
 
 def chart_free_surface_tension(tables: list, axes):
@@ -26,10 +26,9 @@ def chart_free_surface_tension(tables: list, axes):
         for k, r in enumerate(table["runs"]):
             label = f"{table['device']}, {r['shape']}, {r['thickness']} thick"
             ax.plot(r["time"], r["sigma_over_prescribed"], "o-", ms=3, color=f"C{k}", label=label)
-            ax.axhline(r["lattice_sigma_over_prescribed"], color=f"C{k}", ls=":")
     ax.axhline(1.0, color="k", lw=0.8)
-    ax.set(xlabel="t [s]", ylabel="sigma_KB / T_aa", ylim=(0, 2.2),
-           title="free slab, kB T = 0: Kirkwood-Buff tension over T_aa (dotted: on the initial lattice)")
+    ax.set(xlabel="t [s]", ylabel="sigma_KB / T_aa", ylim=(0, 2.5),
+           title="free slab, kB T = 0: Kirkwood-Buff tension over the pairs' energy T_aa")
     ax.legend(fontsize=7)
 
 
@@ -37,9 +36,8 @@ def summary_free_surface_tension(table: dict) -> list:
     rows = []
     for r in table["runs"]:
         rows.append((f"free slab (2D, {r['shape']} shape, h_int = 4.5 dx, {r['thickness']} spacings thick, kB T = 0): "
-                     "tension factor sigma_KB / T_aa, settled (on the initial lattice)",
-                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f} "
-                     f"({r['lattice_sigma_over_prescribed']:.3f})", "study: the pressure's surface excess"))
+                     "tension factor sigma_KB / T_aa (the second half's frames)",
+                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f}", "study: the pressure's surface excess"))
         rows.append((f"free slab ({r['shape']}, {r['thickness']} thick): normal pressure / |p_int|; bulk n / n0 - 1; "
                      "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.4f} +- "
                      f"{r['normal_pressure_error'] / r['cohesion']:.4f}; {r['bulk_n_over_n0'] - 1:.4f}; "
