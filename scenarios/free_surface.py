@@ -33,8 +33,8 @@ from warpsph.terms.pairwise import Pairwise
 from warpsph.terms.random_stress import RandomStress
 
 LIQUID = 0
-TENSION_FACTOR = 1.79  # sigma_KB / T_aa of the flat free slab, 2D, gaussian, quintic h = 1.5 dx, h_int = 4.5 dx,
-# kB T = 0 (the study free-surface-tension, docs/multiphase.md)
+TENSION_FACTOR = 1.45  # sigma_KB / T_aa of the flat free slab once settled, 2D, gaussian, quintic h = 1.5 dx,
+# h_int = 4.5 dx, kB T = 0, 24 spacings thick (the study free-surface-tension, docs/multiphase.md)
 
 
 def free_surface_strengths(*, sigma: float, theta0_deg: float, n: float, n_solid: float, h_int: float, dim: int,
@@ -123,18 +123,12 @@ def free_slab_analyse(p, frames) -> dict:
             "bulk_n_over_n0": float(np.median(n)), "surface_n_over_n0": float(np.median(n[outermost]))}
 
 
-SLAB_BOUND = 0.02  # |sigma_KB / sigma - 1| of the default slab: the tension factor's scatter over the slab's
-# thickness and the frames (free-surface-tension) is well inside it; the other shape moves sigma_KB by several %
-
-
 def free_slab_check(p, results):
-    """The Kirkwood-Buff tension against sigma (the tension factor's calibration) and mechanical
-    equilibrium with vacuum: the normal pressure zero within 3 standard errors."""
+    """Mechanical equilibrium with vacuum: the normal pressure zero within 3 standard errors (the
+    tension settles over about 100 ms, 12,000 steps; the study free-surface-tension holds it against
+    the tension factor)."""
     t = f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s"
-    return [Check(f"|sigma_KB / sigma - 1|, sigma_KB = (L_y / 2) <P_N - P_T> over {t} (tension factor "
-                  f"{p['tension_factor']:g})", abs(results["mean_sigma_over_prescribed"] - 1), SLAB_BOUND,
-                  f"the prescribed sigma = {p['sigma']:g} {'N' if p['dim'] == 2 else 'N/m'}"),
-            Check(f"|P_N| / its standard error, P_N the slab's normal pressure over {t} (|p_int| = "
+    return [Check(f"|P_N| / its standard error, P_N the slab's normal pressure over {t} (|p_int| = "
                   f"{results['cohesion']:.3g} Pa)", abs(results["normal_pressure"]) / results["normal_pressure_error"],
                   3.0, "mechanical equilibrium: the normal stress of vacuum, zero")]
 

@@ -1,15 +1,18 @@
 """The tension factor of a free PF-SPH surface: the flat free slab's Kirkwood-Buff tension over the
 pairs' own energy T_aa (``free_slab`` at tension_factor = 1, kB T = 0), for each shape and two
-thicknesses."""
+thicknesses, against the scene's default factor."""
 
+from warpsph.scenarios.free_surface import TENSION_FACTOR
 from warpsph.studies.registry import register, run_case
+
+FACTOR_BOUND = 0.02  # the settled gaussian slab's sigma_KB / T_aa against TENSION_FACTOR
 
 SLABS = (("gaussian", 24), ("gaussian", 48), ("cosine", 24))  # (shape, particles across the slab)
 
 
-def free_surface_tension(table: dict, device: str, log=print, frames: int = 40, interval: float = 1e-3):
-    """sigma_KB / T_aa of each slab of SLABS over ``frames`` frames ``interval`` s apart (the second
-    half averaged)."""
+def free_surface_tension(table: dict, device: str, log=print, frames: int = 50, interval: float = 4e-3):
+    """sigma_KB / T_aa of each slab of SLABS over ``frames`` frames ``interval`` s apart, the second
+    half averaged (the tension settles over about 100 ms)."""
     t_out = ",".join(f"{(k + 1) * interval:.6g}" for k in range(frames))
     for shape, thickness in SLABS:
         r = run_case("free_slab", {"shape": shape, "n_y": thickness, "tension_factor": 1.0, "t_out": t_out}, device,
@@ -36,8 +39,10 @@ def summary_free_surface_tension(table: dict) -> list:
     rows = []
     for r in table["runs"]:
         rows.append((f"free slab (2D, {r['shape']} shape, h_int = 4.5 dx, {r['thickness']} spacings thick, kB T = 0): "
-                     "tension factor sigma_KB / T_aa (the second half's frames)",
-                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f}", "study: the pressure's surface excess"))
+                     f"tension factor sigma_KB / T_aa, t = {r['time'][0]:g} ... {r['time'][-1]:g} s",
+                     f"{r['mean_sigma_over_prescribed']:.3f} +- {r['sigma_error']:.4f}",
+                     f"{TENSION_FACTOR:g} within {FACTOR_BOUND:.0%} (the scene's default)" if r["shape"] == "gaussian"
+                     else "-"))
         rows.append((f"free slab ({r['shape']}, {r['thickness']} thick): normal pressure / |p_int|; bulk n / n0 - 1; "
                      "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.4f} +- "
                      f"{r['normal_pressure_error'] / r['cohesion']:.4f}; {r['bulk_n_over_n0'] - 1:.4f}; "
