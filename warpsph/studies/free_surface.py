@@ -44,8 +44,8 @@ def summary_free_surface_tension(table: dict) -> list:
                      f"{TENSION_FACTOR:g} within {FACTOR_BOUND:.0%} (the scene's default)" if r["shape"] == "gaussian"
                      else "-"))
         rows.append((f"free slab ({r['shape']}, {r['thickness']} thick): normal pressure / |p_int|; bulk n / n0 - 1; "
-                     "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.4f} +- "
-                     f"{r['normal_pressure_error'] / r['cohesion']:.4f}; {r['bulk_n_over_n0'] - 1:.4f}; "
+                     "outermost row's n / n0", f"{r['normal_pressure'] / r['cohesion']:.2g} +- "
+                     f"{r['normal_pressure_error'] / r['cohesion']:.2g}; {r['bulk_n_over_n0'] - 1:.4f}; "
                      f"{r['surface_n_over_n0']:.4f}", "0 within 3 standard errors; -; -"))
     return rows
 
