@@ -145,7 +145,7 @@ PARAMS = {**{k: v for k, v in TWO_FLUIDS.items()
                                   "shape and h_int (the default: free-surface-tension's, 2D, gaussian, h = 1.5 dx, "
                                   "h_int = 4.5 dx)", low=0.0, low_open=True),
           "kT": Param(0.0, "J", "thermal energy of the random stress (0: none)", low=0.0),
-          # 4860 steps; the tension is taken over the second half, once the surface has contracted
+          # 4860 steps, the normal pressure over the second half (the tension settles only after about 100 ms)
           "t_out": output_times(tuple(round(0.024 + k * 2e-3, 6) for k in range(9)))}
 FREE_SLAB = Scenario("free_slab", "a periodic band of pairwise liquid in vacuum: two flat free surfaces", PARAMS,
                      free_slab_setup, free_slab_analyse, free_slab_check)
