@@ -72,8 +72,7 @@ def liquid(p: dict) -> Model:
     fluid = Fluid(dim=dim, kernel=p["kernel"], h=p["h_over_dx"] * dx, dx=dx, rho0=p["rho0"],
                   sound_speed=capillary / p["mach"], v_max=max(3 * capillary, 5 * thermal),
                   phases=(Phase("liquid"),), seed=p["seed"])
-    terms = fluid_terms({**p, "density": "summation", "delta": 0.0}, nu=p["nu"], p_background=-forces.bulk_pressure,
-                        free_surface=True)
+    terms = fluid_terms({**p, "density": "summation", "delta": 0.0}, nu=p["nu"], p_background=-forces.bulk_pressure)
     terms.append(Pairwise(shape=p["shape"], strength=((forces.s[0, 0],),), h_int=h_int, sigma=p["sigma"]))
     if p["kT"] > 0:
         terms.append(RandomStress(kT=p["kT"]))
@@ -123,14 +122,20 @@ def free_slab_analyse(p, frames) -> dict:
             "bulk_n_over_n0": float(np.median(n)), "surface_n_over_n0": float(np.median(n[outermost]))}
 
 
+BULK_BOUND = 0.005  # |n_bulk / n0 - 1|: half the 1% by which the cohesion |p_int| = rho0 c^2 / 100 (Mach 0.1)
+# compresses the bulk where no background pressure balances it (the default without one: 1.1% dense)
+
+
 def free_slab_check(p, results):
-    """Mechanical equilibrium with vacuum: the normal pressure zero within 3 standard errors (the
-    tension settles over about 100 ms, 12,000 steps; the study free-surface-tension holds it against
-    the tension factor)."""
+    """Mechanical equilibrium with vacuum: the normal pressure zero within 3 standard errors, and the
+    bulk at n0, its pressure balancing the cohesion (the tension settles over about 100 ms, 12,000
+    steps; the study free-surface-tension holds it against the tension factor)."""
     t = f"t = {results['time'][0]:g} ... {results['time'][-1]:g} s"
     return [Check(f"|P_N| / its standard error, P_N the slab's normal pressure over {t} (|p_int| = "
                   f"{results['cohesion']:.3g} Pa)", abs(results["normal_pressure"]) / results["normal_pressure_error"],
-                  3.0, "mechanical equilibrium: the normal stress of vacuum, zero")]
+                  3.0, "mechanical equilibrium: the normal stress of vacuum, zero"),
+            Check(f"|n / n0 - 1| of the bulk at t = {results['time'][-1]:g} s", abs(results["bulk_n_over_n0"] - 1),
+                  BULK_BOUND, "the bulk's pressure balances the cohesion at n0 (the background pressure -p_int)")]
 
 
 # the number density is summed: density diffusion (which needs the continuity equation) is not among them

@@ -1,7 +1,6 @@
 """A liquid with a free surface: its pairwise strengths against the pairs' energies and Young's law
-in vacuum (the scene's physics: test_defaults runs the default free slab, its Kirkwood-Buff tension
-against sigma and mechanical equilibrium with vacuum; the study free-surface-tension measures the
-tension factor)."""
+in vacuum (the scene's physics: test_defaults runs the default free slab, mechanical equilibrium
+with vacuum and the bulk at n0; the study free-surface-tension measures the tension factor)."""
 
 import math
 
