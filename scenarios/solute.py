@@ -19,6 +19,7 @@ the solute's equilibrium variance m0 C_w (1 - C_w) / m in each particle layer ne
 in the bulk (the fluctuation-dissipation partner of the wall pairs' conductance).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -206,12 +207,15 @@ SOLUTE_WALL_NOISE = Scenario("solute_wall_noise", "the solute's equilibrium fluc
 
 
 MODES_PARAMS = {**CONCENTRATION,
-                "n_side": Param(32, "", "particles along each side", low=8, high=4096),
+                "n_side": Param(64, "", "particles along each side", low=8, high=4096),
+                # at h = 1.5 dx the operator's quadrature error is small beside its dispersion at k h = 0.44 (m = 3)
+                "h_over_dx": dataclasses.replace(CONCENTRATION["h_over_dx"], default=1.5),
+                "molecules_per_particle": dataclasses.replace(CONCENTRATION["molecules_per_particle"], default=1e5),
                 "kT": Param(4.11e-21, "J", "thermal energy kB T (random stress)", low=0.0, low_open=True),
                 "c0": Param(0.5, "", "mean solute mass fraction", low=0.0, high=1.0),
                 "amplitude": Param(0.05, "", "initial amplitude of each mode", low=0.0, low_open=True, high=0.15),
                 "modes": Param(3, "", "modes sin(m k1 x), m = 1 ... modes, k1 = 2 pi / side", low=1, high=8),
-                "t_end": Param(5e-5, "s", "simulated time", low=0.0, low_open=True),
+                "t_end": Param(6e-5, "s", "simulated time (0.58 decay times of m = 1)", low=0.0, low_open=True),
                 "frames": Param(50, "", "frames stored, evenly spaced in time", low=4, high=100000)}
 
 
