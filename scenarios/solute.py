@@ -103,8 +103,9 @@ def fluid_frames(frames):
 def solute_channel_analyse(p, frames) -> dict:
     """At each output: the relative L2 error of C against the exact solution, over the variation of
     the steady profile (dirichlet) or of the initial one (the others), ||c - its mean||; the mode's
-    projection; the decay rate fitted to the projections above 1e-4 of the start; the largest
-    relative drift of sum m C."""
+    projection; the decay rate fitted to the projections while above 1% of the start (4.6 decay
+    times: float32 rounding leaves a floor of about 1e-5 of C's variation, which late points would
+    weigh); the largest relative drift of sum m C."""
     steady, mode, rate = exact_solution(p)
     times, y, c, m = fluid_frames(frames)
     errors, amplitudes = [], []
@@ -114,7 +115,7 @@ def solute_channel_analyse(p, frames) -> dict:
         errors.append(float(np.linalg.norm(ck - exact) / np.linalg.norm(scale - scale.mean())))
         amplitudes.append(float(np.sum((ck - steady(yk)) * mode(yk)) / np.sum(mode(yk) ** 2)))
     a = np.array(amplitudes)
-    keep = a > 1e-4 * p["amplitude"]
+    keep = np.cumprod(a > 0.01 * p["amplitude"]).astype(bool)
     fitted = -np.polyfit(times[keep], np.log(a[keep]), 1)[0]
     solute = c @ m
     return {"time": times, "l2_error": np.array(errors), "mode_amplitude": a, "decay_rate": float(fitted),

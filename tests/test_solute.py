@@ -31,7 +31,7 @@ def test_the_slowest_mode_decays_and_the_profile_settles_3d(walls, tmp_path):
 
 
 def test_a_neumann_wall_conserves_the_solute_over_1e4_steps(tmp_path):
-    # 36 decay times at 20 across: 10,400 steps, the 1e4
+    # 36 decay times at 20 across: 23,364 steps, more than the 1e4
     results, checks = run_scene("solute_channel", tmp_path, walls="neumann", decay_times=36.0, frames=12)
     assert results["solute_drift"] < 1e-6, results["solute_drift"]
 

@@ -238,6 +238,8 @@ TABLES = {  # name: the table's maker
                                   bench_results(root, "cpu_gpu_agreement_*.json", devices)),
     "fluctuations": study_table("Fluctuating hydrodynamics", ("equilibrium", "fdt-timestep")),
     "nonlocal": study_table("Nonlocal diffusion", ("nonlocal-errors",)),
+    "solute": study_table("The solute at walls, in a fluid at kB T, and its buoyancy", ("solute-walls", "solute-modes",
+                                                                                       "internal-waves")),
     "multiphase": study_table("Multiphase flow", ("slab-shapes", "young-laplace", "contact-angles",
                                                   "contact-angles-r12", "contact-angles-slip", "grain-angles",
                                                   "drop-stability", "drop-accuracy-speed", "interface-temperature", "kirkwood-buff-3d",

@@ -19,14 +19,15 @@ def with_parameters(result: dict, spec: dict, names: tuple) -> dict:
     return {**result, "parameters": {name: p[name] for name in names}}
 
 RESOLUTIONS = {2: (10, 20, 40), 3: (10, 20, 40)}  # particles across the channel
-NEUMANN_DECAY_TIMES = 36.0  # 10,400 steps at 20 across: the issue's 1e4
+NEUMANN_DECAY_TIMES = 36.0  # 23,000 steps at 20 across: more than the issue's 1e4
+ROUNDING = (80, (1.0, 0.5, 0.25))  # across, dt / its limit: where the float32 C loses the mode's increments
 
 
 def solute_walls(table: dict, device: str, log=print):
     """The held channel (dirichlet) at each resolution in 2D and 3D: the slowest mode's decay rate
     and the profile's L2 error at the end (6 decay times) and at its largest over the run (the
-    transient); the no-flux channel over 1e4 steps (its mass); the mixed one; the variance next to
-    held walls."""
+    transient); the no-flux channel over 1e4 steps (its mass); the mixed one; the held channel at
+    ROUNDING, where C's float32 rounding shows; the variance next to held walls."""
     for dim, ns in RESOLUTIONS.items():
         rows = []
         for n in ns:
@@ -43,6 +44,14 @@ def solute_walls(table: dict, device: str, log=print):
         table[walls] = r
         log(f"solute-walls, {walls}: lambda / exact - 1 = {r['decay_rate'] / r['exact_rate'] - 1:+.2e}, drift "
             f"{r['solute_drift']:.2e} over {r['steps']} steps")
+    n, fractions = ROUNDING
+    table["rounding"] = []
+    for fraction in fractions:
+        r = run_case("solute_channel", {"n_across": n, "dt_over_limit": fraction}, device, log)
+        r["dt_over_limit"] = fraction
+        table["rounding"].append(r)
+        log(f"solute-walls, {n} across at dt = {fraction:g} x the limit: lambda / exact - 1 = "
+            f"{r['decay_rate'] / r['exact_rate'] - 1:+.2e} over {r['steps']} steps")
     r = run_case("solute_wall_noise", {}, device, log)
     table["noise"] = r
     log(f"solute-walls, variance next to held walls: {np.round(r['variance_over_prediction'], 4)} +- "
@@ -67,6 +76,11 @@ def chart_solute_walls(tables: list, axes):
         r = table["dirichlet_2d"]["runs"][1]
         axes[1].semilogy(np.array(r["time"]) * r["exact_rate"], np.array(r["mode_amplitude"]) / 0.1, "o-", ms=3,
                          label=f"held, 2D 20 across: lambda {r['decay_rate'] / r['exact_rate'] - 1:+.2%}")
+        r0 = table["rounding"]
+        axes[0].plot([ROUNDING[0]] * len(r0),
+                         [abs(r["decay_rate"] / r["exact_rate"] - 1) for r in r0], "kx", ms=6,
+                         label=f"2D, {ROUNDING[0]} across at dt / limit = "
+                         + ", ".join(f"{r['dt_over_limit']:g}" for r in r0) + ": float32 C")
         r = table["noise"]
         axes[2].errorbar(range(len(r["variance_over_prediction"])), r["variance_over_prediction"],
                          yerr=r["variance_error"], fmt="o", capsize=3, label=table["device"])
@@ -101,6 +115,11 @@ def summary_solute_walls(table: dict) -> list:
     r = table["mixed"]
     rows.append(("2D channel, C held at the bottom, no flux at the top: |lambda / (D pi^2 / (4 L^2)) - 1|",
                  f"{abs(r['decay_rate'] / r['exact_rate'] - 1):.1e}", f"{RATE_BOUND:.0%}"))
+    r0 = table["rounding"]
+    rows.append((f"2D held channel, {ROUNDING[0]} across, dt / its limit = " + ", ".join(f"{r['dt_over_limit']:g}"
+                                                                                         for r in r0)
+                 + ": lambda / exact - 1 (float32 C loses increments below its rounding: study, where it fails)",
+                 ", ".join(f"{r['decay_rate'] / r['exact_rate'] - 1:+.1e}" for r in r0), f"{RATE_BOUND:.0%}"))
     r = table["noise"]
     rows.append(("2D, random flux between walls held at C_w = 0.3: N_m <(C - C_w)^2> / (C_w (1 - C_w)) in layers 1, "
                  "2, 3 and the bulk", ", ".join(f"{v:.3f} +- {e:.3f}" for v, e in zip(r["variance_over_prediction"],
