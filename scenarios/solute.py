@@ -25,12 +25,11 @@ import math
 import numpy as np
 
 from warpsph.measure import block_mean
-from warpsph.model import Model
+from warpsph.oscillations import fit_damped_oscillation
 from warpsph.params import Param
 from warpsph.scenario import Check, Scenario
 from warpsph.scenarios.channel import CHANNEL, WALL, channel_setup
 from warpsph.scenarios.fluctuations import CONCENTRATION, concentration_setup
-from warpsph.oscillations import fit_damped_oscillation
 from warpsph.terms.buoyancy import Buoyancy
 from warpsph.terms.diffusion import Diffusion
 from warpsph.terms.random_flux import RandomFlux
@@ -39,7 +38,8 @@ from warpsph.terms.solute_walls import SoluteWalls
 SOLUTE = {**{k: v for k, v in CHANNEL.items() if k not in ("t_out", "slip_length", "viscosity_ratio")},
           "n_across": Param(20, "", "fluid particles across the channel", low=4, high=4096),
           "diffusivity": Param(1e-6, "m^2/s", "solute diffusion coefficient D", low=0.0, low_open=True),
-          "c_bottom": Param(0.8, "", "solute mass fraction held at the bottom wall", low=0.0, high=1.0),
+          "c_bottom": Param(0.8, "", "solute mass fraction held at the bottom wall (neumann: the mean)", low=0.0,
+                            high=1.0),
           "c_top": Param(0.2, "", "solute mass fraction held at the top wall (dirichlet)", low=0.0, high=1.0),
           "dt_over_limit": Param(0.5, "", "time step / its smallest stability limit", low=0.0, low_open=True,
                                  high=1.0)}
@@ -52,12 +52,11 @@ CHANNEL_PARAMS = {**SOLUTE,
                   "frames": Param(30, "", "frames stored, evenly spaced in time", low=4, high=100000)}
 
 
-def solute_model(setup, p, terms) -> Model:
-    """The channel's model with the solute's terms; the time step a fraction of the smallest limit."""
-    model = setup.model.replace(terms=list(setup.model.terms) + [Diffusion(diffusivity=p["diffusivity"]), *terms])
-    setup.model = model
-    setup.dt = p["dt"] or p["dt_over_limit"] * min(model.dt_limits().values())
-    return model
+def add_solute(setup, p, terms):
+    """The diffusion and ``terms`` added to the channel's model, the time step a fraction of the
+    smallest limit (in place)."""
+    setup.model = setup.model.replace(terms=list(setup.model.terms) + [Diffusion(diffusivity=p["diffusivity"]), *terms])
+    setup.dt = p["dt"] or p["dt_over_limit"] * min(setup.model.dt_limits().values())
 
 
 def walls_held(p) -> tuple:
@@ -82,7 +81,7 @@ def solute_channel_setup(p):
     # at rest the sound speed only sets dt: 1e-3 D / dx keeps the diffusive limit in charge
     s = channel_setup({**p, "slip_length": 0.0, "viscosity_ratio": 1.0, "t_out": (1.0,)},
                       v_max=1e-3 * p["diffusivity"] * p["n_across"] / p["width"], force=0.0, wall_speed=0.0)
-    solute_model(s, p, [SoluteWalls(held=walls_held(p))] if walls_held(p) else [])
+    add_solute(s, p, [SoluteWalls(held=walls_held(p))] if walls_held(p) else [])
     y = s.particles["x"][:, 1]
     held = dict(walls_held(p))
     s.particles["conc"] = np.where(s.particles["phase"] == WALL, np.where(y < 0, held.get("bottom", 0.0),
@@ -170,7 +169,7 @@ def solute_wall_noise_setup(p):
     s = channel_setup({**p, "slip_length": 0.0, "viscosity_ratio": 1.0, "t_out": (1.0,)},
                       v_max=1e-3 * p["diffusivity"] * p["n_across"] / p["width"], force=0.0, wall_speed=0.0)
     mass = p["rho0"] * (p["width"] / p["n_across"]) ** p["dim"]
-    solute_model(s, p, [RandomFlux(solute_mass=mass / p["molecules_per_particle"]),
+    add_solute(s, p, [RandomFlux(solute_mass=mass / p["molecules_per_particle"]),
                                                SoluteWalls(held=(("bottom", p["c_wall"]), ("top", p["c_wall"])))])
     s.particles["conc"] = np.full(len(s.particles["x"]), p["c_wall"])
     s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["steps_per_frame"] * s.dt)
@@ -305,7 +304,7 @@ def internal_waves_setup(p):
     along = round(p["wavelength"] * p["n_across"])
     s = channel_setup({**p, "slip_length": math.inf, "viscosity_ratio": 1.0, "viscous_form": "morris",
                        "n_along": along, "t_out": (1.0,)}, v_max=sound * p["mach"], force=0.0, wall_speed=0.0)
-    solute_model(s, p, [SoluteWalls(held=(("bottom", p["c_bottom"]), ("top", p["c_top"]))),
+    add_solute(s, p, [SoluteWalls(held=(("bottom", p["c_bottom"]), ("top", p["c_top"]))),
                         Buoyancy(g=(0.0, -p["g"], 0.0), beta=p["beta"], c_ref=p["c_bottom"],
                                  c_ref_gradient=(0.0, (p["c_top"] - p["c_bottom"]) / p["width"], 0.0))])
     x, y = s.particles["x"][:, 0], s.particles["x"][:, 1]
