@@ -74,7 +74,9 @@ def giant_fluctuations_setup(p):
     dx = p["width"] / p["n_across"]
     v_th = math.sqrt(p["kT"] / (p["rho0"] * dx ** 2))
     s = channel_setup({**p, "slip_length": 0.0, "viscosity_ratio": 1.0, "t_out": (1.0,),
-                       "n_along": round(p["aspect"] * p["n_across"])}, v_max=4 * v_th, force=0.0, wall_speed=0.0)
+                       "n_along": round(p["aspect"] * p["n_across"])}, v_max=6 * v_th, force=0.0, wall_speed=0.0)
+    # 6 thermal speeds: a batched ensemble of 1e5 particles over 1e4 steps meets 4 (exp(-8) a draw) and
+    # breaks the lists' schedule; exp(-18) it does not
     terms = [RandomStress(kT=p["kT"]), RandomFlux(solute_mass=f["solute_mass"]),
              SoluteWalls(held=(("bottom", p["c_bottom"]), ("top", p["c_top"])))]
     if f["g_beta"] > 0:
@@ -86,6 +88,7 @@ def giant_fluctuations_setup(p):
     profile = p["c_bottom"] + f["gradient"] * np.clip(y, 0.0, p["width"])
     s.particles["conc"] = np.where(s.particles["phase"] == WALL, np.where(y < 0, p["c_bottom"], p["c_top"]), profile)
     s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["steps_per_frame"] * s.dt)
+    s.frame_fields = ("position", "concentration", "body")  # what the spectrum reads: frames of ensembles are large
     return s
 
 
