@@ -59,7 +59,8 @@ class Buoyancy(Term):
         if len(self.c_ref_gradient) != 3 or not all(math.isfinite(v) for v in self.c_ref_gradient):
             raise ParameterError(f"parameter 'c_ref_gradient' = {self.c_ref_gradient!r} 1/m is not allowed: must be "
                                  "three finite components")
-        lowest = 1 + min(-self.beta * self.c_ref, self.beta * (1 - self.c_ref))  # rho / rho0 at C = 0 or 1
+        # rho / rho0 at C = 0 or 1, C_ref that at x = 0
+        lowest = 1 + min(-self.beta * self.c_ref, self.beta * (1 - self.c_ref))
         if not (math.isfinite(self.beta) and lowest > 0):
             allowed = (-1 / (1 - self.c_ref) if self.c_ref < 1 else -math.inf, 1 / self.c_ref if self.c_ref > 0
                        else math.inf)

@@ -9,9 +9,9 @@ wall, so the diffusion's pair flux -kappa_ij (c_i - c_j) is -kappa_ij (1 + d_j /
 A body not held passes no flux: its pairs drop out of the diffusion, the even extension c_j = c_i,
 and sum_i m_i C_i is conserved exactly. With the random flux, each wall pair takes its noise
 sqrt(2 m0 C(1 - C) kappa_w / dt) xi_ij (xi_ij's solute number, which the wall friction leaves
-unused), so the solute next to the wall keeps its equilibrium variance. As the wall friction's,
-the explicit rate sum kappa_w dt / m_i is capped at SOLUTE_RATE_CAP (and the noise with it),
-which only fluid particles much closer than a spacing to the wall reach."""
+unused), so the solute next to the wall keeps its equilibrium variance. The explicit rate
+sum kappa_w dt / m_i is capped as the wall friction's is (warpsph.terms.walls.rate_cap), the noise
+with it: only fluid particles much closer than a spacing to the wall reach the cap."""
 
 from dataclasses import dataclass
 from functools import cache
@@ -26,9 +26,8 @@ from warpsph.kernels.solute import random_wall_flux
 from warpsph.params import ParameterError
 from warpsph.terms.base import Hooks, Term, register
 from warpsph.terms.viscosity import ETA2
-from warpsph.terms.walls import WALL_DMIN
+from warpsph.terms.walls import WALL_DMIN, rate_cap
 
-SOLUTE_RATE_CAP = 1.0  # the largest wall conductance rate sum kappa_w dt / m_i (explicit Euler: stable below 2)
 NOT_HELD = -1.0  # body_concentration of a body that passes no flux
 
 
@@ -70,8 +69,7 @@ def solute_wall_hooks(thermal: bool) -> Hooks:
     def finish(sums: Any, i: int, particles: Any, constants: Any, control: Any):
         # after the diffusion's finish: dC_i/dt += (-(K_i C_i - F_i) + noise) / m_i, K_i dt / m_i capped
         dt = control.dt[0]
-        x = sums.solute_wall_rate * sums.inv_mi * dt
-        cap = wp.where(x > SOLUTE_RATE_CAP, SOLUTE_RATE_CAP / wp.max(x, SOLUTE_RATE_CAP), 1.0)
+        cap = rate_cap(sums.solute_wall_rate, sums.inv_mi, dt)
         flux = cap * (sums.solute_wall_flow - sums.solute_wall_rate * sums.c_i)
         if wp.static(thermal):
             flux += wp.sqrt(2.0 * cap / dt) * sums.solute_wall_noise
