@@ -51,7 +51,7 @@ def test_every_page_matches_the_stored_results():
 def test_every_table_is_on_one_page_and_every_study_result_in_a_table():
     made = docs.generate(ROOT)
     names = [m.group("name") for text in made.values() for m in docs.BLOCK.finditer(text)]
-    assert sorted(names) == sorted([*docs.TABLES, "scenarios"])
+    assert sorted(names) == sorted([*docs.TABLES, "scenarios", "scenarios-brief"])
     tabled = {r.path for maker in docs.TABLES.values() for r in maker(ROOT).results}
     tabled |= {r.path for r in docs.scenario_table(ROOT).results}
     stored = {os.path.relpath(p, ROOT) for p in glob.glob(os.path.join(ROOT, "docs", "figures", "*.json"))}

@@ -16,7 +16,7 @@ LAYERS = [
     ["warpsph.params", "warpsph.domain", "warpsph.analytic", "warpsph.io", "warpsph.options", "warpsph.measure",
      "warpsph.plots", "warpsph.progress", "warpsph.schedule", "warpsph.members", "warpsph.pairwise_parameters",
      "warpsph.geometry", "warpsph.parallel.launch", "warpsph.interface_modes", "warpsph.discovery",
-     "warpsph.grain_angle"],
+     "warpsph.grain_angle", "warpsph.oscillations", "warpsph.giant_fluctuations"],
     ["warpsph.engine", "warpsph.terms", "warpsph.plan", "warpsph.model", "warpsph.state", "warpsph.neighbours",
      "warpsph.nonlocal_diffusion", "warpsph.parallel.decomposition", "warpsph.parallel.whole", "warpsph.memory"],
     ["warpsph.solver", "warpsph.diagnostics", "warpsph.parallel.halo", "warpsph.startup"],

@@ -303,8 +303,9 @@ def scenario_table(root: str) -> Table:
                  study_results(root, ("defaults",), verdicts))
 
 
-def scenarios_markdown(table: Table) -> str:
-    """The README's scenario table: name, what it shows, its reference, today's verdict per device class."""
+def scenarios_markdown(table: Table, references: bool = True) -> str:
+    """The scenario table: name, what it shows, its reference (``references``), today's verdict per
+    device class (the README's leaves the references to docs/index.md's)."""
     from warpsph.scenarios import SCENARIOS
 
     found = dict(table.groups())
@@ -315,8 +316,9 @@ def scenarios_markdown(table: Table) -> str:
         reference = next((row[2] for _, _, row in newest if row[2]), REFERENCES.get(name, ""))
         verdict = "; ".join(f"{kind}: {row[1]} ({r.commit}, {r.date[:10]}{'; ' + r.flag if r.flag else ''})"
                             for kind, r, row in newest) or "not run"
-        rows.append((f"`{name}`", scenario.doc, reference, verdict))
-    return markdown(("scenario", "what it shows", "reference", "verdict of `warpsph validate defaults`"), rows)
+        rows.append((f"`{name}`", scenario.doc, *((reference,) if references else ()), verdict))
+    return markdown(("scenario", "what it shows", *(("reference",) if references else ()),
+                     "verdict of `warpsph validate defaults`"), rows)
 
 
 def pages(root: str) -> list:
@@ -337,11 +339,13 @@ def generate(root: str) -> dict:
             if name == "scenarios":
                 tables[name] = scenario_table(root)
                 body = scenarios_markdown(tables[name])
+            elif name == "scenarios-brief":  # the README's: the same verdicts, without the references
+                body = scenarios_markdown(scenario_table(root), references=False)
             elif name in TABLES:
                 tables[name] = TABLES[name](root)
                 body = tables[name].markdown()
             else:
-                raise ValueError(f"{page}: results block {name!r}: no such table; known: scenarios, "
+                raise ValueError(f"{page}: results block {name!r}: no such table; known: scenarios, scenarios-brief, "
                                  + ", ".join(TABLES))
             if name in where:
                 raise ValueError(f"results block {name!r} on {where[name]} and on {page}")
