@@ -189,9 +189,12 @@ def test_mpi_ranks_refuse_once_and_exit_cleanly(tmp_path):
     mpirun prints no banner of a failed job."""
     cmd = [sys.executable, "-P", "-m", "warpsph.cli", "run", "box", "--set", "n_side=24", "--set", "t_out=0.01",
            "--device", "cpu", "--quiet", "--ranks", "2", "--out", str(tmp_path)]
-    first = subprocess.run(cmd, capture_output=True, text=True)
-    assert first.returncode == 0, first.stderr
-    again = subprocess.run(cmd, capture_output=True, text=True)
+    # the environment without an in-process MPI's (mpi4py's singleton in this worker, tests/test_mpi.py, sets
+    # OMPI_MCA_ess and PMIX_* in the C environment, which a child would inherit and mpirun then follow)
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMI"))}
+    first = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    assert first.returncode == 0, first.stdout + first.stderr
+    again = subprocess.run(cmd, capture_output=True, text=True, env=env)
     lines = (again.stdout + again.stderr).splitlines()
     assert again.returncode == 2 and lines == [f"warpsph: error: --out {tmp_path}: {tmp_path / 'box.h5'} holds an "
                                                "earlier run's result; allowed: --overwrite to replace it, another "
