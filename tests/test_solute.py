@@ -36,9 +36,9 @@ def test_a_neumann_wall_conserves_the_solute_over_1e4_steps(tmp_path):
     assert results["solute_drift"] < 1e-6, results["solute_drift"]
 
 
-def test_a_held_wall_without_its_noise_partner_would_show(tmp_path):
-    # the wall pairs' random flux is the partner of their conductance: explicit Euler at the full
-    # limit inflates the variance in every layer (the check can fail), at a tenth of it passes
+def test_the_variance_check_fails_where_explicit_euler_inflates_the_variance(tmp_path):
+    # the scene's check can fail: at the full diffusive limit explicit Euler inflates the variance
+    # past its 5% in every layer (at the default tenth of the limit it passes: test_defaults)
     results, checks = run_scene("solute_wall_noise", tmp_path, dt_over_limit=1.0, frames=100, steps_per_frame=10)
     assert not checks[0].passed
     assert np.all(results["variance_over_prediction"] > 1.05)
