@@ -33,11 +33,13 @@ from warpsph.terms.solute_walls import SoluteWalls
 
 EXPANSION = 0.01  # beta Delta C: the Boussinesq density contrast across the gap
 
-PARAMS = {**{k: v for k, v in SOLUTE.items() if k != "diffusivity"},
+PARAMS = {**{k: v for k, v in SOLUTE.items() if k != "nu"},
           "n_across": Param(16, "", "fluid particles across the gap", low=8, high=4096),
           "width": Param(1.6e-5, "m", "the gap L", low=0.0, low_open=True),
           "aspect": Param(4.0, "", "L_x / L, the periodic length over the gap", low=1.0, high=64.0),
-          "schmidt": Param(3.0, "", "Sc = nu / D", low=0.1, high=1e3),
+          # D held and nu = Sc D: the time step is the sound's at Sc <= 10 and the slowest mode's time L^2 / (pi^2 D)
+          "diffusivity": Param(1e-6 / 3, "m^2/s", "solute diffusion coefficient D", low=0.0, low_open=True),
+          "schmidt": Param(3.0, "", "Sc = nu / D, the kinematic viscosity's ratio to D", low=0.1, high=1e3),
           # the fluctuations of C must stand well above float32's rounding of C (about 1e-8): the equilibrium
           # variance C (1 - C) / N_m = 1e-6 a particle, and kB T such that S_NE / S_eq = 18 at q L = 19
           "kT": Param(4e-11, "J", "thermal energy kB T (2D: per unit depth)", low=0.0, low_open=True),
@@ -49,22 +51,23 @@ PARAMS = {**{k: v for k, v in SOLUTE.items() if k != "diffusivity"},
           "seed": Param(1, "", "run seed (Philox key of every random number)", low=0),
           "dt_over_limit": Param(1.0, "", "time step / its smallest stability limit", low=0.0, low_open=True,
                                  high=1.0),
-          "steps_per_frame": Param(20, "", "steps between frames", low=1, high=100000),
-          "frames": Param(600, "", "frames stored", low=20, high=1000000),
+          "gap_times": Param(8.0, "", "the run's length in gap times L^2 / (pi^2 D), the slowest mode's about",
+                             low=0.0, low_open=True),
+          "frames": Param(400, "", "frames stored, evenly spaced in time", low=20, high=1000000),
           "equilibrate": Param(0.25, "", "fraction of the frames left out of the statistics", low=0.0, high=0.9)}
 
 
 def fluid_properties(p) -> dict:
-    """D [m^2/s], G [1/m], g beta [m/s^2], m0 [kg], S_inf [1/m^2] and Lambda [1/m] of the scene."""
+    """nu, D [m^2/s], G [1/m], g beta [m/s^2], m0 [kg], S_inf [1/m^2] and Lambda [1/m] of the scene."""
     L = p["width"]
-    diffusivity = p["nu"] / p["schmidt"]
+    diffusivity = p["diffusivity"]
+    nu = p["schmidt"] * diffusivity
     gradient = (p["c_top"] - p["c_bottom"]) / L
-    g_beta = (p["lambda_l"] / L) ** 4 * p["nu"] * diffusivity / abs(gradient) if p["lambda_l"] > 0 else 0.0
+    g_beta = (p["lambda_l"] / L) ** 4 * nu * diffusivity / abs(gradient) if p["lambda_l"] > 0 else 0.0
     mass = p["rho0"] * (L / p["n_across"]) ** 2
-    return {"diffusivity": diffusivity, "gradient": gradient, "g_beta": g_beta,
-            "solute_mass": mass / p["molecules_per_particle"],
-            "s_inf": s_inf(p["kT"], gradient, p["rho0"], p["nu"], diffusivity),
-            "rolloff": rolloff(1.0, g_beta, gradient, p["nu"], diffusivity)}
+    return {"nu": nu, "diffusivity": diffusivity, "gradient": gradient, "g_beta": g_beta,
+            "solute_mass": mass / p["molecules_per_particle"], "s_inf": s_inf(p["kT"], gradient, p["rho0"], nu, diffusivity),
+            "rolloff": rolloff(1.0, g_beta, gradient, nu, diffusivity)}
 
 
 def giant_fluctuations_setup(p):
@@ -73,7 +76,7 @@ def giant_fluctuations_setup(p):
     f = fluid_properties(p)
     dx = p["width"] / p["n_across"]
     v_th = math.sqrt(p["kT"] / (p["rho0"] * dx ** 2))
-    s = channel_setup({**p, "slip_length": 0.0, "viscosity_ratio": 1.0, "t_out": (1.0,),
+    s = channel_setup({**p, "nu": f["nu"], "slip_length": 0.0, "viscosity_ratio": 1.0, "t_out": (1.0,),
                        "n_along": round(p["aspect"] * p["n_across"])}, v_max=6 * v_th, force=0.0, wall_speed=0.0)
     # 6 thermal speeds: a batched ensemble of 1e5 particles over 1e4 steps meets 4 (exp(-8) a draw) and
     # breaks the lists' schedule; exp(-18) it does not
@@ -83,11 +86,12 @@ def giant_fluctuations_setup(p):
         beta = EXPANSION / abs(p["c_bottom"] - p["c_top"])
         terms.append(Buoyancy(g=(0.0, -f["g_beta"] / beta, 0.0), beta=beta if p["c_bottom"] > p["c_top"] else -beta,
                               c_ref=p["c_bottom"], c_ref_gradient=(0.0, f["gradient"], 0.0)))
-    add_solute(s, {**p, "diffusivity": f["diffusivity"]}, terms)
+    add_solute(s, p, terms)
     y = s.particles["x"][:, 1]
     profile = p["c_bottom"] + f["gradient"] * np.clip(y, 0.0, p["width"])
     s.particles["conc"] = np.where(s.particles["phase"] == WALL, np.where(y < 0, p["c_bottom"], p["c_top"]), profile)
-    s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["steps_per_frame"] * s.dt)
+    gap_time = p["width"] ** 2 / (math.pi ** 2 * p["diffusivity"])
+    s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["gap_times"] * gap_time / p["frames"])
     s.frame_fields = ("position", "concentration", "body")  # what the spectrum reads: frames of ensembles are large
     return s
 
@@ -115,7 +119,7 @@ def giant_fluctuations_analyse(p, frames) -> dict:
     y = np.linspace(0.0, L, 401)
     profile = p["c_bottom"] + f["gradient"] * y
     s_eq = float(np.mean(f["solute_mass"] * profile * (1 - profile) / p["rho0"]))
-    theory = confined_spectrum(q, width=L, kT=p["kT"], gradient=f["gradient"], rho=p["rho0"], nu=p["nu"],
+    theory = confined_spectrum(q, width=L, kT=p["kT"], gradient=f["gradient"], rho=p["rho0"], nu=f["nu"],
                                diffusivity=f["diffusivity"], g_beta=f["g_beta"])
     s_ne = spectrum - s_eq
     return {"qL": q * L, "s": spectrum, "s_error": error, "s_eq": s_eq, "s_ne": s_ne, "theory": theory,

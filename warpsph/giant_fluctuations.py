@@ -72,3 +72,39 @@ def confined_spectrum(q, *, width: float, kT: float, gradient: float, rho: float
         weights = np.full(n, h / width)  # c_bar = L^-1 integral c dy
         out.append(width * weights @ covariance[n:, n:] @ weights)  # S = L_x L <|c_bar_q|^2>, per unit L_x
     return np.array(out)
+
+
+def log_slope(q, spectrum, error):
+    """The weighted least-squares slope d ln S / d ln q over the points and its standard error
+    (each point's ln S weighted by its relative error)."""
+    x, y, w = np.log(q), np.log(spectrum), (np.asarray(spectrum) / np.asarray(error)) ** 2
+    xm = np.sum(w * x) / np.sum(w)
+    slope = np.sum(w * (x - xm) * (y - np.sum(w * y) / np.sum(w))) / np.sum(w * (x - xm) ** 2)
+    return float(slope), float(1 / np.sqrt(np.sum(w * (x - xm) ** 2)))
+
+
+def amplitude(spectrum, error, model):
+    """The weighted least-squares factor A of S = A model and its standard error."""
+    w = 1 / np.asarray(error) ** 2
+    return float(np.sum(w * spectrum * model) / np.sum(w * model ** 2)), float(1 / np.sqrt(np.sum(w * model ** 2)))
+
+
+def fit_rolloff(q, spectrum, error, confined, lam_guess: float, span: float = 2.0, points: int = 49):
+    """The roll-off Lambda [1/m] and factor A of S = A confined(q, Lambda) that fit the spectrum
+    best (least squares over a log grid of Lambda within ``span`` of ``lam_guess``, refined by a
+    parabola), with Lambda's standard error from chi^2 rising by 1. ``confined(q, lam)`` is the
+    theory's S(q) at roll-off lam."""
+    grid = lam_guess * np.geomspace(1 / span, span, points)
+    chi2 = []
+    for lam in grid:
+        model = confined(q, lam)
+        a, _ = amplitude(spectrum, error, model)
+        chi2.append(float(np.sum(((spectrum - a * model) / error) ** 2)))
+    chi2 = np.array(chi2)
+    k = int(np.clip(np.argmin(chi2), 1, points - 2))
+    x = np.log(grid[k - 1:k + 2])
+    c2, c1, c0 = np.polyfit(x, chi2[k - 1:k + 2], 2)
+    best = float(np.exp(-c1 / (2 * c2))) if c2 > 0 else float(grid[k])
+    a, _ = amplitude(spectrum, error, confined(q, best))
+    return {"rolloff": best, "rolloff_error": best * float(1 / np.sqrt(c2)) if c2 > 0 else float("inf"),
+            "amplitude": a, "chi2": float(np.min(chi2)), "at_edge": bool(np.argmin(chi2) in (0, points - 1))}

@@ -1,81 +1,170 @@
-"""Giant fluctuations (the scene ``giant_fluctuations``): the nonequilibrium spectrum of the gap-averaged
-concentration at g = 0 for two Schmidt numbers and with gravity at two roll-offs Lambda L, each a
-batched ensemble on one device, against the confined theory of the same walls and the bulk's
-S_inf / (q^4 + Lambda^4)."""
+"""Giant fluctuations (the scene ``giant_fluctuations``), each case a batched ensemble on one device
+against the confined theory of the same walls (warpsph.giant_fluctuations, computed, not fitted):
+
+- ``giant-fluctuations``, g = 0 at Sc = 3 and 10 (D held, nu = Sc D) and Sc = 3 at half the
+  resolution: the spectrum's log-slope over q L = 6 ... 30, raw against the confined theory's and
+  with the confinement's computed factor taken out against the bulk's -4; S_inf, the factor A of
+  S_NE = A S_confined over the same modes, against kB T G^2 / (rho D (nu + D)); the two Schmidt
+  numbers' ratio of S_inf against (nu_10 + D) / (nu_3 + D); each mode at q L <= 6 against the
+  confined theory;
+- ``giant-fluctuations-gravity``, Lambda L = 10 and 20 at Sc = 3: the roll-off Lambda of the
+  confined theory that fits the spectrum best (with its factor A) against (g beta |G| / (nu D))^(1/4).
+"""
 
 import math
 import tempfile
 
 import numpy as np
 
+from warpsph.giant_fluctuations import amplitude, confined_spectrum, fit_rolloff, log_slope
 from warpsph.params import resolve
 from warpsph.run import advance_runs
 from warpsph.scenarios import get_scenario
+from warpsph.scenarios.giant_fluctuations import fluid_properties
 from warpsph.studies.registry import register
 
 NO_CHECKPOINT = 10 ** 12  # steps between checkpoints: none (a batched ensemble's is a write of every member)
-CASES = (("g = 0, Sc = 3", {"schmidt": 3.0}), ("g = 0, Sc = 10", {"schmidt": 10.0}),
-         ("Lambda L = 10", {"schmidt": 3.0, "lambda_l": 10.0}), ("Lambda L = 20", {"schmidt": 3.0, "lambda_l": 20.0}))
+BAND = (6.0, 30.0)  # the issue's q L of the slope and S_inf
+LOW = 6.0  # q L at and below which each mode meets the confined theory
+SLOPE_TOL, S_INF_TOL, RATIO_TOL, LOW_TOL, ROLLOFF_TOL = 0.3, 0.2, 0.15, 0.15, 0.2  # the issue's bounds
 
 
 def ensemble(over: dict, members: int, device: str) -> dict:
-    """``members`` batched runs of ``over``: the mean of S_NE / S_confined over members with its
-    standard error from their scatter, and the spectra."""
+    """``members`` batched runs of the scene at ``over``: the mean S_NE over members with its
+    standard error from their scatter, the confined theory and the cost."""
     scene = get_scenario("giant_fluctuations")
     p = resolve(scene.params, over)
     with tempfile.TemporaryDirectory() as tmp:
         runs = advance_runs(scene, over, list(range(1, members + 1)), out_dir=tmp, device=device,
                             checkpoint_every=NO_CHECKPOINT, quiet=True, log=lambda *_: None)
     first = runs[0].results
-    ratio = np.array([r.results["ratio"] for r in runs])
     s_ne = np.array([r.results["s_ne"] for r in runs])
     particles = len(runs[0].final["x"])
-    return {"overrides": over, "members": members, "qL": np.asarray(first["qL"]).tolist(),
-            "ratio": ratio.mean(axis=0).tolist(), "ratio_error": (ratio.std(axis=0, ddof=1) / math.sqrt(members)).tolist(),
-            "s_ne": s_ne.mean(axis=0).tolist(), "s_ne_error": (s_ne.std(axis=0, ddof=1) / math.sqrt(members)).tolist(),
+    f = fluid_properties(p)
+    return {"overrides": over, "members": members, "n_across": p["n_across"], "width": p["width"],
+            "schmidt": p["schmidt"], "nu": f["nu"], "diffusivity": f["diffusivity"], "gradient": f["gradient"],
+            "kT": p["kT"], "rho": p["rho0"], "g_beta": f["g_beta"],
+            "qL": np.asarray(first["qL"]).tolist(), "s_ne": s_ne.mean(axis=0).tolist(),
+            "s_ne_error": (s_ne.std(axis=0, ddof=1) / math.sqrt(members)).tolist(),
             "theory": np.asarray(first["theory"]).tolist(), "bulk": np.asarray(first["bulk"]).tolist(),
             "s_inf": float(first["s_inf"]), "s_eq": float(first["s_eq"]), "rolloff_l": float(first["rolloff_l"]),
             "ne_over_eq": np.asarray(first["ne_over_eq"]).tolist(), "steps": runs[0].steps, "particles": particles,
-            "wall_s": runs[0].wall_time, "width": p["width"],
+            "wall_s": runs[0].wall_time,
             "ns_per_particle_step": 1e9 * runs[0].wall_time / (runs[0].steps * particles * members)}
 
 
-def giant_fluctuations(table: dict, device: str, log=print, members: int = 64, n_across: int = 16, frames: int = 2000,
-                       steps_per_frame: int = 20):
-    """Each of CASES with ``members`` members of ``frames`` frames ``steps_per_frame`` steps apart."""
-    table["cases"] = []
-    for label, over in CASES:
-        row = ensemble({**over, "n_across": n_across, "width": 1e-6 * n_across, "frames": frames,
-                        "steps_per_frame": steps_per_frame}, members, device)
-        row["label"] = label
-        table["cases"].append(row)
-        log(f"giant-fluctuations, {label}: S_NE / S_confined = {np.round(row['ratio'], 3)} +- "
-            f"{np.round(row['ratio_error'], 3)}; {row['wall_s']:.0f} s, {row['ns_per_particle_step']:.3g} ns per "
-            "particle-step")
+def fits_without_gravity(row: dict) -> dict:
+    """The slopes, S_inf's factor and the low modes' ratios of a g = 0 case (in place, and returned)."""
+    ql, s, e = np.array(row["qL"]), np.array(row["s_ne"]), np.array(row["s_ne_error"])
+    theory, bulk = np.array(row["theory"]), np.array(row["bulk"])
+    band = (ql >= BAND[0]) & (ql <= BAND[1])
+    row["slope"], row["slope_error"] = log_slope(ql[band], s[band], e[band])
+    row["slope_theory"], _ = log_slope(ql[band], theory[band], e[band])
+    factor = theory / bulk  # the confinement's computed factor
+    row["slope_bulk"], row["slope_bulk_error"] = log_slope(ql[band], s[band] / factor[band], e[band] / factor[band])
+    row["s_inf_factor"], row["s_inf_factor_error"] = amplitude(s[band], e[band], theory[band])
+    low = ql <= LOW
+    row["low_ratio"], row["low_ratio_error"] = (s[low] / theory[low]).tolist(), (e[low] / theory[low]).tolist()
+    return row
+
+
+def fits_with_gravity(row: dict) -> dict:
+    """The fitted roll-off Lambda L and factor A of a case with gravity (in place, and returned)."""
+    ql, s, e = np.array(row["qL"]), np.array(row["s_ne"]), np.array(row["s_ne_error"])
+    width, nu, d, gradient = row["width"], row["nu"], row["diffusivity"], row["gradient"]
+
+    def confined(qls, lam):  # the theory at roll-off lam [1/m]: g beta = lam^4 nu D / |G|
+        return confined_spectrum(qls / width, width=width, kT=row["kT"], gradient=gradient, rho=row["rho"], nu=nu,
+                                 diffusivity=d, g_beta=lam ** 4 * nu * d / abs(gradient), cells=64)
+
+    fit = fit_rolloff(ql, s, e, confined, row["rolloff_l"] / width, points=33)
+    row.update({"rolloff_fit_l": fit["rolloff"] * width, "rolloff_fit_l_error": fit["rolloff_error"] * width,
+                "amplitude": fit["amplitude"], "chi2": fit["chi2"], "at_edge": fit["at_edge"]})
+    return row
+
+
+def case(label: str, over: dict, members: int, device: str, log) -> dict:
+    row = ensemble(over, members, device)
+    row["label"] = label
+    (fits_with_gravity if row["g_beta"] > 0 else fits_without_gravity)(row)
+    log(f"giant-fluctuations, {label}: S_NE / S_confined = {np.round(np.array(row['s_ne']) / row['theory'], 3)}; "
+        f"{row['wall_s']:.0f} s, {row['ns_per_particle_step']:.3g} ns per particle-step")
+    return row
+
+
+def run_over(n_across: int, gap_times: float, frames: int) -> dict:
+    return {"n_across": n_across, "width": 1e-6 * n_across, "gap_times": gap_times, "frames": frames,
+            "modes": 19 if n_across >= 32 else 12}
+
+
+def giant_fluctuations(table: dict, device: str, log=print, members: int = 48, n_across: int = 32,
+                       gap_times: float = 12.0, frames: int = 400, coarse_members: int = 64):
+    """g = 0: Sc = 3 and 10 at ``n_across``, Sc = 3 at ``n_across`` / 2 (``coarse_members``)."""
+    over = run_over(n_across, gap_times, frames)
+    table["cases"] = [case("g = 0, Sc = 3", {**over, "schmidt": 3.0}, members, device, log),
+                      case("g = 0, Sc = 10", {**over, "schmidt": 10.0}, members, device, log),
+                      case(f"g = 0, Sc = 3, {n_across // 2} across",
+                           {**run_over(n_across // 2, gap_times, frames), "schmidt": 3.0}, coarse_members, device, log)]
+    sc3, sc10 = table["cases"][:2]
+    table["s_inf_ratio"] = sc3["s_inf_factor"] * sc3["s_inf"] / (sc10["s_inf_factor"] * sc10["s_inf"])
+    table["s_inf_ratio_error"] = table["s_inf_ratio"] * math.hypot(sc3["s_inf_factor_error"] / sc3["s_inf_factor"],
+                                                                   sc10["s_inf_factor_error"] / sc10["s_inf_factor"])
+    table["s_inf_ratio_theory"] = sc3["s_inf"] / sc10["s_inf"]  # D (nu + D) of Sc = 10 over Sc = 3's
+
+
+def giant_fluctuations_gravity(table: dict, device: str, log=print, members: int = 48, n_across: int = 32,
+                               gap_times: float = 12.0, frames: int = 400):
+    """Sc = 3 with gravity at Lambda L = 10 and 20."""
+    over = run_over(n_across, gap_times, frames)
+    table["cases"] = [case(f"Lambda L = {lam:g}", {**over, "schmidt": 3.0, "lambda_l": lam}, members, device, log)
+                      for lam in (10.0, 20.0)]
 
 
 def chart_giant_fluctuations(tables: list, axes):
     for table in tables:
         for k, row in enumerate(table["cases"]):
-            ql = np.array(row["qL"])
-            axes[0].errorbar(ql, np.array(row["s_ne"]) / row["s_inf"] / row["width"] ** 4,
-                             yerr=np.array(row["s_ne_error"]) / row["s_inf"] / row["width"] ** 4, fmt="o", ms=3,
-                             color=f"C{k}", capsize=2, label=f"{row['label']} ({table['device']}, {row['members']} members)")
-            axes[0].plot(ql, np.array(row["theory"]) / row["s_inf"] / row["width"] ** 4, "-", color=f"C{k}", lw=0.8)
-            axes[0].plot(ql, np.array(row["bulk"]) / row["s_inf"] / row["width"] ** 4, ":", color=f"C{k}", lw=0.8)
+            ql, scale = np.array(row["qL"]), 1 / (row["s_inf"] * row["width"] ** 4)
+            axes[0].errorbar(ql, np.array(row["s_ne"]) * scale, yerr=np.array(row["s_ne_error"]) * scale, fmt="o",
+                             ms=3, color=f"C{k}", capsize=2,
+                             label=f"{row['label']} ({table['device']}, {row['members']} members)")
+            axes[0].plot(ql, np.array(row["theory"]) * scale, "-", color=f"C{k}", lw=0.8)
+            axes[0].plot(ql, np.array(row["bulk"]) * scale, ":", color=f"C{k}", lw=0.8)
     axes[0].set(xscale="log", yscale="log", xlabel="q L", ylabel="S_NE / (S_inf L^4)",
-                title="giant fluctuations: points SPH, lines the confined theory, dotted the bulk")
+                title="giant fluctuations: points SPH, lines the confined theory, dotted the bulk's")
     axes[0].legend(fontsize=7)
 
 
 def summary_giant_fluctuations(table: dict) -> list:
     rows = []
     for row in table["cases"]:
-        ratio, error = np.array(row["ratio"]), np.array(row["ratio_error"])
-        rows.append((f"2D gap, {row['label']}, {row['members']} members: S_NE / S_confined at q L = "
-                     f"{row['qL'][0]:.3g} ... {row['qL'][-1]:.3g} (mean over the modes)",
-                     f"{ratio.mean():.3f} +- {np.sqrt(np.sum(error ** 2)) / len(error):.3f}", "-"))
+        head = f"2D gap, {row['label']}, {row['n_across']} across, {row['members']} members"
+        if "slope" not in row or row["n_across"] < 32:
+            ratio = np.array(row["s_ne"]) / row["theory"]
+            rows.append((f"{head}: S_NE / S_confined at q L = {row['qL'][0]:.3g} ... {row['qL'][-1]:.3g}",
+                         " ".join(f"{r:.2f}" for r in ratio), "-"))
+            continue
+        rows.append((f"{head}: log-slope of S_NE over q L = 6 ... 30, measured (the confined theory's)",
+                     f"{row['slope']:.2f} +- {row['slope_error']:.2f} ({row['slope_theory']:.2f})",
+                     f"+-{SLOPE_TOL} of the theory's"))
+        rows.append((f"{head}: log-slope with the confinement's computed factor taken out", f"{row['slope_bulk']:.2f} +- "
+                     f"{row['slope_bulk_error']:.2f}", f"-4 +- {SLOPE_TOL}"))
+        rows.append((f"{head}: S_inf / kB T G^2 / (rho D (nu + D)) over q L = 6 ... 30", f"{row['s_inf_factor']:.3f} +- "
+                     f"{row['s_inf_factor_error']:.3f}", f"1 +- {S_INF_TOL}"))
+        rows.append((f"{head}: S_NE / S_confined at q L = " + ", ".join(f"{q:.3g}" for q in row["qL"][:len(row["low_ratio"])]),
+                     ", ".join(f"{r:.2f} +- {e:.2f}" for r, e in zip(row["low_ratio"], row["low_ratio_error"])),
+                     f"1 +- {LOW_TOL}"))
+    if "s_inf_ratio" in table:
+        rows.append(("2D gap, g = 0: S_inf(Sc = 3) / S_inf(Sc = 10), measured (D (nu + D)'s)",
+                     f"{table['s_inf_ratio']:.3f} +- {table['s_inf_ratio_error']:.3f} ({table['s_inf_ratio_theory']:.3f})",
+                     f"+-{RATIO_TOL:.0%}"))
+    for row in table["cases"]:
+        if "rolloff_fit_l" in row:
+            rows.append((f"2D gap, {row['label']}, {row['n_across']} across, {row['members']} members: the fitted "
+                         "roll-off Lambda L (its factor A)", f"{row['rolloff_fit_l']:.2f} +- {row['rolloff_fit_l_error']:.2f} "
+                         f"({row['amplitude']:.2f})", f"{row['rolloff_l']:.3g} +- {ROLLOFF_TOL:.0%}"))
     return rows
 
 
 register("giant-fluctuations", giant_fluctuations, chart_giant_fluctuations, 1, summary_giant_fluctuations)
+register("giant-fluctuations-gravity", giant_fluctuations_gravity, chart_giant_fluctuations, 1,
+         summary_giant_fluctuations)
