@@ -16,6 +16,7 @@ issue's sizes on a GPU.
 """
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -96,6 +97,13 @@ def giant_fluctuations_setup(p):
     return s
 
 
+@functools.lru_cache(maxsize=16)
+def confined_theory(q: tuple, width, kT, gradient, rho, nu, diffusivity, g_beta):
+    """confined_spectrum once for every member of an ensemble."""
+    return confined_spectrum(np.array(q), width=width, kT=kT, gradient=gradient, rho=rho, nu=nu,
+                             diffusivity=diffusivity, g_beta=g_beta)
+
+
 def giant_fluctuations_analyse(p, frames) -> dict:
     """S(q) = L_x L <|c_bar_q|^2> with its block standard error over the frames after
     ``equilibrate``; S_eq; S_NE = S - S_eq against the confined theory (``theory``) and the bulk
@@ -113,14 +121,13 @@ def giant_fluctuations_analyse(p, frames) -> dict:
     # C less the linear profile at the particle's height: the number density's own fluctuations (the
     # fluid's compressibility at kB T, kB T / (m c^2) a particle) would otherwise enter as C0 delta n
     c = g["concentration/value"][keep][:, fluid].astype(np.float64) - (p["c_bottom"] + f["gradient"] * x[..., 1])
-    modes = np.einsum("fi,fiq->fq", c, np.exp(-1j * x[..., 0, None] * q)) * volume / (length * L)
+    modes = np.stack([np.sum(c * np.exp(-1j * qk * x[..., 0]), axis=1) for qk in q], axis=1) * volume / (length * L)
     series = length * L * np.abs(modes) ** 2
     spectrum, error = block_mean(series)
     y = np.linspace(0.0, L, 401)
     profile = p["c_bottom"] + f["gradient"] * y
     s_eq = float(np.mean(f["solute_mass"] * profile * (1 - profile) / p["rho0"]))
-    theory = confined_spectrum(q, width=L, kT=p["kT"], gradient=f["gradient"], rho=p["rho0"], nu=f["nu"],
-                               diffusivity=f["diffusivity"], g_beta=f["g_beta"])
+    theory = confined_theory(tuple(q), L, p["kT"], f["gradient"], p["rho0"], f["nu"], f["diffusivity"], f["g_beta"])
     s_ne = spectrum - s_eq
     return {"qL": q * L, "s": spectrum, "s_error": error, "s_eq": s_eq, "s_ne": s_ne, "theory": theory,
             "bulk": bulk_spectrum(q, f["s_inf"], f["rolloff"]), "s_inf": f["s_inf"], "rolloff_l": f["rolloff"] * L,
