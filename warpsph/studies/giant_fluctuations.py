@@ -1,20 +1,22 @@
-"""Giant fluctuations (the scene ``giant_fluctuations``), each case a batched ensemble on one device
-against the confined theory of the same walls (warpsph.giant_fluctuations, computed, not fitted):
+"""Giant fluctuations (the scene ``giant_fluctuations``), the study ``giant-fluctuations``: each
+case a batched ensemble on one device, against the confined theory of the same walls (warpsph.giant_fluctuations, computed, not fitted):
 
-- ``giant-fluctuations``, g = 0 at Sc = 3 and 10 (D held, nu = Sc D) and Sc = 3 at half the
-  resolution: the spectrum's log-slope over q L = 6 ... 30, raw against the confined theory's and
+- g = 0 at Sc = 3 and 10 (D held, nu = Sc D): the spectrum's log-slope over q L = 6 ... 30, raw against the confined theory's and
   with the confinement's computed factor taken out against the bulk's -4; S_inf, the factor A of
   S_NE = A S_confined over the same modes, against kB T G^2 / (rho D (nu + D)); the two Schmidt
   numbers' ratio of S_inf against (nu_10 + D) / (nu_3 + D); each mode at q L <= 6 against the
   confined theory;
-- ``giant-fluctuations-gravity``, Lambda L = 10 and 20 at Sc = 3: the roll-off Lambda of the
+- Lambda L = 10 and 20 at Sc = 3: the roll-off Lambda of the
   confined theory that fits the spectrum best (with its factor A) against (g beta |G| / (nu D))^(1/4).
 """
 
+from concurrent.futures import ProcessPoolExecutor
 import math
+import multiprocessing
 import tempfile
 
 import numpy as np
+import warp as wp
 
 from warpsph.giant_fluctuations import amplitude, confined_spectrum, fit_rolloff, log_slope
 from warpsph.params import resolve
@@ -83,41 +85,41 @@ def fits_with_gravity(row: dict) -> dict:
     return row
 
 
-def case(label: str, over: dict, members: int, device: str, log) -> dict:
+def case(label: str, over: dict, members: int, device: str) -> dict:
+    """One case: its ensemble and its fits."""
     row = ensemble(over, members, device)
     row["label"] = label
-    (fits_with_gravity if row["g_beta"] > 0 else fits_without_gravity)(row)
-    log(f"giant-fluctuations, {label}: S_NE / S_confined = {np.round(np.array(row['s_ne']) / row['theory'], 3)}; "
-        f"{row['wall_s']:.0f} s, {row['ns_per_particle_step']:.3g} ns per particle-step")
-    return row
+    return (fits_with_gravity if row["g_beta"] > 0 else fits_without_gravity)(row)
 
 
-def run_over(n_across: int, gap_times: float, frames: int) -> dict:
-    return {"n_across": n_across, "width": 1e-6 * n_across, "gap_times": gap_times, "frames": frames,
-            "modes": 19 if n_across >= 32 else 12}
+def quiet_warp():
+    wp.config.quiet = True
 
 
-def giant_fluctuations(table: dict, device: str, log=print, members: int = 48, n_across: int = 32,
-                       gap_times: float = 12.0, frames: int = 400, coarse_members: int = 64):
-    """g = 0: Sc = 3 and 10 at ``n_across``, Sc = 3 at ``n_across`` / 2 (``coarse_members``)."""
-    over = run_over(n_across, gap_times, frames)
-    table["cases"] = [case("g = 0, Sc = 3", {**over, "schmidt": 3.0}, members, device, log),
-                      case("g = 0, Sc = 10", {**over, "schmidt": 10.0}, members, device, log),
-                      case(f"g = 0, Sc = 3, {n_across // 2} across",
-                           {**run_over(n_across // 2, gap_times, frames), "schmidt": 3.0}, coarse_members, device, log)]
+def giant_fluctuations(table: dict, device: str, log=print, members: int = 32, n_across: int = 32,
+                       gap_times: float = 5.0, gravity_gap_times: float = 3.0, frames: int = 100):
+    """g = 0 at Sc = 3 and 10 over ``gap_times``, and Sc = 3 with gravity at Lambda L = 10 and 20
+    over ``gravity_gap_times`` (gravity damps the slow modes: they settle within a gap time), each
+    case ``members`` batched members in a process of its own, the four side by side on the device
+    (a batched step of this scene is bound by the host's launches: warpsph.studies says more)."""
+    base = {"n_across": n_across, "width": 1e-6 * n_across, "frames": frames, "modes": round(19 * n_across / 32)}
+    # from the linear profile the slowest mode's variance settles as 1 - exp(-2 t / tau), tau = 0.8 gap times
+    settled = {"gap_times": gap_times, "equilibrate": min(0.9, 1.6 / gap_times)}
+    cases = [("g = 0, Sc = 3", {**base, **settled, "schmidt": 3.0}), ("g = 0, Sc = 10", {**base, **settled, "schmidt": 10.0})]
+    cases += [(f"Lambda L = {lam:g}", {**base, "gap_times": gravity_gap_times, "schmidt": 3.0, "lambda_l": lam})
+              for lam in (10.0, 20.0)]
+    with ProcessPoolExecutor(len(cases), mp_context=multiprocessing.get_context("spawn"), initializer=quiet_warp) as pool:
+        futures = [pool.submit(case, label, over, members, device) for label, over in cases]
+        table["cases"] = [f.result() for f in futures]
+    table["side_by_side"] = len(cases)
+    for row in table["cases"]:
+        log(f"giant-fluctuations, {row['label']}: S_NE / S_confined = {np.round(np.array(row['s_ne']) / row['theory'], 3)}; "
+            f"{row['wall_s']:.0f} s, {row['ns_per_particle_step']:.3g} ns per particle-step")
     sc3, sc10 = table["cases"][:2]
     table["s_inf_ratio"] = sc3["s_inf_factor"] * sc3["s_inf"] / (sc10["s_inf_factor"] * sc10["s_inf"])
     table["s_inf_ratio_error"] = table["s_inf_ratio"] * math.hypot(sc3["s_inf_factor_error"] / sc3["s_inf_factor"],
                                                                    sc10["s_inf_factor_error"] / sc10["s_inf_factor"])
     table["s_inf_ratio_theory"] = sc3["s_inf"] / sc10["s_inf"]  # D (nu + D) of Sc = 10 over Sc = 3's
-
-
-def giant_fluctuations_gravity(table: dict, device: str, log=print, members: int = 48, n_across: int = 32,
-                               gap_times: float = 12.0, frames: int = 400):
-    """Sc = 3 with gravity at Lambda L = 10 and 20."""
-    over = run_over(n_across, gap_times, frames)
-    table["cases"] = [case(f"Lambda L = {lam:g}", {**over, "schmidt": 3.0, "lambda_l": lam}, members, device, log)
-                      for lam in (10.0, 20.0)]
 
 
 def chart_giant_fluctuations(tables: list, axes):
@@ -166,5 +168,3 @@ def summary_giant_fluctuations(table: dict) -> list:
 
 
 register("giant-fluctuations", giant_fluctuations, chart_giant_fluctuations, 1, summary_giant_fluctuations)
-register("giant-fluctuations-gravity", giant_fluctuations_gravity, chart_giant_fluctuations, 1,
-         summary_giant_fluctuations)
