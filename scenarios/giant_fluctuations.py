@@ -10,9 +10,9 @@ c_bar_q = (L_x L)^-1 sum_i V_i (C_i - C0(y_i)) exp(-i q x_i), q = 2 pi m / L_x, 
 over the frames after ``equilibrate``; less the equilibrium part S_eq = L^-1 integral m0 C0 (1 -
 C0) / rho dy, the nonequilibrium S_NE against the confined theory of the same walls
 (warpsph.giant_fluctuations, computed, not fitted) and the bulk's S_inf / (q^4 + Lambda^4).
-The default is a CPU stand-in (16 across): its check is the spectrum's mean over the modes
-against the theory within its wide statistical error; the study giant-fluctuations runs the
-issue's sizes on a GPU.
+The default is a CPU stand-in (16 across, one run of 8 gap times): its check is the spectrum's
+mean over q L = 1.6 ... 9.4 against the confined theory within 3 of its wide standard errors; the
+study giant-fluctuations runs the issue's sizes as batched ensembles on a GPU.
 """
 
 import dataclasses
@@ -22,7 +22,6 @@ import math
 import numpy as np
 
 from warpsph.giant_fluctuations import bulk_spectrum, confined_spectrum, rolloff, s_inf
-from warpsph.measure import block_mean
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario
 from warpsph.scenarios.channel import WALL, channel_setup
@@ -48,7 +47,9 @@ PARAMS = {**{k: v for k, v in SOLUTE.items() if k != "nu"},
                                           low_open=True),
           "mach": dataclasses.replace(SOLUTE["mach"], default=0.3),
           "lambda_l": Param(0.0, "", "Lambda L, gravity's roll-off times the gap (0: no gravity)", low=0.0),
-          "modes": Param(12, "", "modes q = 2 pi m / L_x, m = 1 ... modes, in the spectrum", low=1, high=1000),
+          # 6 of 64 along: wavelengths down to 10.7 dx, where the operators' discretisation adds less than the
+          # default run's statistical error (the study: +13% at q dx = 0.6, 32 across)
+          "modes": Param(6, "", "modes q = 2 pi m / L_x, m = 1 ... modes, in the spectrum", low=1, high=1000),
           "seed": Param(1, "", "run seed (Philox key of every random number)", low=0),
           "dt_over_limit": Param(1.0, "", "time step / its smallest stability limit", low=0.0, low_open=True,
                                  high=1.0),
@@ -99,15 +100,15 @@ def giant_fluctuations_setup(p):
 
 @functools.lru_cache(maxsize=16)
 def confined_theory(q: tuple, width, kT, gradient, rho, nu, diffusivity, g_beta):
-    """confined_spectrum once for every member of an ensemble."""
+    """confined_spectrum and its correlation times once for every member of an ensemble."""
     return confined_spectrum(np.array(q), width=width, kT=kT, gradient=gradient, rho=rho, nu=nu,
-                             diffusivity=diffusivity, g_beta=g_beta)
+                             diffusivity=diffusivity, g_beta=g_beta, correlation=True)
 
 
 def giant_fluctuations_analyse(p, frames) -> dict:
-    """S(q) = L_x L <|c_bar_q|^2> with its block standard error over the frames after
-    ``equilibrate``; S_eq; S_NE = S - S_eq against the confined theory (``theory``) and the bulk
-    (``bulk``); S_NE / S_eq (how far the nonequilibrium part dominates)."""
+    """S(q) = L_x L <|c_bar_q|^2> with its standard error over the frames after ``equilibrate``;
+    S_eq; S_NE = S - S_eq against the confined theory (``theory``) and the bulk (``bulk``); S_NE /
+    S_eq (how far the nonequilibrium part dominates)."""
     f = fluid_properties(p)
     g = frames["particles/all"]
     count = len(g["position/time"])
@@ -123,11 +124,16 @@ def giant_fluctuations_analyse(p, frames) -> dict:
     c = g["concentration/value"][keep][:, fluid].astype(np.float64) - (p["c_bottom"] + f["gradient"] * x[..., 1])
     modes = np.stack([np.sum(c * np.exp(-1j * qk * x[..., 0]), axis=1) for qk in q], axis=1) * volume / (length * L)
     series = length * L * np.abs(modes) ** 2
-    spectrum, error = block_mean(series)
+    theory, tau_2 = confined_theory(tuple(q), L, p["kT"], f["gradient"], p["rho0"], f["nu"], f["diffusivity"],
+                                    f["g_beta"])
+    spectrum = series.mean(axis=0)
+    # |c_bar_q|^2 of a Gaussian mode: its standard deviation its mean, correlated over the theory's tau_2
+    # (frames farther apart than that: each one independent)
+    times = g["position/time"][keep]
+    error = spectrum * np.sqrt(np.maximum(2 * tau_2 / (times[-1] - times[0]), 1 / keep.sum()))
     y = np.linspace(0.0, L, 401)
     profile = p["c_bottom"] + f["gradient"] * y
     s_eq = float(np.mean(f["solute_mass"] * profile * (1 - profile) / p["rho0"]))
-    theory = confined_theory(tuple(q), L, p["kT"], f["gradient"], p["rho0"], f["nu"], f["diffusivity"], f["g_beta"])
     s_ne = spectrum - s_eq
     return {"qL": q * L, "s": spectrum, "s_error": error, "s_eq": s_eq, "s_ne": s_ne, "theory": theory,
             "bulk": bulk_spectrum(q, f["s_inf"], f["rolloff"]), "s_inf": f["s_inf"], "rolloff_l": f["rolloff"] * L,
@@ -135,7 +141,7 @@ def giant_fluctuations_analyse(p, frames) -> dict:
             "frames_used": int(keep.sum())}
 
 
-SPECTRUM_SE = 3.0  # the CPU stand-in: the modes' mean S_NE / theory within 3 of its standard errors
+SPECTRUM_SE = 3.0  # the modes' mean S_NE / S_confined within 3 of its standard errors
 
 
 def giant_fluctuations_check(p, results):

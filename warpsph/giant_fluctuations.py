@@ -42,12 +42,14 @@ def bulk_spectrum(q, s_infinity: float, lam: float = 0.0):
 
 
 def confined_spectrum(q, *, width: float, kT: float, gradient: float, rho: float, nu: float, diffusivity: float,
-                      g_beta: float = 0.0, cells: int = 96, slip: bool = False):
+                      g_beta: float = 0.0, cells: int = 96, slip: bool = False, correlation: bool = False):
     """S(q) of the gap-averaged concentration between walls held at fixed concentration, no-slip
     (w = dw/dy = 0) or with ``slip`` free-slip (w = d^2w/dy^2 = 0), from the linearised equations on
     ``cells`` cells across the gap (second-order differences, the walls' second condition by a
     mirror ghost: w_-1 = w_1 no-slip, -w_1 free-slip). ``g_beta`` = g beta [m/s^2], positive for a
-    stable stratification (the denser fluid below, G beta < 0)."""
+    stable stratification (the denser fluid below, G beta < 0). With ``correlation``, also the time
+    tau_2 = integral_0^inf rho(t)^2 dt [s] of c_bar_q's autocorrelation rho(t): a mean of |c_bar_q|^2
+    (Gaussian) over a time T >> tau_2 has the relative standard error sqrt(2 tau_2 / T)."""
     h = width / cells
     n = cells - 1  # interior points; w and c vanish at the walls
     second = (np.diag(np.full(n - 1, 1.0), 1) + np.diag(np.full(n - 1, 1.0), -1) - 2 * np.eye(n)) / h ** 2
@@ -55,7 +57,8 @@ def confined_spectrum(q, *, width: float, kT: float, gradient: float, rho: float
     if not slip:  # the ghost w_1 of dw/dy = 0: the clamped plate's 7 on the diagonal
         fourth[0, 0] += 2 / h ** 4
         fourth[-1, -1] += 2 / h ** 4
-    out = []
+    weights = np.concatenate([np.zeros(n), np.full(n, h / width)])  # c_bar = L^-1 integral c dy
+    spectrum, times = [], []
     for qk in np.atleast_1d(q):
         q2 = qk * qk
         a = q2 * np.eye(n) - second  # q^2 - d_y^2
@@ -69,9 +72,13 @@ def confined_spectrum(q, *, width: float, kT: float, gradient: float, rho: float
         noise = np.zeros((2 * n, 2 * n))
         noise[:n, :n] = 2 * kT * (q2 / rho) * nu * a_inv @ b @ a_inv / h
         covariance = solve_continuous_lyapunov(drift, -noise)
-        weights = np.full(n, h / width)  # c_bar = L^-1 integral c dy
-        out.append(width * weights @ covariance[n:, n:] @ weights)  # S = L_x L <|c_bar_q|^2>, per unit L_x
-    return np.array(out)
+        variance = weights @ covariance @ weights
+        spectrum.append(width * variance)  # S = L_x L <|c_bar_q|^2>, per unit L_x
+        if correlation:  # <c_bar(t) c_bar(0)> = u.exp(drift t) P u = sum_k g_k exp(lambda_k t)
+            rates, vectors = np.linalg.eig(drift)
+            g = (weights @ vectors) * np.linalg.solve(vectors, covariance @ weights) / variance
+            times.append(float(np.real(-np.sum(np.outer(g, g) / (rates[:, None] + rates[None, :])))))
+    return (np.array(spectrum), np.array(times)) if correlation else np.array(spectrum)
 
 
 def log_slope(q, spectrum, error):

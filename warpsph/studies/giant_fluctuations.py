@@ -123,16 +123,27 @@ def giant_fluctuations(table: dict, device: str, log=print, members: int = 32, n
 
 
 def chart_giant_fluctuations(tables: list, axes):
+    """Left: S_NE / (S_inf L^4) against q L, points SPH, lines the confined theory, dotted the bulk's.
+    Right: S_NE / S_confined, the issue's bounds shaded."""
+    ticks = [2, 3, 5, 10, 20, 30]
     for table in tables:
         for k, row in enumerate(table["cases"]):
-            ql, scale = np.array(row["qL"]), 1 / (row["s_inf"] * row["width"] ** 4)
-            axes[0].errorbar(ql, np.array(row["s_ne"]) * scale, yerr=np.array(row["s_ne_error"]) * scale, fmt="o",
-                             ms=3, color=f"C{k}", capsize=2,
-                             label=f"{row['label']} ({table['device']}, {row['members']} members)")
-            axes[0].plot(ql, np.array(row["theory"]) * scale, "-", color=f"C{k}", lw=0.8)
+            ql, scale, theory = np.array(row["qL"]), 1 / (row["s_inf"] * row["width"] ** 4), np.array(row["theory"])
+            s, e = np.array(row["s_ne"]), np.array(row["s_ne_error"])
+            label = f"{row['label']} ({table['device']}, {row['n_across']} across, {row['members']} members)"
+            axes[0].errorbar(ql, s * scale, yerr=e * scale, fmt="o", ms=3, color=f"C{k}", capsize=2, label=label)
+            axes[0].plot(ql, theory * scale, "-", color=f"C{k}", lw=0.8)
             axes[0].plot(ql, np.array(row["bulk"]) * scale, ":", color=f"C{k}", lw=0.8)
+            axes[1].errorbar(ql * (1 + 0.01 * k), s / theory, yerr=e / theory, fmt="o", ms=3, color=f"C{k}", capsize=2,
+                             label=label)
     axes[0].set(xscale="log", yscale="log", xlabel="q L", ylabel="S_NE / (S_inf L^4)",
-                title="giant fluctuations: points SPH, lines the confined theory, dotted the bulk's")
+                title="SPH (points), confined theory (lines), bulk (dotted)")
+    axes[1].axhspan(1 - LOW_TOL, 1 + LOW_TOL, color="0.9", zorder=0)
+    axes[1].axhline(1.0, color="k", lw=0.6)
+    axes[1].set(xscale="log", xlabel="q L", ylabel="S_NE / S_confined", title="SPH / confined theory (+-15% shaded)")
+    for ax in axes:
+        ax.set_xticks(ticks, [str(t) for t in ticks])
+        ax.minorticks_off()
     axes[0].legend(fontsize=7)
 
 
@@ -167,4 +178,4 @@ def summary_giant_fluctuations(table: dict) -> list:
     return rows
 
 
-register("giant-fluctuations", giant_fluctuations, chart_giant_fluctuations, 1, summary_giant_fluctuations)
+register("giant-fluctuations", giant_fluctuations, chart_giant_fluctuations, 2, summary_giant_fluctuations)
