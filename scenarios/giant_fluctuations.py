@@ -24,7 +24,7 @@ import numpy as np
 from warpsph.giant_fluctuations import bulk_spectrum, confined_spectrum, rolloff, s_inf
 from warpsph.params import Param, ParameterError
 from warpsph.scenario import Check, Scenario
-from warpsph.scenarios.channel import WALL, channel_setup
+from warpsph.scenarios.channel import FLUID, WALL, channel_setup
 from warpsph.scenarios.solute import SOLUTE, add_solute
 from warpsph.terms.buoyancy import Buoyancy
 from warpsph.terms.random_flux import RandomFlux
@@ -94,7 +94,7 @@ def giant_fluctuations_setup(p):
     s.particles["conc"] = np.where(s.particles["phase"] == WALL, np.where(y < 0, p["c_bottom"], p["c_top"]), profile)
     gap_time = p["width"] ** 2 / (math.pi ** 2 * p["diffusivity"])
     s.t_out = tuple(np.arange(1, p["frames"] + 1) * p["gap_times"] * gap_time / p["frames"])
-    s.frame_fields = ("position", "concentration", "body")  # what the spectrum reads: frames of ensembles are large
+    s.frame_fields = ("position", "concentration", "species")  # what the spectrum and the movie read
     return s
 
 
@@ -113,7 +113,7 @@ def giant_fluctuations_analyse(p, frames) -> dict:
     g = frames["particles/all"]
     count = len(g["position/time"])
     keep = np.arange(count) >= p["equilibrate"] * count
-    fluid = g["body/value"][0] < 0
+    fluid = g["species/value"][0] == FLUID
     L = p["width"]
     length = round(p["aspect"] * p["n_across"]) * L / p["n_across"]
     volume = (L / p["n_across"]) ** 2
@@ -155,4 +155,5 @@ def giant_fluctuations_check(p, results):
 
 GIANT_FLUCTUATIONS = Scenario("giant_fluctuations", "nonequilibrium concentration fluctuations of a solution held "
                               "in a gradient between walls", PARAMS, giant_fluctuations_setup,
-                              giant_fluctuations_analyse, giant_fluctuations_check)
+                              giant_fluctuations_analyse, giant_fluctuations_check,
+                              view={"color": "concentration-deviation", "size": (1280, 400)})

@@ -21,7 +21,19 @@ def cylinder_array_drag_and_the_force_on_the_body(f):
     assert abs(f["parameters"].attrs["porosity"] / f["parameters"].attrs["geometric_porosity"] - 1) < 2e-3
 
 
-OUTPUT = {"cylinder_array": cylinder_array_drag_and_the_force_on_the_body}
+def giant_fluctuations_check_fails_at_other_temperatures(f):
+    # the default's spectrum against the theory at kB T x 2 and x 1/2 (the ratio's mean moves by 1/2
+    # and by 1, several of its standard errors): the check that passes at kB T fails at both
+    from warpsph.params import resolve
+
+    scene = SCENARIOS["giant_fluctuations"]
+    for factor in (2.0, 0.5):
+        p = resolve(scene.params, {"kT": factor * scene.params["kT"].default})
+        assert not any(c.passed for c in scene.check(p, scene.analyse(p, f)))
+
+
+OUTPUT = {"cylinder_array": cylinder_array_drag_and_the_force_on_the_body,
+          "giant_fluctuations": giant_fluctuations_check_fails_at_other_temperatures}
 
 
 def test_every_scenario_checks_its_result():

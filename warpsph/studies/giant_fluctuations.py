@@ -31,27 +31,30 @@ LOW = 6.0  # q L at and below which each mode meets the confined theory
 SLOPE_TOL, S_INF_TOL, RATIO_TOL, LOW_TOL, ROLLOFF_TOL = 0.3, 0.2, 0.15, 0.15, 0.2  # the issue's bounds
 
 
+def spectrum_row(p: dict, results: list) -> dict:
+    """The spectrum of the runs' ``results`` (the scene's analyse) at parameters ``p``: the mean
+    S_NE with its standard error from their scatter (one run: its own, from the theory's
+    correlation time), the theories, and what the fits need."""
+    first, f = results[0], fluid_properties(p)
+    s_ne = np.array([r["s_ne"] for r in results])
+    error = s_ne.std(axis=0, ddof=1) / math.sqrt(len(results)) if len(results) > 1 else np.asarray(first["s_error"])
+    return {"members": len(results), "n_across": p["n_across"], "width": p["width"], "schmidt": p["schmidt"],
+            "nu": f["nu"], "diffusivity": f["diffusivity"], "gradient": f["gradient"], "kT": p["kT"], "rho": p["rho0"],
+            "g_beta": f["g_beta"], "qL": np.asarray(first["qL"]).tolist(), "s_ne": s_ne.mean(axis=0).tolist(),
+            "s_ne_error": error.tolist(), "theory": np.asarray(first["theory"]).tolist(),
+            "bulk": np.asarray(first["bulk"]).tolist(), "s_inf": float(first["s_inf"]), "s_eq": float(first["s_eq"]),
+            "rolloff_l": float(first["rolloff_l"]), "ne_over_eq": np.asarray(first["ne_over_eq"]).tolist()}
+
+
 def ensemble(over: dict, members: int, device: str) -> dict:
-    """``members`` batched runs of the scene at ``over``: the mean S_NE over members with its
-    standard error from their scatter, the confined theory and the cost."""
+    """``members`` batched runs of the scene at ``over``: their spectrum_row and the cost."""
     scene = get_scenario("giant_fluctuations")
-    p = resolve(scene.params, over)
     with tempfile.TemporaryDirectory() as tmp:
         runs = advance_runs(scene, over, list(range(1, members + 1)), out_dir=tmp, device=device,
                             checkpoint_every=NO_CHECKPOINT, quiet=True, log=lambda *_: None)
-    first = runs[0].results
-    s_ne = np.array([r.results["s_ne"] for r in runs])
     particles = len(runs[0].final["x"])
-    f = fluid_properties(p)
-    return {"overrides": over, "members": members, "n_across": p["n_across"], "width": p["width"],
-            "schmidt": p["schmidt"], "nu": f["nu"], "diffusivity": f["diffusivity"], "gradient": f["gradient"],
-            "kT": p["kT"], "rho": p["rho0"], "g_beta": f["g_beta"],
-            "qL": np.asarray(first["qL"]).tolist(), "s_ne": s_ne.mean(axis=0).tolist(),
-            "s_ne_error": (s_ne.std(axis=0, ddof=1) / math.sqrt(members)).tolist(),
-            "theory": np.asarray(first["theory"]).tolist(), "bulk": np.asarray(first["bulk"]).tolist(),
-            "s_inf": float(first["s_inf"]), "s_eq": float(first["s_eq"]), "rolloff_l": float(first["rolloff_l"]),
-            "ne_over_eq": np.asarray(first["ne_over_eq"]).tolist(), "steps": runs[0].steps, "particles": particles,
-            "wall_s": runs[0].wall_time,
+    return {"overrides": over, **spectrum_row(resolve(scene.params, over), [r.results for r in runs]),
+            "steps": runs[0].steps, "particles": particles, "wall_s": runs[0].wall_time,
             "ns_per_particle_step": 1e9 * runs[0].wall_time / (runs[0].steps * particles * members)}
 
 
