@@ -68,7 +68,8 @@ def fluid_properties(p) -> dict:
     g_beta = (p["lambda_l"] / L) ** 4 * nu * diffusivity / abs(gradient) if p["lambda_l"] > 0 else 0.0
     mass = p["rho0"] * (L / p["n_across"]) ** 2
     return {"nu": nu, "diffusivity": diffusivity, "gradient": gradient, "g_beta": g_beta,
-            "solute_mass": mass / p["molecules_per_particle"], "s_inf": s_inf(p["kT"], gradient, p["rho0"], nu, diffusivity),
+            "solute_mass": mass / p["molecules_per_particle"],
+            "s_inf": s_inf(p["kT"], gradient, p["rho0"], nu, diffusivity),
             "rolloff": rolloff(1.0, g_beta, gradient, nu, diffusivity)}
 
 
@@ -155,5 +156,4 @@ def giant_fluctuations_check(p, results):
 
 GIANT_FLUCTUATIONS = Scenario("giant_fluctuations", "nonequilibrium concentration fluctuations of a solution held "
                               "in a gradient between walls", PARAMS, giant_fluctuations_setup,
-                              giant_fluctuations_analyse, giant_fluctuations_check,
-                              view={"color": "concentration-deviation", "size": (1280, 400)})
+                              giant_fluctuations_analyse, giant_fluctuations_check)

@@ -14,7 +14,7 @@ import pytest
 
 from warpsph.cli import main
 from warpsph.info import describe
-from warpsph.render import RenderError, deviation_from_profile, render
+from warpsph.render import RenderError, render
 from warpsph.params import ParameterError, resolve
 from warpsph.progress import Progress
 from warpsph.run import run, stored_fields
@@ -73,21 +73,6 @@ def test_rendered_frames_show_the_flow_in_the_colormaps_colours(channel_run, tmp
     # the time label (over the top wall, which does not move) changes from frame to frame
     for a, b in zip(frames, frames[1:]):
         assert np.abs(a[:30, :200] - b[:30, :200]).sum() > 1000
-
-
-def test_the_deviation_from_the_profile_is_what_the_layers_hide():
-    # 64 rows of 200 fluid particles, a profile in y and a wave along x (a whole period per row):
-    # each row is one bin, and the wave is left; a solid particle is not in the mean
-    x, y = np.meshgrid(np.arange(200) / 200, (np.arange(64) + 0.5) / 64)
-    x, y = x.ravel(), y.ravel()
-    wave = 0.01 * np.sin(2 * np.pi * x)
-    fluid = np.ones(len(x), bool)
-    fluid[0] = False
-    v = 0.8 - 0.6 * y ** 2 + wave
-    v[0] = 5.0
-    out = deviation_from_profile(v, y, fluid)
-    row = 0.8 - 0.6 * y[0] ** 2 + wave[1:200].mean()
-    assert np.allclose(out[200:], wave[200:], atol=1e-12) and out[0] == pytest.approx(5.0 - row)
 
 
 def test_xdmf_opens_in_vtk_with_every_field(channel_run):

@@ -245,6 +245,7 @@ TABLES = {  # name: the table's maker
                                                   "drop-stability", "drop-accuracy-speed", "interface-temperature", "kirkwood-buff-3d",
                                                   "kirkwood-buff-resolution", "surface-tension-temperature",
                                                   "capillary-waves", "capillary-waves-3d")),
+    "giant-fluctuations": study_table("Giant fluctuations", ("giant-fluctuations",)),
     "free-surface": study_table("Free surfaces", ("free-surface-tension",)),
     "viscosity": study_table("Two fluids of different viscosity", ("layered-channels", "rayleigh-taylor")),
     "solids": study_table("Flow through solids", ("cylinder-array", "sphere-array", "disc-pack")),

@@ -10,8 +10,8 @@ velocity w(y) and the concentration c(y) obeys
 
 The random stress heats the velocity to kB T; the advection of the gradient by it makes c's
 nonequilibrium part. In the bulk (no walls) its structure factor is S(q) = S_inf / (q^4 + Lambda^4)
-with S_inf = kB T G^2 / (rho D (nu + D)) and Lambda^4 = g beta |G| / (nu D) (docs/solute.md derives
-both), normalised so that the mode c_q = A^-1 integral c exp(-i q x) dA of a box of area A has
+with S_inf = kB T G^2 / (rho D (nu + D)) and Lambda^4 = g beta |G| / (nu D) (docs/giant-fluctuations.md
+derives both), normalised so that the mode c_q = A^-1 integral c exp(-i q x) dA of a box of area A has
 <|c_q|^2> = S(q) / A.
 
 Between walls (no slip, w = dw/dy = 0; concentration held, c = 0) ``confined_spectrum`` solves the

@@ -24,7 +24,6 @@ COLOURS = {  # --color -> (H5MD field, bar title)
     "density": ("density", "density [kg/m^d]"),
     "pressure": ("pressure", "pressure [Pa]"),
     "concentration": ("concentration", "C (mass fraction)"),
-    "concentration-deviation": ("concentration", "C - <C>(y)"),  # less the frame's mean at each height
     "phase": ("species", "phase id"),
 }
 CAMERAS = ("xy", "xz", "yz", "iso")
@@ -113,16 +112,6 @@ def frame_range(spec: str | None, count: int) -> range:
     return range(start, stop)
 
 
-def deviation_from_profile(v, y, fluid, bins: int = 64):
-    """v less the mean of the fluid's v in its height's bin (``bins`` equal bins of the fluid's y):
-    what a layered background hides (a held gradient's fluctuations)."""
-    edges = np.linspace(y[fluid].min(), y[fluid].max(), bins + 1)
-    which = np.clip(np.searchsorted(edges, y, side="right") - 1, 0, bins - 1)
-    count = np.bincount(which[fluid], minlength=bins)
-    mean = np.bincount(which[fluid], weights=v[fluid], minlength=bins) / np.maximum(count, 1)
-    return v - mean[which]
-
-
 def render(path: str, out: str, *, color: str = "velocity", size=(1280, 720), fps: int = 10, frames: str | None = None,
            camera: str | None = None, point_size: float | None = None) -> list:
     """Render the frames of run ``path`` to ``out`` (.mp4, .gif, or a folder of PNGs); returns the
@@ -160,15 +149,10 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
 
     def values(k):
         v = read(g[f"{field}/value"], k)
-        v = np.linalg.norm(v, axis=1) if v.ndim == 2 else v.astype(np.float64)
-        return deviation_from_profile(v, read(x_all, k)[:, 1], ~is_solid) if color.endswith("-deviation") else v
+        return np.linalg.norm(v, axis=1) if v.ndim == 2 else v.astype(np.float64)
 
     scalars = np.concatenate([values(k)[~is_solid] for k in todo])
     clim = (float(scalars.min()), float(scalars.max()) if scalars.max() > scalars.min() else float(scalars.min()) + 1.0)
-    cmap = "viridis"
-    if color.endswith("-deviation"):  # about zero, the extremes of one particle in a thousand clipped
-        top = float(np.quantile(np.abs(scalars), 0.999)) or 1.0
-        clim, cmap = (-top, top), "coolwarm"
     p0 = points(todo[0])
     n_fluid = int((~is_solid).sum())
     point_size = point_size or float(np.clip(0.9 * min(size) / max(np.sqrt(n_fluid) if dim == 2 else n_fluid ** (1 / 3), 1) / 1.5, 1, 12))
@@ -176,7 +160,7 @@ def _render(f, out, color, size, fps, frames, camera, point_size) -> list:
     plotter.set_background("white")
     fluid = pv.PolyData(p0[~is_solid])
     fluid[title] = values(todo[0])[~is_solid]
-    plotter.add_mesh(fluid, scalars=title, clim=clim, cmap=cmap, point_size=point_size,
+    plotter.add_mesh(fluid, scalars=title, clim=clim, cmap="viridis", point_size=point_size,
                      render_points_as_spheres=False, scalar_bar_args={"title": title, "color": "black", "vertical": True, "position_x": 0.86,
                                       "position_y": 0.15, "height": 0.7, "fmt": "%.3g"})
     wall = None

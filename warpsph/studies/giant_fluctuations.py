@@ -1,13 +1,14 @@
 """Giant fluctuations (the scene ``giant_fluctuations``), the study ``giant-fluctuations``: each
-case a batched ensemble on one device, against the confined theory of the same walls (warpsph.giant_fluctuations, computed, not fitted):
+case a batched ensemble on one device, against the confined theory of the same walls
+(warpsph.giant_fluctuations, computed, not fitted):
 
-- g = 0 at Sc = 3 and 10 (D held, nu = Sc D): the spectrum's log-slope over q L = 6 ... 30, raw against the confined theory's and
-  with the confinement's computed factor taken out against the bulk's -4; S_inf, the factor A of
-  S_NE = A S_confined over the same modes, against kB T G^2 / (rho D (nu + D)); the two Schmidt
-  numbers' ratio of S_inf against (nu_10 + D) / (nu_3 + D); each mode at q L <= 6 against the
-  confined theory;
-- Lambda L = 10 and 20 at Sc = 3: the roll-off Lambda of the
-  confined theory that fits the spectrum best (with its factor A) against (g beta |G| / (nu D))^(1/4).
+- g = 0 at Sc = 3 and 10 (D held, nu = Sc D): the spectrum's log-slope over q L = 6 ... 30, raw
+  against the confined theory's and with the confinement's computed factor taken out against
+  the bulk's -4; S_inf, the factor A of S_NE = A S_confined over the same modes, against
+  kB T G^2 / (rho D (nu + D)); the two Schmidt numbers' ratio of S_inf against (nu_10 + D) /
+  (nu_3 + D); each mode at q L <= 6 against the confined theory;
+- Lambda L = 10 and 20 at Sc = 3: the roll-off Lambda of the confined theory that fits the
+  spectrum best (with its factor A) against (g beta |G| / (nu D))^(1/4).
 """
 
 from concurrent.futures import ProcessPoolExecutor
@@ -104,20 +105,23 @@ def giant_fluctuations(table: dict, device: str, log=print, members: int = 32, n
     """g = 0 at Sc = 3 and 10 over ``gap_times``, and Sc = 3 with gravity at Lambda L = 10 and 20
     over ``gravity_gap_times`` (gravity damps the slow modes: they settle within a gap time), each
     case ``members`` batched members in a process of its own, the four side by side on the device
-    (a batched step of this scene is bound by the host's launches: warpsph.studies says more)."""
+    (a batched step of this scene is bound by the host's launches: docs/giant-fluctuations.md)."""
     base = {"n_across": n_across, "width": 1e-6 * n_across, "frames": frames, "modes": round(19 * n_across / 32)}
     # from the linear profile the slowest mode's variance settles as 1 - exp(-2 t / tau), tau = 0.8 gap times
     settled = {"gap_times": gap_times, "equilibrate": min(0.9, 1.6 / gap_times)}
-    cases = [("g = 0, Sc = 3", {**base, **settled, "schmidt": 3.0}), ("g = 0, Sc = 10", {**base, **settled, "schmidt": 10.0})]
+    cases = [("g = 0, Sc = 3", {**base, **settled, "schmidt": 3.0}),
+             ("g = 0, Sc = 10", {**base, **settled, "schmidt": 10.0})]
     cases += [(f"Lambda L = {lam:g}", {**base, "gap_times": gravity_gap_times, "schmidt": 3.0, "lambda_l": lam})
               for lam in (10.0, 20.0)]
-    with ProcessPoolExecutor(len(cases), mp_context=multiprocessing.get_context("spawn"), initializer=quiet_warp) as pool:
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(len(cases), mp_context=spawn, initializer=quiet_warp) as pool:
         futures = [pool.submit(case, label, over, members, device) for label, over in cases]
         table["cases"] = [f.result() for f in futures]
     table["side_by_side"] = len(cases)
     for row in table["cases"]:
-        log(f"giant-fluctuations, {row['label']}: S_NE / S_confined = {np.round(np.array(row['s_ne']) / row['theory'], 3)}; "
-            f"{row['wall_s']:.0f} s, {row['ns_per_particle_step']:.3g} ns per particle-step")
+        ratio = np.round(np.array(row["s_ne"]) / row["theory"], 3)
+        log(f"giant-fluctuations, {row['label']}: S_NE / S_confined = {ratio}; {row['wall_s']:.0f} s, "
+            f"{row['ns_per_particle_step']:.3g} ns per particle-step")
     sc3, sc10 = table["cases"][:2]
     table["s_inf_ratio"] = sc3["s_inf_factor"] * sc3["s_inf"] / (sc10["s_inf_factor"] * sc10["s_inf"])
     table["s_inf_ratio_error"] = table["s_inf_ratio"] * math.hypot(sc3["s_inf_factor_error"] / sc3["s_inf_factor"],
@@ -131,19 +135,21 @@ def chart_giant_fluctuations(tables: list, axes):
     ticks = [2, 3, 5, 10, 20, 30]
     for table in tables:
         for k, row in enumerate(table["cases"]):
-            ql, scale, theory = np.array(row["qL"]), 1 / (row["s_inf"] * row["width"] ** 4), np.array(row["theory"])
+            ql, theory = np.array(row["qL"]), np.array(row["theory"])
+            scale = 1 / (row["s_inf"] * row["width"] ** 4)
             s, e = np.array(row["s_ne"]), np.array(row["s_ne_error"])
             label = f"{row['label']} ({table['device']}, {row['n_across']} across, {row['members']} members)"
             axes[0].errorbar(ql, s * scale, yerr=e * scale, fmt="o", ms=3, color=f"C{k}", capsize=2, label=label)
             axes[0].plot(ql, theory * scale, "-", color=f"C{k}", lw=0.8)
             axes[0].plot(ql, np.array(row["bulk"]) * scale, ":", color=f"C{k}", lw=0.8)
-            axes[1].errorbar(ql * (1 + 0.01 * k), s / theory, yerr=e / theory, fmt="o", ms=3, color=f"C{k}", capsize=2,
-                             label=label)
+            axes[1].errorbar(ql * (1 + 0.01 * k), s / theory, yerr=e / theory, fmt="o", ms=3, color=f"C{k}",
+                             capsize=2, label=label)
     axes[0].set(xscale="log", yscale="log", xlabel="q L", ylabel="S_NE / (S_inf L^4)",
                 title="SPH (points), confined theory (lines), bulk (dotted)")
     axes[1].axhspan(1 - LOW_TOL, 1 + LOW_TOL, color="0.9", zorder=0)
     axes[1].axhline(1.0, color="k", lw=0.6)
-    axes[1].set(xscale="log", xlabel="q L", ylabel="S_NE / S_confined", title="SPH / confined theory (+-15% shaded)")
+    axes[1].set(xscale="log", xlabel="q L", ylabel="S_NE / S_confined",
+                title="SPH / confined theory (+-15% shaded)")
     for ax in axes:
         ax.set_xticks(ticks, [str(t) for t in ticks])
         ax.minorticks_off()
@@ -153,31 +159,31 @@ def chart_giant_fluctuations(tables: list, axes):
 def summary_giant_fluctuations(table: dict) -> list:
     rows = []
     for row in table["cases"]:
-        head = f"2D gap, {row['label']}, {row['n_across']} across, {row['members']} members"
-        if "slope" not in row or row["n_across"] < 32:
-            ratio = np.array(row["s_ne"]) / row["theory"]
-            rows.append((f"{head}: S_NE / S_confined at q L = {row['qL'][0]:.3g} ... {row['qL'][-1]:.3g}",
-                         " ".join(f"{r:.2f}" for r in ratio), "-"))
-            continue
-        rows.append((f"{head}: log-slope of S_NE over q L = 6 ... 30, measured (the confined theory's)",
-                     f"{row['slope']:.2f} +- {row['slope_error']:.2f} ({row['slope_theory']:.2f})",
-                     f"+-{SLOPE_TOL} of the theory's"))
-        rows.append((f"{head}: log-slope with the confinement's computed factor taken out", f"{row['slope_bulk']:.2f} +- "
-                     f"{row['slope_bulk_error']:.2f}", f"-4 +- {SLOPE_TOL}"))
-        rows.append((f"{head}: S_inf / kB T G^2 / (rho D (nu + D)) over q L = 6 ... 30", f"{row['s_inf_factor']:.3f} +- "
-                     f"{row['s_inf_factor_error']:.3f}", f"1 +- {S_INF_TOL}"))
-        rows.append((f"{head}: S_NE / S_confined at q L = " + ", ".join(f"{q:.3g}" for q in row["qL"][:len(row["low_ratio"])]),
-                     ", ".join(f"{r:.2f} +- {e:.2f}" for r, e in zip(row["low_ratio"], row["low_ratio_error"])),
-                     f"1 +- {LOW_TOL}"))
-    if "s_inf_ratio" in table:
-        rows.append(("2D gap, g = 0: S_inf(Sc = 3) / S_inf(Sc = 10), measured (D (nu + D)'s)",
-                     f"{table['s_inf_ratio']:.3f} +- {table['s_inf_ratio_error']:.3f} ({table['s_inf_ratio_theory']:.3f})",
-                     f"+-{RATIO_TOL:.0%}"))
-    for row in table["cases"]:
+        head = f"2D gap of {row['n_across']} across, {row['label']}, {row['members']} members"
         if "rolloff_fit_l" in row:
-            rows.append((f"2D gap, {row['label']}, {row['n_across']} across, {row['members']} members: the fitted "
-                         "roll-off Lambda L (its factor A)", f"{row['rolloff_fit_l']:.2f} +- {row['rolloff_fit_l_error']:.2f} "
-                         f"({row['amplitude']:.2f})", f"{row['rolloff_l']:.3g} +- {ROLLOFF_TOL:.0%}"))
+            rows.append((f"{head}: the fitted roll-off Lambda L (its factor A)",
+                         f"{row['rolloff_fit_l']:.2f} +- {row['rolloff_fit_l_error']:.2f} ({row['amplitude']:.2f})",
+                         f"{row['rolloff_l']:.3g} +- {ROLLOFF_TOL:.0%}"))
+            continue
+        low = ", ".join(f"{q:.3g}" for q in row["qL"][:len(row["low_ratio"])])
+        rows += [(f"{head}: log-slope of S_NE over q L = 6 ... 30, measured (the confined theory's)",
+                  f"{row['slope']:.2f} +- {row['slope_error']:.2f} ({row['slope_theory']:.2f})",
+                  f"the theory's +- {SLOPE_TOL}"),
+                 (f"{head}: the log-slope with the confinement's computed factor taken out",
+                  f"{row['slope_bulk']:.2f} +- {row['slope_bulk_error']:.2f}", f"-4 +- {SLOPE_TOL}"),
+                 (f"{head}: S_inf / (kB T G^2 / (rho D (nu + D))) over q L = 6 ... 30",
+                  f"{row['s_inf_factor']:.3f} +- {row['s_inf_factor_error']:.3f}", f"1 +- {S_INF_TOL}"),
+                 (f"{head}: S_NE / S_confined at q L = {low}",
+                  ", ".join(f"{r:.2f} +- {e:.2f}" for r, e in zip(row["low_ratio"], row["low_ratio_error"])),
+                  f"1 +- {LOW_TOL}")]
+    rows.append(("2D gap, g = 0: S_inf(Sc = 3) / S_inf(Sc = 10), measured (D (nu + D)'s)",
+                 f"{table['s_inf_ratio']:.3f} +- {table['s_inf_ratio_error']:.3f} ({table['s_inf_ratio_theory']:.3f})",
+                 f"+-{RATIO_TOL:.0%}"))
+    if table["device"] != "cpu":  # absolute times from a GPU only
+        rows.append((f"cost: {table['cases'][0]['members']} members per launch, {table['side_by_side']} ensembles side "
+                     "by side on the device: ns per particle-step; GPU minutes per spectrum (the study's wall time over "
+                     "its spectra)", ", ".join(f"{r['ns_per_particle_step']:.3g}" for r in table["cases"])
+                     + f"; {table['wall_s'] / 60 / len(table['cases']):.2f}", "-"))
     return rows
 
 
