@@ -44,6 +44,10 @@ class Result:
     path: str = ""  # repository path of its JSON file
     flag: str = ""  # NOT_RECORDED, CODE_CHANGED or ""
 
+    def __post_init__(self):
+        if re.fullmatch(r"[0-9a-f]{40}", self.commit):  # a full hash, as a run named by WARPSPH_COMMIT stores it
+            self.commit = self.commit[:7]
+
     @property
     def kind(self) -> str:
         """The device class."""
