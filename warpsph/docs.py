@@ -44,9 +44,8 @@ class Result:
     path: str = ""  # repository path of its JSON file
     flag: str = ""  # NOT_RECORDED, CODE_CHANGED or ""
 
-    def __post_init__(self):
-        if re.fullmatch(r"[0-9a-f]{40}", self.commit):  # a full hash, as a run named by WARPSPH_COMMIT stores it
-            self.commit = self.commit[:7]
+    def __post_init__(self):  # a full hash (a run named by WARPSPH_COMMIT) as its short form
+        self.commit = self.commit[:7] if re.fullmatch(r"[0-9a-f]{40}", self.commit) else self.commit
 
     @property
     def kind(self) -> str:
@@ -227,11 +226,10 @@ def agreement(table: dict) -> Result:
 
 
 def devices(table: dict) -> Result:
-    cases = table["cases"]
     return Result("python -m bench.compare_devices", table["gpu"],
                   f"GPU {table['gpu_commit']}, CPU {table['cpu_commit']}", table["date"],
-                  [("CPU against GPU: the final velocities of the same runs",
-                    ", ".join(f"{k} ({c['steps']} steps) {c['max_dv_over_max_v']:.1e}" for k, c in cases.items())
+                  [("CPU against GPU: the final velocities of the same runs", ", ".join(
+                      f"{k} ({c['steps']} steps) {c['max_dv_over_max_v']:.1e}" for k, c in table["cases"].items())
                     + " relative", "float32")])
 
 
