@@ -1,0 +1,279 @@
+"""Open boundaries along x: an inlet buffer that feeds the fluid at a prescribed velocity profile
+and an outlet buffer held at a prescribed pressure (the buffer method of Tafuni, Domínguez, Vacondio
+and Crespo 2018, zeroth-order extrapolation).
+
+Every particle keeps a role (``open_role``):
+
+- 0, the fluid;
+- 1, the inlet buffer (x < x_in): it moves with the inflow u(y) and takes the Shepard mean of its
+  fluid neighbours' pressure. When one crosses x_in it joins the fluid (at kB T > 0 with a
+  thermal velocity added), and a free particle takes its place a buffer depth behind, with a new
+  id (its own + the id stride: ids are never reused, so every pair's noise key is new);
+- 2, the outlet buffer (x_out <= x < x_out + depth): it is held at p_out and moves with the
+  Shepard mean of its fluid neighbours' velocity, or the last it had (what leaves, leaves: the
+  extrapolated velocity carries waves out instead of reflecting them off a wall). Past the buffer
+  it is freed;
+- 3, free: parked at a site of its own beyond the outlet, farther from every other particle than
+  a list's radius, so that it has no neighbour and costs a particle's own work.
+
+So the particle count of a run is fixed (the free particles are its reserve) while the count of
+the fluid changes; output frames hold every particle with its role. The free list (the indices
+of the free particles) is rebuilt after each list build, when the particles were sorted; a
+particle placed at the inlet asks for the next build by its displacement since the last (the
+list's trigger, as a particle that moved). A place the free list cannot fill waits for the next
+build. One device, one run: the term refuses batched ensembles (their members would share the
+free particles).
+"""
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import warp as wp
+
+from warpsph.kernels.integrate import move
+from warpsph.kernels.open_boundaries import inflow_speed, parking_site, thermal_velocity
+from warpsph.kernels.passes import neighbour_p, neighbour_v, position_and_density, store_position_and_density
+from warpsph.kernels.smoothing import kernel_value
+from warpsph.params import ParameterError
+from warpsph.terms.base import At, Field, Stage, Term, register
+
+FLUID, INLET, OUTLET, FREE = 0, 1, 2, 3  # the roles
+FREE_COUNT, TAKEN, ARRIVED = 0, 1, 2  # the counters: free particles listed, taken since, freed since
+vec5 = wp.types.vector(length=5, dtype=float)
+
+
+@wp.struct
+class OpenConstants:
+    x_in: float  # the inlet plane [m]
+    depth_in: float  # the inlet buffer's depth [m]
+    width: float  # the channel's width [m], 0 < y < width
+    u_mean: float  # the inflow's mean speed [m/s]
+    parabolic: int  # 1: the Poiseuille profile; 0: uniform
+    x_out: float  # the outlet plane [m]
+    depth_out: float  # the outlet buffer's depth [m]
+    p_out: float  # the outlet's pressure [Pa]
+    impedance: float  # rho0 c [kg/(m^2 s) in 3D]: the outlet's characteristic condition
+    site_origin: wp.vec3  # the parking lattice's first site [m]
+    site_spacing: float  # [m]
+    site_rows: int
+    sites: int
+    id_stride: int  # a place filled at the inlet takes the id of the particle it follows + this
+    thermal_speed: float  # sqrt(kB T / m) [m/s] of an entering particle (0 at kB T = 0)
+    free: wp.array(dtype=wp.int32)  # the free particles' indices, from the last list build
+    counts: wp.array(dtype=wp.int32)  # FREE_COUNT, TAKEN, ARRIVED
+
+
+@wp.func
+def inflow(i: int, particles: Any, constants: Any) -> wp.vec3:
+    k = constants.open_boundaries
+    return wp.vec3(inflow_speed(particles.x[i][1], k.width, k.u_mean, k.parabolic), 0.0, 0.0)
+
+
+@wp.func
+def set_position(i: int, particles: Any, x: wp.vec3, built: wp.vec3):
+    """Place particle i at x (its number density kept), its last build's position at ``built``."""
+    xn = position_and_density(particles.near, i)
+    store_position_and_density(particles.near, i, wp.vec4(x[0], x[1], x[2], xn[3]))
+    particles.x_built[i] = built
+    particles.x_carry[i] = wp.vec3(0.0)
+    particles.v_carry[i] = wp.vec3(0.0)
+
+
+@wp.func
+def open_drift(i: int, particles: Any, constants: Any, control: Any):
+    """The drift: the fluid and the solids as velocity Verlet's, the inlet buffer with the inflow,
+    the outlet buffer with its extrapolated velocity; then the roles that the planes change."""
+    k = constants.open_boundaries
+    role = particles.open_role[i]
+    if role == FREE:
+        return
+    if constants.phase_solid[particles.phase[i]] != 0:
+        move(i, particles, constants, control, particles.v[i])
+        return
+    if particles.open_spawn[i] != 0:
+        control.moved[0] = 1  # a place behind it waits for the free list: the next check rebuilds
+    if role == INLET:
+        u = inflow(i, particles, constants)
+        particles.v[i] = u
+        move(i, particles, constants, control, u)
+        if particles.x[i][0] >= k.x_in:
+            particles.open_role[i] = FLUID
+            particles.open_spawn[i] = 1
+            if k.thermal_speed > 0.0:
+                particles.v[i] = u + thermal_velocity(particles.pid[i], control.step[0], k.thermal_speed,
+                                                      constants.axes, constants.round_keys)
+        return
+    if role == OUTLET:  # not integrated: it moves with its fluid neighbours' velocity
+        particles.v[i] = particles.open_velocity[i]
+    move(i, particles, constants, control, particles.v[i])
+    if role == FLUID and particles.x[i][0] >= k.x_out:
+        particles.open_role[i] = OUTLET
+        particles.open_velocity[i] = particles.v[i]
+    elif role == OUTLET and particles.x[i][0] >= k.x_out + k.depth_out:
+        site = k.counts[FREE_COUNT] + wp.atomic_add(k.counts, ARRIVED, 1)
+        x = parking_site(wp.min(site, k.sites - 1), k.site_origin, k.site_spacing, k.site_rows)
+        set_position(i, particles, x, x)  # parked: no neighbour before or after, the list stays valid
+        particles.v[i] = wp.vec3(0.0)
+        particles.open_role[i] = FREE
+        particles.open_spawn[i] = 0
+
+
+@wp.func
+def fill_inlet(i: int, particles: Any, constants: Any, control: Any):
+    """A free particle takes the place a buffer depth behind each particle that joined the fluid
+    (with the inflow's velocity and a new id), displaced from its build's position by just past
+    the list's trigger, so that the next check rebuilds the list."""
+    if particles.open_spawn[i] == 0:
+        return
+    k = constants.open_boundaries
+    slot = wp.atomic_add(k.counts, TAKEN, 1)
+    if slot >= k.counts[FREE_COUNT]:
+        return  # none free since the last build: it waits (the place moves on with the buffer)
+    s = k.free[slot]
+    particles.open_spawn[i] = 0
+    x = particles.x[i] - wp.vec3(k.depth_in, 0.0, 0.0)
+    set_position(s, particles, x, x - wp.vec3(0.0, 1.001 * control.trigger[0], 0.0))
+    particles.pid[s] = particles.pid[i] + k.id_stride
+    particles.open_role[s] = INLET
+    particles.v[s] = inflow(s, particles, constants)
+    particles.a[s] = wp.vec3(0.0)
+
+
+@wp.func
+def buffer_select(i: int, particles: Any, constants: Any) -> bool:
+    role = particles.open_role[i]
+    return (role == INLET or role == OUTLET) and constants.phase_solid[particles.phase[i]] == 0
+
+
+@wp.func
+def buffer_begin(i: int, particles: Any, constants: Any, control: Any):
+    return vec5(0.0)  # sum_f W (1, p_f, v_f): Shepard's weight and numerators
+
+
+@wp.func
+def buffer_pair(sums: vec5, i: int, j: int, r_ij: wp.vec3, r: float, particles: Any, constants: Any, control: Any):
+    if particles.open_role[j] == FLUID and constants.phase_solid[particles.phase[j]] == 0:
+        w = kernel_value(r, constants.kernel)
+        v = neighbour_v(particles, j)
+        sums += w * vec5(1.0, neighbour_p(particles, j), v[0], v[1], v[2])
+    return sums
+
+
+@wp.func
+def buffer_finish(sums: vec5, i: int, particles: Any, constants: Any, control: Any, out: Any):
+    """The inlet buffer: P the Shepard mean of its fluid neighbours'; the outlet buffer: v their
+    Shepard mean (kept for its drift), P = p_out + rho0 c (v_x - u_developed(y))."""
+    k = constants.open_boundaries
+    if particles.open_role[i] == OUTLET:
+        if sums[0] > 0.0:
+            particles.open_velocity[i] = wp.vec3(sums[2], sums[3], sums[4]) / sums[0]
+        v = particles.open_velocity[i]
+        particles.v[i] = v
+        # p_out plus rho0 c times the outgoing velocity's excess over the developed flow's: a sound
+        # wave leaving (p' = rho0 c u') passes the outlet instead of reflecting off a held pressure
+        particles.p[i] = k.p_out + k.impedance * (v[0] - inflow_speed(particles.x[i][1], k.width, k.u_mean, 1))
+    elif sums[0] > 0.0:
+        particles.p[i] = sums[1] / sums[0]
+
+
+@wp.func
+def reset_counts(i: int, particles: Any, constants: Any, control: Any):
+    if i == 0:
+        k = constants.open_boundaries
+        k.counts[FREE_COUNT] = 0
+        k.counts[TAKEN] = 0
+        k.counts[ARRIVED] = 0
+
+
+@wp.func
+def list_free(i: int, particles: Any, constants: Any, control: Any):
+    """After a list build: the free particles listed, each parked at the site of its place."""
+    if particles.open_role[i] == FREE:
+        k = constants.open_boundaries
+        n = wp.atomic_add(k.counts, FREE_COUNT, 1)
+        k.free[n] = i
+        x = parking_site(wp.min(n, k.sites - 1), k.site_origin, k.site_spacing, k.site_rows)
+        set_position(i, particles, x, x)
+
+
+OPEN_ROLE = Field("open_role", wp.int32, "", "0 fluid, 1 inlet buffer, 2 outlet buffer, 3 free", output="open_role")
+
+
+@register
+@dataclass(frozen=True)
+class OpenBoundaries(Term):
+    """An inlet (x < ``x_in``, ``depth_in`` deep) at the inflow of mean ``u_mean`` across a channel
+    0 < y < ``width`` and an outlet (``x_out`` to ``x_out + depth_out``) at ``p_out``; the free
+    particles park on ``sites`` sites from ``site_origin``, ``site_spacing`` apart in ``site_rows``
+    rows (``parked`` of them at the start, on the first sites). ``id_stride``: the particle count,
+    with the inlet buffer's ids the highest at the start."""
+
+    name = "open_boundaries"
+    fields = (OPEN_ROLE, Field("open_spawn", wp.int32, "", "1: a place behind it at the inlet is to be filled"),
+              Field("open_velocity", wp.vec3, "m s-1", "an outlet buffer particle's velocity (its fluid neighbours' "
+                    "Shepard mean, the last it had them)"))
+    conflicts = {"transport_velocity": "the open boundaries replace the drift, as the transport velocity does",
+                 "shifting": "the open boundaries replace the drift, as particle shifting does"}
+    inputs = {"kT": "random_stress.kT"}
+    Constants = OpenConstants
+
+    x_in: float = 0.0
+    depth_in: float = 0.0
+    width: float = 0.0
+    u_mean: float = 0.0
+    parabolic: bool = True
+    x_out: float = 0.0
+    depth_out: float = 0.0
+    p_out: float = 0.0
+    site_origin: tuple = (0.0, 0.0, 0.0)
+    site_spacing: float = 0.0
+    site_rows: int = 1
+    sites: int = 1
+    parked: int = 0  # free particles parked at the start, on sites 0 ... parked - 1
+    id_stride: int = 1
+
+    def check(self, model):
+        if model.batched:
+            raise ParameterError("term 'open_boundaries' cannot run in a batched ensemble (its members would share "
+                                 "the free particles); allowed: one run (no --ensemble)")
+        support = model.fluid.support
+        for name in ("depth_in", "depth_out"):
+            if getattr(self, name) < support:
+                raise ParameterError(f"parameter '{name}' = {getattr(self, name):g} m is not allowed: a buffer must "
+                                     f"be at least the kernel's support deep, {support:g} m")
+        if not self.x_out > self.x_in:
+            raise ParameterError(f"parameter 'x_out' = {self.x_out:g} m is not allowed: must be > x_in = {self.x_in:g} m")
+        if self.site_spacing <= 1.1 * support:
+            raise ParameterError(f"parameter 'site_spacing' = {self.site_spacing:g} m is not allowed: parked particles "
+                                 f"must be farther apart than a list's radius; allowed: > {1.1 * support:g} m")
+
+    def dt_limits(self, model) -> dict:
+        # a place filled at the inlet is a buffer depth behind: the buffer may move at most half a
+        # spacing a step, or the places would be filled out of order
+        peak = (1.5 if self.parabolic else 1.0) * abs(self.u_mean)
+        return {"inflow (half a spacing a step)": 0.5 * model.fluid.dx / peak} if peak > 0 else {}
+
+    def constants(self, model, device):
+        k = OpenConstants()
+        for name in ("x_in", "depth_in", "width", "u_mean", "x_out", "depth_out", "p_out", "site_spacing"):
+            setattr(k, name, float(getattr(self, name)))
+        k.parabolic = int(self.parabolic)
+        k.impedance = float(model.fluid.rho0 * model.fluid.sound_speed)
+        k.site_origin = wp.vec3(*self.site_origin)
+        k.site_rows, k.sites, k.id_stride = int(self.site_rows), int(self.sites), int(self.id_stride)
+        kT = model.inputs(self)["kT"] or 0.0
+        mass = model.fluid.rho0 * model.fluid.dx ** model.fluid.dim
+        k.thermal_speed = float(np.sqrt(kT / mass))
+        k.free = wp.zeros(self.sites, dtype=wp.int32, device=device)
+        # until the first list build lists them, the particles freed take the sites after those parked
+        k.counts = wp.array([0, 0, int(self.parked)], dtype=wp.int32, device=device)
+        return k
+
+    def stages(self, model) -> tuple:
+        return (Stage(At.DRIFT, "drift", "particles", (open_drift,)),
+                Stage(At.AFTER_DENSITY, "fill_inlet", "particles", (fill_inlet,)),
+                Stage(At.AFTER_DENSITY, "buffers", "neighbours", (buffer_select, buffer_begin, buffer_pair,
+                                                                  buffer_finish), halo=("p", "v")),
+                Stage(At.BUILD, "reset_counts", "particles", (reset_counts,)),
+                Stage(At.BUILD, "list_free", "particles", (list_free,)))
