@@ -96,6 +96,7 @@ def open_channel_setup(p):
     n = len(role)
     particles["pid"] = np.arange(n, dtype=np.int32)
     particles["open_role"] = role
+    particles["open_queue"] = np.where(role == FREE, np.cumsum(role == FREE) - 1, 0)  # the sites' order
     inflow = (lambda y: 6 * u_mean * np.clip(y / W, 0, 1) * (1 - np.clip(y / W, 0, 1))) if p["inflow"] == "parabolic" \
         else (lambda y: np.full_like(y, u_mean))
     moving = (particles["phase"] == FLUID) & (role != FREE)
@@ -103,7 +104,7 @@ def open_channel_setup(p):
     open_terms = OpenBoundaries(x_in=0.0, depth_in=depth, width=W, u_mean=u_mean, parabolic=p["inflow"] == "parabolic",
                                 x_out=length, depth_out=depth, p_out=p["p_out"],
                                 site_origin=(x_site, 1.1 * radius, 0.0), site_spacing=spacing, site_rows=rows,
-                                sites=sites, parked=reserve, id_stride=n)
+                                sites=sites, id_stride=n)
     terms = fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies), open_terms]
     s = Setup(particles=particles, model=Model(fluid=fluid, terms=terms), domain=domain,
               t_out=tuple(np.linspace(0.0, p["t_end"], p["frames"] + 1)[1:]), dt=p["dt"],

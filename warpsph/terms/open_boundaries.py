@@ -17,15 +17,18 @@ Every particle keeps a role (``open_role``):
   a list's radius, so that it has no neighbour and costs a particle's own work.
 
 So the particle count of a run is fixed (the free particles are its reserve) while the count of
-the fluid changes; output frames hold every particle with its role. The free list (the indices
-of the free particles) is rebuilt after each list build, when the particles were sorted; a
-particle placed at the inlet asks for the next build by its displacement since the last (the
-list's trigger, as a particle that moved). A place the free list cannot fill waits for the next
-build. One device, one run: the term refuses batched ensembles (their members would share the
-free particles).
+the fluid changes; output frames hold every particle with its role. The free particles form a
+queue: each keeps its number in it (``open_queue``, its site the number modulo the sites), and
+at every step the queue's head and tail and the index of each number are found again from
+those numbers alone (a minimum, a maximum and a scatter: the same on every device, and a restart
+needs nothing but the particles). A particle placed at the inlet asks for the next list build by
+its displacement since the last (the list's trigger, as a particle that moved); a place the
+queue cannot fill waits (it moves on with the buffer). One device, one run: the term refuses
+batched ensembles (their members would share the free particles) and several MPI ranks.
 """
 
 from dataclasses import dataclass
+import sys
 from typing import Any
 
 import numpy as np
@@ -39,7 +42,10 @@ from warpsph.params import ParameterError
 from warpsph.terms.base import At, Field, Stage, Term, register
 
 FLUID, INLET, OUTLET, FREE = 0, 1, 2, 3  # the roles
-FREE_COUNT, TAKEN, ARRIVED = 0, 1, 2  # the counters: free particles listed, taken since, freed since
+# the counters: the queue's first and next numbers, those taken and freed in this step, and 1 from the
+# step's drift to the end of its after-density stages (0 when a restart re-derives P outside a step)
+HEAD, TAIL, TAKEN, ARRIVED, STEPPED = 0, 1, 2, 3, 4
+EMPTY = 2 ** 31 - 1  # the head of an empty queue
 vec5 = wp.types.vector(length=5, dtype=float)
 
 
@@ -60,8 +66,8 @@ class OpenConstants:
     sites: int
     id_stride: int  # a place filled at the inlet takes the id of the particle it follows + this
     thermal_speed: float  # sqrt(kB T / m) [m/s] of an entering particle (0 at kB T = 0)
-    free: wp.array(dtype=wp.int32)  # the free particles' indices, from the last list build
-    counts: wp.array(dtype=wp.int32)  # FREE_COUNT, TAKEN, ARRIVED
+    free: wp.array(dtype=wp.int32)  # the index of the free particle of each queue number (modulo sites)
+    counts: wp.array(dtype=wp.int32)  # HEAD, TAIL, TAKEN, ARRIVED, STEPPED
 
 
 @wp.func
@@ -71,13 +77,26 @@ def inflow(i: int, particles: Any, constants: Any) -> wp.vec3:
 
 
 @wp.func
-def set_position(i: int, particles: Any, x: wp.vec3, built: wp.vec3):
-    """Place particle i at x (its number density kept), its last build's position at ``built``."""
+def set_position(i: int, particles: Any, x: wp.vec3):
+    """Place particle i at x, its number density kept. Its position at the last build stays: its list
+    and its place in the others' are those of that position until the next build (which its
+    displacement asks for), the same lists as a restart builds from the build's positions."""
     xn = position_and_density(particles.near, i)
     store_position_and_density(particles.near, i, wp.vec4(x[0], x[1], x[2], xn[3]))
-    particles.x_built[i] = built
     particles.x_carry[i] = wp.vec3(0.0)
     particles.v_carry[i] = wp.vec3(0.0)
+
+
+@wp.func
+def glide(i: int, particles: Any, control: Any, u: wp.vec3):
+    """x_i += dt u, compensated as the drift's, of an inlet buffer particle: prescribed, it may move
+    on a list of the place it was taken from until the next build (no check of its list)."""
+    xn = position_and_density(particles.near, i)
+    x = wp.vec3(xn[0], xn[1], xn[2])
+    dx = control.dt[0] * u - particles.x_carry[i]
+    xi = x + dx
+    particles.x_carry[i] = (xi - x) - dx
+    store_position_and_density(particles.near, i, wp.vec4(xi[0], xi[1], xi[2], xn[3]))
 
 
 @wp.func
@@ -85,18 +104,18 @@ def open_drift(i: int, particles: Any, constants: Any, control: Any):
     """The drift: the fluid and the solids as velocity Verlet's, the inlet buffer with the inflow,
     the outlet buffer with its extrapolated velocity; then the roles that the planes change."""
     k = constants.open_boundaries
+    if i == 0:
+        k.counts[STEPPED] = 1
     role = particles.open_role[i]
     if role == FREE:
         return
     if constants.phase_solid[particles.phase[i]] != 0:
         move(i, particles, constants, control, particles.v[i])
         return
-    if particles.open_spawn[i] != 0:
-        control.moved[0] = 1  # a place behind it waits for the free list: the next check rebuilds
     if role == INLET:
         u = inflow(i, particles, constants)
         particles.v[i] = u
-        move(i, particles, constants, control, u)
+        glide(i, particles, control, u)
         if particles.x[i][0] >= k.x_in:
             particles.open_role[i] = FLUID
             particles.open_spawn[i] = 1
@@ -110,30 +129,60 @@ def open_drift(i: int, particles: Any, constants: Any, control: Any):
     if role == FLUID and particles.x[i][0] >= k.x_out:
         particles.open_role[i] = OUTLET
         particles.open_velocity[i] = particles.v[i]
-    elif role == OUTLET and particles.x[i][0] >= k.x_out + k.depth_out:
-        site = k.counts[FREE_COUNT] + wp.atomic_add(k.counts, ARRIVED, 1)
-        x = parking_site(wp.min(site, k.sites - 1), k.site_origin, k.site_spacing, k.site_rows)
-        set_position(i, particles, x, x)  # parked: no neighbour before or after, the list stays valid
-        particles.v[i] = wp.vec3(0.0)
-        particles.open_role[i] = FREE
-        particles.open_spawn[i] = 0
 
 
 @wp.func
-def fill_inlet(i: int, particles: Any, constants: Any, control: Any):
-    """A free particle takes the place a buffer depth behind each particle that joined the fluid
-    (with the inflow's velocity and a new id), displaced from its build's position by just past
-    the list's trigger, so that the next check rebuilds the list."""
+def reset_queue(i: int, particles: Any, constants: Any, control: Any):
+    if i == 0:
+        k = constants.open_boundaries
+        k.counts[HEAD] = EMPTY
+        k.counts[TAIL] = 0
+        k.counts[TAKEN] = 0
+        k.counts[ARRIVED] = 0
+
+
+@wp.func
+def end_of_step(i: int, particles: Any, constants: Any, control: Any):
+    if i == 0:
+        constants.open_boundaries.counts[STEPPED] = 0
+
+
+@wp.func
+def find_queue(i: int, particles: Any, constants: Any, control: Any):
+    """The queue's head and tail from its numbers, and the index of each number."""
+    if particles.open_role[i] == FREE:
+        k = constants.open_boundaries
+        q = particles.open_queue[i]
+        wp.atomic_min(k.counts, HEAD, q)
+        wp.atomic_max(k.counts, TAIL, q + 1)
+        k.free[q % k.sites] = i
+
+
+@wp.func
+def free_and_fill(i: int, particles: Any, constants: Any, control: Any):
+    """An outlet particle past the buffer joins the queue's tail, parked at its site; a particle
+    that joined the fluid at the inlet has the place a buffer depth behind it filled by the queue's
+    head (the inflow's velocity, a new id); its displacement from the last build asks for the next."""
+    k = constants.open_boundaries
+    if k.counts[STEPPED] == 0:
+        return  # not in a step (a restart re-deriving P): the state stays as it is
+    if particles.open_role[i] == OUTLET and particles.x[i][0] >= k.x_out + k.depth_out:
+        q = k.counts[TAIL] + wp.atomic_add(k.counts, ARRIVED, 1)  # an empty queue's tail is 0
+        x = parking_site(q % k.sites, k.site_origin, k.site_spacing, k.site_rows)
+        set_position(i, particles, x)  # parked: beyond every list's reach
+        particles.v[i] = wp.vec3(0.0)
+        particles.open_role[i] = FREE
+        particles.open_queue[i] = q
+        return
     if particles.open_spawn[i] == 0:
         return
-    k = constants.open_boundaries
-    slot = wp.atomic_add(k.counts, TAKEN, 1)
-    if slot >= k.counts[FREE_COUNT]:
-        return  # none free since the last build: it waits (the place moves on with the buffer)
-    s = k.free[slot]
+    q = k.counts[HEAD] + wp.atomic_add(k.counts, TAKEN, 1)
+    if k.counts[HEAD] == EMPTY or q >= k.counts[TAIL]:
+        return  # the queue has none: it waits (the place moves on with the buffer)
+    s = k.free[q % k.sites]
     particles.open_spawn[i] = 0
     x = particles.x[i] - wp.vec3(k.depth_in, 0.0, 0.0)
-    set_position(s, particles, x, x - wp.vec3(0.0, 1.001 * control.trigger[0], 0.0))
+    set_position(s, particles, x)
     particles.pid[s] = particles.pid[i] + k.id_stride
     particles.open_role[s] = INLET
     particles.v[s] = inflow(s, particles, constants)
@@ -166,35 +215,17 @@ def buffer_finish(sums: vec5, i: int, particles: Any, constants: Any, control: A
     Shepard mean (kept for its drift), P = p_out + rho0 c (v_x - u_developed(y))."""
     k = constants.open_boundaries
     if particles.open_role[i] == OUTLET:
-        if sums[0] > 0.0:
-            particles.open_velocity[i] = wp.vec3(sums[2], sums[3], sums[4]) / sums[0]
         v = particles.open_velocity[i]
-        particles.v[i] = v
+        if k.counts[STEPPED] != 0:  # in a step (not a restart re-deriving P): v moves on
+            if sums[0] > 0.0:
+                v = wp.vec3(sums[2], sums[3], sums[4]) / sums[0]
+                particles.open_velocity[i] = v
+            particles.v[i] = v
         # p_out plus rho0 c times the outgoing velocity's excess over the developed flow's: a sound
         # wave leaving (p' = rho0 c u') passes the outlet instead of reflecting off a held pressure
         particles.p[i] = k.p_out + k.impedance * (v[0] - inflow_speed(particles.x[i][1], k.width, k.u_mean, 1))
     elif sums[0] > 0.0:
         particles.p[i] = sums[1] / sums[0]
-
-
-@wp.func
-def reset_counts(i: int, particles: Any, constants: Any, control: Any):
-    if i == 0:
-        k = constants.open_boundaries
-        k.counts[FREE_COUNT] = 0
-        k.counts[TAKEN] = 0
-        k.counts[ARRIVED] = 0
-
-
-@wp.func
-def list_free(i: int, particles: Any, constants: Any, control: Any):
-    """After a list build: the free particles listed, each parked at the site of its place."""
-    if particles.open_role[i] == FREE:
-        k = constants.open_boundaries
-        n = wp.atomic_add(k.counts, FREE_COUNT, 1)
-        k.free[n] = i
-        x = parking_site(wp.min(n, k.sites - 1), k.site_origin, k.site_spacing, k.site_rows)
-        set_position(i, particles, x, x)
 
 
 OPEN_ROLE = Field("open_role", wp.int32, "", "0 fluid, 1 inlet buffer, 2 outlet buffer, 3 free", output="open_role")
@@ -206,11 +237,12 @@ class OpenBoundaries(Term):
     """An inlet (x < ``x_in``, ``depth_in`` deep) at the inflow of mean ``u_mean`` across a channel
     0 < y < ``width`` and an outlet (``x_out`` to ``x_out + depth_out``) at ``p_out``; the free
     particles park on ``sites`` sites from ``site_origin``, ``site_spacing`` apart in ``site_rows``
-    rows (``parked`` of them at the start, on the first sites). ``id_stride``: the particle count,
-    with the inlet buffer's ids the highest at the start."""
+    rows (a free particle at the start: its queue number its site's). ``id_stride``: the particle
+    count, with the inlet buffer's ids the highest at the start."""
 
     name = "open_boundaries"
     fields = (OPEN_ROLE, Field("open_spawn", wp.int32, "", "1: a place behind it at the inlet is to be filled"),
+              Field("open_queue", wp.int32, "", "a free particle's number in the queue"),
               Field("open_velocity", wp.vec3, "m s-1", "an outlet buffer particle's velocity (its fluid neighbours' "
                     "Shepard mean, the last it had them)"))
     conflicts = {"transport_velocity": "the open boundaries replace the drift, as the transport velocity does",
@@ -230,10 +262,13 @@ class OpenBoundaries(Term):
     site_spacing: float = 0.0
     site_rows: int = 1
     sites: int = 1
-    parked: int = 0  # free particles parked at the start, on sites 0 ... parked - 1
     id_stride: int = 1
 
     def check(self, model):
+        mpi = sys.modules.get("mpi4py.MPI")  # an MPI run has it imported (warpsph.parallel.launch)
+        if mpi is not None and mpi.COMM_WORLD.Get_size() > 1:
+            raise ParameterError("term 'open_boundaries' runs on one rank (the free particles are a rank's own); "
+                                 "allowed: --ranks 1")
         if model.batched:
             raise ParameterError("term 'open_boundaries' cannot run in a batched ensemble (its members would share "
                                  "the free particles); allowed: one run (no --ensemble)")
@@ -266,14 +301,14 @@ class OpenBoundaries(Term):
         mass = model.fluid.rho0 * model.fluid.dx ** model.fluid.dim
         k.thermal_speed = float(np.sqrt(kT / mass))
         k.free = wp.zeros(self.sites, dtype=wp.int32, device=device)
-        # until the first list build lists them, the particles freed take the sites after those parked
-        k.counts = wp.array([0, 0, int(self.parked)], dtype=wp.int32, device=device)
+        k.counts = wp.zeros(5, dtype=wp.int32, device=device)
         return k
 
     def stages(self, model) -> tuple:
         return (Stage(At.DRIFT, "drift", "particles", (open_drift,)),
-                Stage(At.AFTER_DENSITY, "fill_inlet", "particles", (fill_inlet,)),
+                Stage(At.AFTER_DENSITY, "reset_queue", "particles", (reset_queue,)),
+                Stage(At.AFTER_DENSITY, "find_queue", "particles", (find_queue,)),
+                Stage(At.AFTER_DENSITY, "free_and_fill", "particles", (free_and_fill,)),
                 Stage(At.AFTER_DENSITY, "buffers", "neighbours", (buffer_select, buffer_begin, buffer_pair,
                                                                   buffer_finish), halo=("p", "v")),
-                Stage(At.BUILD, "reset_counts", "particles", (reset_counts,)),
-                Stage(At.BUILD, "list_free", "particles", (list_free,)))
+                Stage(At.AFTER_DENSITY, "end_of_step", "particles", (end_of_step,)))
