@@ -26,7 +26,9 @@ from warpsph.scenario import Check, Scenario, Setup, solid_and_fluid
 from warpsph.scenarios.channel import CHANNEL, FLUID, WALL
 from warpsph.solver import SKIN
 from warpsph.terms.common import fluid_terms
+from warpsph.measure import block_mean, layer_temperatures
 from warpsph.terms.open_boundaries import FREE, INLET, OUTLET, OpenBoundaries
+from warpsph.terms.random_stress import RandomStress
 from warpsph.terms.walls import Walls
 
 PARAMS = {**{k: v for k, v in CHANNEL.items() if k not in ("t_out", "slip_length", "viscosity_ratio")},
@@ -38,6 +40,7 @@ PARAMS = {**{k: v for k, v in CHANNEL.items() if k not in ("t_out", "slip_length
           "p_out": Param(0.0, "Pa", "the outlet's pressure (the equation of state's: 0 at rho0)"),
           "mach": Param(0.02, "", "Mach number of the inflow's peak (the pressure drop over rho0 c^2 is 48 Ma^2 ... "
                                   "small: the fluid's density within 0.5% of rho0)", low=0.0, low_open=True, high=0.5),
+          "kT": Param(0.0, "J", "thermal energy kB T of the random stress (0: none)", low=0.0),
           "reserve": Param(0.1, "", "free particles at the start, as a fraction of the fluid's", low=0.0, low_open=True,
                            high=2.0),
           "t_end": Param(1.0, "s", "simulated time", low=0.0, low_open=True),
@@ -72,7 +75,9 @@ def open_channel_setup(p):
     back = -depth - 2 * dx
     domain = Domain(lo=(back, -layers * dx, 0.0), hi=(back + math.ceil((x_end - back) / dx) * dx, W + layers * dx, 0.0),
                     periodic=(False, False, False))
-    fluid = Fluid(dim=2, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=peak / p["mach"], v_max=peak,
+    v_thermal = math.sqrt(p["kT"] / (p["rho0"] * dx ** 2))  # 6 of them: a draw beyond is exp(-18)
+    fluid = Fluid(dim=2, kernel=p["kernel"], h=h, dx=dx, rho0=p["rho0"], sound_speed=peak / p["mach"],
+                  v_max=max(peak, 6 * v_thermal),
                   phases=(Phase("fluid"), Phase("wall", solid=True)), seed=p.get("seed", 0))
     bodies = (Body("bottom", HalfSpace((0.0, 0.0, 0.0), (0.0, 1.0, 0.0))),
               Body("top", HalfSpace((0.0, W, 0.0), (0.0, -1.0, 0.0))))
@@ -106,6 +111,7 @@ def open_channel_setup(p):
                                 site_origin=(x_site, 1.1 * radius, 0.0), site_spacing=spacing, site_rows=rows,
                                 sites=sites, id_stride=n)
     terms = fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies), open_terms]
+    terms += [RandomStress(kT=p["kT"])] if p["kT"] > 0 else []
     s = Setup(particles=particles, model=Model(fluid=fluid, terms=terms), domain=domain,
               t_out=tuple(np.linspace(0.0, p["t_end"], p["frames"] + 1)[1:]), dt=p["dt"],
               porosity=(filling.porosity, filling.geometric_porosity))
@@ -125,7 +131,8 @@ def open_channel_analyse(p, frames) -> dict:
     length = round(p["length"] * n) * dx
     u_mean = p["reynolds"] * p["nu"] / W
     lo, hi = p["developed"] * W, length - p["developed"] * W
-    sums, counts, rates, densities, counted = np.zeros(n), np.zeros(n), [], [], []
+    sums, counts, rates, densities, counted, heat = np.zeros(n), np.zeros(n), [], [], [], []
+    reach = get_kernel(p["kernel"]).support(p["h_over_dx"] * dx)  # the layers at the planes: a support deep
     created, seen = np.zeros(n), set()  # per inlet lane: the places filled so far (new ids, each counted once)
     for k in range(len(times)):
         x, v, role, pid = (g[f"{name}/value"][k] for name in ("position", "velocity", "open_role", "id"))
@@ -140,6 +147,11 @@ def open_channel_analyse(p, frames) -> dict:
         np.add.at(sums, lane[developed], v[developed, 0])
         np.add.at(counts, lane[developed], 1)
         rates.append(np.mean(v[developed, 0]) / u_mean)
+        if p["kT"] > 0:  # m <(v - u(y))_a^2> / kB T at the inlet, in the developed part, at the outlet
+            excess = np.array(v, dtype=np.float64)
+            excess[:, 0] -= 6 * u_mean * x[:, 1] * (W - x[:, 1]) / W ** 2
+            heat.append(layer_temperatures(np.where(inside, x[:, 0], np.nan)[None], excess[None], g["mass"][:],
+                                           p["kT"], 2, [0.0, reach, lo, hi, length - reach, length])[0])
         densities.append(np.mean(g["density/value"][k][inside]) / p["rho0"])
         # each lane's continuous count: the places filled plus the lattice's phase, its front's distance past
         # the plane behind x_in (the count steps by one as the phase wraps)
@@ -150,7 +162,11 @@ def open_channel_analyse(p, frames) -> dict:
     y = (np.arange(n) + 0.5) * dx
     exact = 6 * u_mean * y * (W - y) / W ** 2
     span = times[used[-1]] - times[used[0]]
-    return {"profile": sums / counts, "exact": exact, "l2_error": float(relative_l2(sums / counts, exact)),
+    thermal = {}
+    if heat:  # the layers' mean over both components and its block error over the frames
+        mean, error = block_mean(np.array(heat).mean(axis=2))
+        thermal = {"temperature_ratio": mean[[0, 2, 4]], "temperature_error": error[[0, 2, 4]]}
+    return {**thermal, "profile": sums / counts, "exact": exact, "l2_error": float(relative_l2(sums / counts, exact)),
             "flow_rate_ratio": float(np.mean(rates)), "flow_rate_rms": float(np.std(rates)),
             "inlet_rate_ratio": float((counted[-1] - counted[0]) / span / (u_mean * W / dx ** 2)),
             "density_ratio": float(np.mean(densities)), "frames_used": len(used)}
@@ -161,7 +177,11 @@ def open_channel_check(p, r):
                   "plane Poiseuille flow"),
             Check("|Q / (U W) - 1| in the developed part", abs(r["flow_rate_ratio"] - 1), 0.01, "the inflow's flux"),
             Check("|inlet particle rate / (U W / dx^2) - 1|", abs(r["inlet_rate_ratio"] - 1), 0.005, "the inflow's flux"),
-            Check("|<rho> / rho0 - 1| of the fluid", abs(r["density_ratio"] - 1), 0.005, "rho0")]
+            Check("|<rho> / rho0 - 1| of the fluid", abs(r["density_ratio"] - 1), 0.005, "rho0")] + [
+            Check(f"|m <(v - u(y))^2> / kB T - 1| {where} (its standard error {e:.2g})", abs(t - 1), 0.03,
+                  "equipartition at kB T") for where, t, e in zip(("at the inlet", "in the developed part", "at the outlet"),
+                                                                 r.get("temperature_ratio", ()),
+                                                                 r.get("temperature_error", ()))]
 
 
 OPEN_CHANNEL = Scenario("open_channel", "plane Poiseuille flow through an inlet and an outlet", PARAMS,

@@ -9,7 +9,7 @@ Every particle keeps a role (``open_role``):
   fluid neighbours' pressure. When one crosses x_in it joins the fluid (at kB T > 0 with a
   thermal velocity added), and a free particle takes its place a buffer depth behind, with a new
   id (its own + the id stride: ids are never reused, so every pair's noise key is new);
-- 2, the outlet buffer (x_out <= x < x_out + depth): it is held at p_out and moves with the
+- 2, the outlet buffer (x_out <= x < x_out + depth): it is held at p_out and moves along x with the
   Shepard mean of its fluid neighbours' velocity, or the last it had (what leaves, leaves: the
   extrapolated velocity carries waves out instead of reflecting them off a wall). Past the buffer
   it is freed;
@@ -211,14 +211,14 @@ def buffer_pair(sums: vec5, i: int, j: int, r_ij: wp.vec3, r: float, particles: 
 
 @wp.func
 def buffer_finish(sums: vec5, i: int, particles: Any, constants: Any, control: Any, out: Any):
-    """The inlet buffer: P the Shepard mean of its fluid neighbours'; the outlet buffer: v their
+    """The inlet buffer: P the Shepard mean of its fluid neighbours'; the outlet buffer: v_x their
     Shepard mean (kept for its drift), P = p_out + rho0 c (v_x - u_developed(y))."""
     k = constants.open_boundaries
     if particles.open_role[i] == OUTLET:
         v = particles.open_velocity[i]
         if k.counts[STEPPED] != 0:  # in a step (not a restart re-deriving P): v moves on
-            if sums[0] > 0.0:
-                v = wp.vec3(sums[2], sums[3], sums[4]) / sums[0]
+            if sums[0] > 0.0:  # along x alone: the buffer's lanes stay clear of the walls
+                v = wp.vec3(sums[2] / sums[0], 0.0, 0.0)
                 particles.open_velocity[i] = v
             particles.v[i] = v
         # p_out plus rho0 c times the outgoing velocity's excess over the developed flow's: a sound
