@@ -131,8 +131,7 @@ def open_channel_analyse(p, frames) -> dict:
     length = round(p["length"] * n) * dx
     u_mean = p["reynolds"] * p["nu"] / W
     lo, hi = p["developed"] * W, length - p["developed"] * W
-    sums, counts, rates, densities, counted, heat = np.zeros(n), np.zeros(n), [], [], [], []
-    reach = get_kernel(p["kernel"]).support(p["h_over_dx"] * dx)  # the layers at the planes: a support deep
+    sums, counts, rates, densities, counted = np.zeros(n), np.zeros(n), [], [], []
     created, seen = np.zeros(n), set()  # per inlet lane: the places filled so far (new ids, each counted once)
     for k in range(len(times)):
         x, v, role, pid = (g[f"{name}/value"][k] for name in ("position", "velocity", "open_role", "id"))
@@ -147,11 +146,6 @@ def open_channel_analyse(p, frames) -> dict:
         np.add.at(sums, lane[developed], v[developed, 0])
         np.add.at(counts, lane[developed], 1)
         rates.append(np.mean(v[developed, 0]) / u_mean)
-        if p["kT"] > 0:  # m <(v - u(y))_a^2> / kB T at the inlet, in the developed part, at the outlet
-            excess = np.array(v, dtype=np.float64)
-            excess[:, 0] -= 6 * u_mean * x[:, 1] * (W - x[:, 1]) / W ** 2
-            heat.append(layer_temperatures(np.where(inside, x[:, 0], np.nan)[None], excess[None], g["mass"][:],
-                                           p["kT"], 2, [0.0, reach, lo, hi, length - reach, length])[0])
         densities.append(np.mean(g["density/value"][k][inside]) / p["rho0"])
         # each lane's continuous count: the places filled plus the lattice's phase, its front's distance past
         # the plane behind x_in (the count steps by one as the phase wraps)
@@ -162,14 +156,41 @@ def open_channel_analyse(p, frames) -> dict:
     y = (np.arange(n) + 0.5) * dx
     exact = 6 * u_mean * y * (W - y) / W ** 2
     span = times[used[-1]] - times[used[0]]
-    thermal = {}
-    if heat:  # the layers' mean over both components and its block error over the frames
-        mean, error = block_mean(np.array(heat).mean(axis=2))
-        thermal = {"temperature_ratio": mean[[0, 2, 4]], "temperature_error": error[[0, 2, 4]]}
-    return {**thermal, "profile": sums / counts, "exact": exact, "l2_error": float(relative_l2(sums / counts, exact)),
+    return {**(temperatures(p, g, used) if p["kT"] > 0 else {}), "profile": sums / counts, "exact": exact, "l2_error": float(relative_l2(sums / counts, exact)),
             "flow_rate_ratio": float(np.mean(rates)), "flow_rate_rms": float(np.std(rates)),
             "inlet_rate_ratio": float((counted[-1] - counted[0]) / span / (u_mean * W / dx ** 2)),
             "density_ratio": float(np.mean(densities)), "frames_used": len(used)}
+
+
+def temperatures(p, g, used) -> dict:
+    """m <(v - <v>)_a^2> / kB T of the fluid a support deep at the inlet, in the developed part and a
+    support deep at the outlet, <v> the mean over the frames ``used`` of each row of particles in each,
+    with the block error over the frames."""
+    W, n = p["width"], p["n_across"]
+    dx = W / n
+    length = round(p["length"] * n) * dx
+    reach = get_kernel(p["kernel"]).support(p["h_over_dx"] * dx)
+    edges = [0.0, reach, p["developed"] * W, length - p["developed"] * W, length - reach, length]
+    frames = []
+    for k in used:
+        x, v, role = g["position/value"][k], g["velocity/value"][k], g["open_role/value"][k]
+        inside = (role == 0) & (g["species/value"][k] == FLUID)
+        layer = np.where(inside, np.searchsorted(edges, x[:, 0]) - 1, -1)
+        frames.append((layer, np.clip(np.floor(x[:, 1] / dx).astype(int), 0, n - 1), np.array(v, dtype=np.float64)))
+    sums, counts = np.zeros((5, n, 2)), np.zeros((5, n, 1))
+    for layer, row, v in frames:
+        ok = (layer >= 0) & (layer < 5)
+        np.add.at(sums, (layer[ok], row[ok]), v[ok])
+        np.add.at(counts, (layer[ok], row[ok]), 1)
+    mean = sums / np.maximum(counts, 1)
+    series = []
+    for layer, row, v in frames:
+        ok = (layer >= 0) & (layer < 5)
+        excess = np.where(ok[:, None], v - mean[np.clip(layer, 0, 4), row], 0.0)
+        series.append(layer_temperatures(np.where(ok, layer, np.nan)[None], excess[None], g["mass"][:], p["kT"], 2,
+                                         np.arange(6) - 0.5)[0].mean(axis=1))  # the layers' indices binned
+    value, error = block_mean(np.array(series))
+    return {"temperature_ratio": value[[0, 2, 4]], "temperature_error": error[[0, 2, 4]]}
 
 
 def open_channel_check(p, r):
