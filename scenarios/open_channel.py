@@ -6,10 +6,11 @@ widths), y across it between the no-slip walls y < 0 and y > W. The inlet buffer
 with the inflow of mean ``u_mean`` (Re = u_mean W / nu), parabolic or uniform; the outlet buffer
 (x > L_f) is held at ``p_out``. Beyond the outlet the free particles wait on their parking sites.
 The fluid starts with the inflow's profile at rest pressure. Its results, over the frames after
-``settle`` of the run: the relative L2 error of v_x against the Poiseuille profile 6 U y (W - y)
-/ W^2 in the developed part (``developed`` widths from each plane), the flow rate there against
-U W, the rate at which the inlet gives the fluid particles against U W / dx^2, and the fluid's
-mean density against rho0. 2D.
+``settle`` of the run: the relative L2 error of each row's time-mean v_x against the Poiseuille
+profile 6 U y (W - y) / W^2 in the developed part (``developed`` widths from each plane), the flow
+rate there against U W, the rate at which the inlet gives the fluid particles against U W / dx^2,
+and the fluid's mean density against rho0; at ``kT`` > 0 (the random stress) also the kinetic
+temperature about each row's mean a support deep at each plane and in the developed part. 2D.
 """
 
 import math
@@ -199,7 +200,7 @@ def open_channel_check(p, r):
             Check("|Q / (U W) - 1| in the developed part", abs(r["flow_rate_ratio"] - 1), 0.01, "the inflow's flux"),
             Check("|inlet particle rate / (U W / dx^2) - 1|", abs(r["inlet_rate_ratio"] - 1), 0.005, "the inflow's flux"),
             Check("|<rho> / rho0 - 1| of the fluid", abs(r["density_ratio"] - 1), 0.005, "rho0")] + [
-            Check(f"|m <(v - u(y))^2> / kB T - 1| {where} (its standard error {e:.2g})", abs(t - 1), 0.03,
+            Check(f"|m <(v - <v>)^2> / kB T - 1| {where} (its standard error {e:.2g})", abs(t - 1), 0.03,
                   "equipartition at kB T") for where, t, e in zip(("at the inlet", "in the developed part", "at the outlet"),
                                                                  r.get("temperature_ratio", ()),
                                                                  r.get("temperature_error", ()))]
