@@ -41,8 +41,9 @@ def chart_open_channel(tables: list, axes):
 
 def summary_open_channel(table: dict) -> list:
     rows = []
-    for row in table["cases"]:
-        for c in row["checks"]:
+    for row in table["cases"]:  # at kB T > 0 its temperatures (the flow's checks are the default's)
+        thermal = "kT" in row["overrides"]
+        for c in [c for c in row["checks"] if not thermal or "kB T" in c["quantity"]]:
             rows.append((f"2D open channel, 16 across, {row['label']}: {c['quantity']}", f"{c['value']:.3g}",
                          f"{c['bound']:.3g}" + ("" if c["passed"] else " (fails)")))
     return rows
