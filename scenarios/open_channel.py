@@ -4,8 +4,10 @@
 x runs along the channel from the inlet plane x = 0 to the outlet plane x = L_f (``length``
 widths), y across it between the no-slip walls y < 0 and y > W. The inlet buffer (x < 0) moves
 with the inflow of mean ``u_mean`` (Re = u_mean W / nu), parabolic or uniform; the outlet buffer
-(x > L_f) is held at ``p_out``. Beyond the outlet the free particles wait on their parking sites.
-The fluid starts with the inflow's profile at rest pressure. Its results, over the frames after
+(x > L_f) is held at ``p_out``; with ``drive`` = pressure the inlet is held instead at p_in = p_out
++ 12 mu u_mean L_f / W^2 and the fluid starts from rest (its check: the flow rate against the
+pressure drop's). Beyond the outlet the free particles wait on their parking sites. The fluid
+starts with the inflow's profile at rest pressure. Its results, over the frames after
 ``settle`` of the run: the relative L2 error of each row's time-mean v_x against the Poiseuille
 profile 6 U y (W - y) / W^2 in the developed part (``developed`` widths from each plane), the flow
 rate there against U W, the rate at which the inlet gives the fluid particles against U W / dx^2,
@@ -37,6 +39,8 @@ PARAMS = {**{k: v for k, v in CHANNEL.items() if k not in ("t_out", "slip_length
           "n_across": Param(16, "", "fluid particles across the channel", low=4, high=4096),
           "length": Param(4.0, "", "the channel's length between the planes, in widths", low=1.0, high=1000.0),
           "reynolds": Param(5.0, "", "Re = u_mean W / nu", low=0.0, low_open=True, high=100.0),
+          "drive": Param("inflow", "", "what drives the flow: the inflow's profile, or the two pressures p_in = "
+                         "p_out + 12 mu u_mean L_f / W^2 (from rest)", choices=("inflow", "pressure")),
           "inflow": Param("parabolic", "", "the inflow's profile", choices=("parabolic", "uniform")),
           "p_out": Param(0.0, "Pa", "the outlet's pressure (the equation of state's: 0 at rho0)"),
           "mach": Param(0.02, "", "Mach number of the inflow's peak (the pressure drop over rho0 c^2 is 48 Ma^2 ... "
@@ -61,7 +65,8 @@ def open_channel_setup(p):
     length = round(p["length"] * p["n_across"]) * dx
     depth = (layers + 1) * dx  # each buffer: a support and a spacing
     u_mean = p["reynolds"] * p["nu"] / W
-    peak = 1.5 * u_mean if p["inflow"] == "parabolic" else u_mean
+    pressure = p["drive"] == "pressure"
+    peak = 1.5 * u_mean if p["inflow"] == "parabolic" or pressure else u_mean
     radius = (1 + SKIN) * support  # a list's radius: the parking sites are farther apart than that
     spacing = 1.2 * radius
     rows = int((W - 2 * 1.1 * radius) // spacing) + 1
@@ -105,10 +110,11 @@ def open_channel_setup(p):
     particles["open_queue"] = np.where(role == FREE, np.cumsum(role == FREE) - 1, 0)  # the sites' order
     inflow = (lambda y: 6 * u_mean * np.clip(y / W, 0, 1) * (1 - np.clip(y / W, 0, 1))) if p["inflow"] == "parabolic" \
         else (lambda y: np.full_like(y, u_mean))
-    moving = (particles["phase"] == FLUID) & (role != FREE)
+    moving = (particles["phase"] == FLUID) & (role != FREE) & (not pressure)  # driven by pressure: from rest
     particles["v"][moving, 0] = inflow(particles["x"][moving, 1])
     open_terms = OpenBoundaries(x_in=0.0, depth_in=depth, width=W, u_mean=u_mean, parabolic=p["inflow"] == "parabolic",
-                                x_out=length, depth_out=depth, p_out=p["p_out"],
+                                x_out=length, depth_out=depth, p_out=p["p_out"], lanes=p["n_across"],
+                                p_in=p["p_out"] + 12 * p["rho0"] * p["nu"] * u_mean * length / W ** 2 if pressure else None,
                                 site_origin=(x_site, 1.1 * radius, 0.0), site_spacing=spacing, site_rows=rows,
                                 sites=sites, id_stride=n)
     terms = fluid_terms(p, nu=p["nu"]) + [Walls(bodies=bodies), open_terms]
@@ -195,6 +201,10 @@ def temperatures(p, g, used) -> dict:
 
 
 def open_channel_check(p, r):
+    if p["drive"] == "pressure":
+        return [Check("|Q / Q(dp) - 1| in the developed part", abs(r["flow_rate_ratio"] - 1), 0.02,
+                      "Q(dp) = W^3 (p_in - p_out) / (12 mu L_f)"),
+                Check("|<rho> / rho0 - 1| of the fluid", abs(r["density_ratio"] - 1), 0.005, "rho0")]
     return [Check("relative L2 error of the time-mean v_x in the developed part", r["l2_error"], 0.01,
                   "plane Poiseuille flow"),
             Check("|Q / (U W) - 1| in the developed part", abs(r["flow_rate_ratio"] - 1), 0.01, "the inflow's flux"),

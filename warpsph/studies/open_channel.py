@@ -1,6 +1,6 @@
-"""The open channel (the scene ``open_channel``): its checks at the default, and the temperature
-next to the inlet and the outlet at kB T > 0, with the flow and nearly without it (study, where
-it fails)."""
+"""The open channel (the scene ``open_channel``): its checks at the default and driven by the two
+pressures, and the temperature next to the inlet and the outlet at kB T > 0, with the flow and
+nearly without it (study, where it fails)."""
 
 import numpy as np
 
@@ -8,6 +8,7 @@ from warpsph.studies.registry import register, run_case
 
 THERMAL_KT = 4e-12  # J: the thermal speed a fifth of the inflow's mean at 16 across
 CASES = (("Re = 5, kB T = 0", {}),
+         ("Re = 5, driven by the two pressures, from rest", {"drive": "pressure"}),
          ("Re = 5, kB T > 0", {"kT": THERMAL_KT, "frames": 200}),
          ("Re = 0.01, kB T > 0", {"kT": THERMAL_KT, "frames": 200, "reynolds": 0.01, "mach": 4e-5}))  # c kept
 

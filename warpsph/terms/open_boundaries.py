@@ -9,10 +9,10 @@ Every particle keeps a role (``open_role``):
   fluid neighbours' pressure. When one crosses x_in it joins the fluid (at kB T > 0 with a
   thermal velocity added), and a free particle takes its place a buffer depth behind, with a new
   id (its own + the id stride: ids are never reused, so every pair's noise key is new);
-- 2, the outlet buffer (x_out <= x < x_out + depth): it is held at p_out and moves along x with the
-  Shepard mean of its fluid neighbours' velocity, or the last it had (what leaves, leaves: the
-  extrapolated velocity carries waves out instead of reflecting them off a wall). Past the buffer
-  it is freed;
+- 2, the outlet buffer (x_out <= x < x_out + depth): it is held at p_out and moves along x with
+  its lane's (particle row's) mean velocity of the lane's fluid neighbours (what leaves, leaves:
+  the extrapolated velocity carries waves out instead of reflecting them off a wall; one velocity
+  a lane keeps its particles apart). Past the buffer it is freed;
 - 3, free: parked at a site of its own beyond the outlet, farther from every other particle than
   a list's radius, so that it has no neighbour and costs a particle's own work.
 
@@ -56,6 +56,10 @@ class OpenConstants:
     width: float  # the channel's width [m], 0 < y < width
     u_mean: float  # the inflow's mean speed [m/s]
     parabolic: int  # 1: the Poiseuille profile; 0: uniform
+    pressure_inlet: int  # 1: the inlet held at p_in, each lane moving with its fluid neighbours' mean v_x
+    p_in: float  # the inlet's pressure [Pa] (pressure_inlet)
+    lanes: int  # the buffers' lanes across the width (their particle rows)
+    lane_sums: wp.array(dtype=wp.vec2)  # per lane, the inlet's then the outlet's: sum_f W v_x, sum_f W
     x_out: float  # the outlet plane [m]
     depth_out: float  # the outlet buffer's depth [m]
     p_out: float  # the outlet's pressure [Pa]
@@ -72,8 +76,17 @@ class OpenConstants:
 
 @wp.func
 def inflow(i: int, particles: Any, constants: Any) -> wp.vec3:
+    """The inlet buffer's velocity: the profile's, or at a held pressure its lane's."""
     k = constants.open_boundaries
+    if k.pressure_inlet != 0:
+        return particles.open_velocity[i]
     return wp.vec3(inflow_speed(particles.x[i][1], k.width, k.u_mean, k.parabolic), 0.0, 0.0)
+
+
+@wp.func
+def lane(i: int, particles: Any, constants: Any) -> int:
+    k = constants.open_boundaries
+    return wp.clamp(int(wp.floor(particles.x[i][1] / k.width * float(k.lanes))), 0, k.lanes - 1)
 
 
 @wp.func
@@ -139,6 +152,8 @@ def reset_queue(i: int, particles: Any, constants: Any, control: Any):
         k.counts[TAIL] = 0
         k.counts[TAKEN] = 0
         k.counts[ARRIVED] = 0
+        for n in range(2 * k.lanes):
+            k.lane_sums[n] = wp.vec2(0.0)
 
 
 @wp.func
@@ -185,6 +200,7 @@ def free_and_fill(i: int, particles: Any, constants: Any, control: Any):
     set_position(s, particles, x)
     particles.pid[s] = particles.pid[i] + k.id_stride
     particles.open_role[s] = INLET
+    particles.open_velocity[s] = particles.open_velocity[i]  # its lane's (a held inlet pressure)
     particles.v[s] = inflow(s, particles, constants)
     particles.a[s] = wp.vec3(0.0)
 
@@ -211,21 +227,38 @@ def buffer_pair(sums: vec5, i: int, j: int, r_ij: wp.vec3, r: float, particles: 
 
 @wp.func
 def buffer_finish(sums: vec5, i: int, particles: Any, constants: Any, control: Any, out: Any):
-    """The inlet buffer: P the Shepard mean of its fluid neighbours'; the outlet buffer: v_x their
-    Shepard mean (kept for its drift), P = p_out + rho0 c (v_x - u_developed(y))."""
+    """The inlet buffer: P the Shepard mean of its fluid neighbours' (at a held pressure P = p_in, and
+    its neighbours' W v_x and W summed for its lane); the outlet buffer: their W v_x and W summed
+    for its lane, P = p_out + rho0 c (v_x - u_developed(y)) (at a held inlet pressure p_out)."""
     k = constants.open_boundaries
     if particles.open_role[i] == OUTLET:
         v = particles.open_velocity[i]
-        if k.counts[STEPPED] != 0:  # in a step (not a restart re-deriving P): v moves on
-            if sums[0] > 0.0:  # along x alone: the buffer's lanes stay clear of the walls
-                v = wp.vec3(sums[2] / sums[0], 0.0, 0.0)
-                particles.open_velocity[i] = v
-            particles.v[i] = v
+        if k.counts[STEPPED] != 0:  # in a step (not a restart re-deriving P): the lane's sums
+            wp.atomic_add(k.lane_sums, k.lanes + lane(i, particles, constants), wp.vec2(sums[2], sums[0]))
         # p_out plus rho0 c times the outgoing velocity's excess over the developed flow's: a sound
         # wave leaving (p' = rho0 c u') passes the outlet instead of reflecting off a held pressure
         particles.p[i] = k.p_out + k.impedance * (v[0] - inflow_speed(particles.x[i][1], k.width, k.u_mean, 1))
+    elif k.pressure_inlet != 0:
+        particles.p[i] = k.p_in
+        if k.counts[STEPPED] != 0:
+            wp.atomic_add(k.lane_sums, lane(i, particles, constants), wp.vec2(sums[2], sums[0]))
     elif sums[0] > 0.0:
         particles.p[i] = sums[1] / sums[0]
+
+
+@wp.func
+def lane_velocity(i: int, particles: Any, constants: Any, control: Any):
+    """Each outlet particle (and at a held pressure each inlet particle) moves with its lane's mean
+    v_x of the lane's fluid neighbours, the last it had where none: a lane keeps its spacing, and
+    a place filled at an inlet lane's back is free."""
+    k = constants.open_boundaries
+    role = particles.open_role[i]
+    if k.counts[STEPPED] == 0 or not (role == OUTLET or (role == INLET and k.pressure_inlet != 0)):
+        return
+    sums = k.lane_sums[lane(i, particles, constants) + wp.where(role == OUTLET, k.lanes, 0)]
+    if sums[1] > 0.0:  # along x: the lanes stay clear of the walls
+        particles.open_velocity[i] = wp.vec3(sums[0] / sums[1], 0.0, 0.0)
+    particles.v[i] = particles.open_velocity[i]
 
 
 OPEN_ROLE = Field("open_role", wp.int32, "", "0 fluid, 1 inlet buffer, 2 outlet buffer, 3 free", output="open_role")
@@ -258,6 +291,8 @@ class OpenBoundaries(Term):
     x_out: float = 0.0
     depth_out: float = 0.0
     p_out: float = 0.0
+    p_in: float | None = None  # a pressure [Pa] that holds the inlet, instead of the inflow's profile
+    lanes: int = 1  # the buffers' particle rows across the width
     site_origin: tuple = (0.0, 0.0, 0.0)
     site_spacing: float = 0.0
     site_rows: int = 1
@@ -294,7 +329,11 @@ class OpenBoundaries(Term):
         for name in ("x_in", "depth_in", "width", "u_mean", "x_out", "depth_out", "p_out", "site_spacing"):
             setattr(k, name, float(getattr(self, name)))
         k.parabolic = int(self.parabolic)
-        k.impedance = float(model.fluid.rho0 * model.fluid.sound_speed)
+        k.pressure_inlet, k.p_in, k.lanes = int(self.p_in is not None), float(self.p_in or 0.0), int(self.lanes)
+        k.lane_sums = wp.zeros(2 * max(self.lanes, 1), dtype=wp.vec2, device=device)  # the inlet's, the outlet's
+        # the characteristic condition takes the developed flow of the inflow's mean; with a held inlet
+        # pressure the flow is the run's to find, and the outlet holds p_out alone
+        k.impedance = float(model.fluid.rho0 * model.fluid.sound_speed) if self.p_in is None else 0.0
         k.site_origin = wp.vec3(*self.site_origin)
         k.site_rows, k.sites, k.id_stride = int(self.site_rows), int(self.sites), int(self.id_stride)
         kT = model.inputs(self)["kT"] or 0.0
@@ -311,4 +350,5 @@ class OpenBoundaries(Term):
                 Stage(At.AFTER_DENSITY, "free_and_fill", "particles", (free_and_fill,)),
                 Stage(At.AFTER_DENSITY, "buffers", "neighbours", (buffer_select, buffer_begin, buffer_pair,
                                                                   buffer_finish), halo=("p", "v")),
+                Stage(At.AFTER_DENSITY, "lane_velocity", "particles", (lane_velocity,)),
                 Stage(At.AFTER_DENSITY, "end_of_step", "particles", (end_of_step,)))
