@@ -29,7 +29,7 @@ def chart_open_channel(tables: list, axes):
         axes[0].plot(y, np.array(row["profile"]) / np.mean(row["exact"]), "o", ms=4,
                      label=f"SPH, time mean in the developed part ({table['device']})")
         axes[0].plot(y, np.array(row["exact"]) / np.mean(row["exact"]), "-", lw=0.8, label="Poiseuille")
-        for k, row in enumerate(table["cases"][1:]):
+        for k, row in enumerate(r for r in table["cases"] if "temperature_ratio" in r):
             axes[1].errorbar(np.arange(3) + 0.1 * k, row["temperature_ratio"], yerr=row["temperature_error"],
                              fmt="o", capsize=3, label=row["label"])
     axes[0].set(xlabel="y / W", ylabel="v_x / U", title="open channel, 16 across: the developed profile")
