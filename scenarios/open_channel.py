@@ -93,7 +93,7 @@ def open_channel_setup(p):
     particles, filling = solid_and_fluid(bodies, span, fluid, solid_phase=WALL)
     x, fluid_at = particles["x"], particles["phase"] == FLUID
     role = np.where(fluid_at & (x[:, 0] < 0), INLET, np.where(fluid_at & (x[:, 0] >= length), OUTLET, 0))
-    # the free particles on their sites (a site's index is its place in the free list: the term's)
+    # the free particles on their sites, site k for queue number k (the term's queue)
     k = np.arange(reserve)
     parked = np.column_stack([x_site + spacing * (k // rows), 1.1 * radius + spacing * (k % rows), np.zeros(reserve)])
     extra = {"x": parked, "v": np.zeros_like(parked), "phase": np.full(reserve, FLUID), "body": np.full(reserve, -1),

@@ -89,5 +89,6 @@ def test_gravity_rolls_the_spectrum_off_at_lambda(tmp_path):
     p = resolve(scene.params, over)
     with h5py.File(tmp_path / "giant_fluctuations.h5") as f:
         row = fits_with_gravity(spectrum_row(p, [scene.analyse(p, f)]))
+    # the fit's minimum inside its grid, and its error under 15% of Lambda L: a test that can tell a wrong roll-off
     assert not row["at_edge"] and row["rolloff_fit_l_error"] < 1.5
     assert abs(row["rolloff_fit_l"] - 10.0) < 3 * row["rolloff_fit_l_error"]

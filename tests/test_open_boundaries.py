@@ -31,6 +31,7 @@ def test_a_run_with_an_inlet_and_an_outlet_restarts_bit_for_bit(tmp_path):
         assert np.array_equal(resumed.final[name], full.final[name]), name
     made = full.final["pid"] >= n
     assert made_before > 20 and made.sum() > made_before
+    # the inlet buffer keeps its 10 lanes x 4 places (a support and a spacing deep) filled: none lost
     assert np.sum(full.final["open_role"] == FREE) > 0 and np.sum(full.final["open_role"] == INLET) == 40
     assert len(np.unique(full.final["pid"])) == n  # no id twice
     with h5py.File(full.path) as f:  # every frame holds every particle, its role and its id

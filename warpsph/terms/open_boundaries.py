@@ -191,9 +191,11 @@ def free_and_fill(i: int, particles: Any, constants: Any, control: Any):
         return
     if particles.open_spawn[i] == 0:
         return
-    q = k.counts[HEAD] + wp.atomic_add(k.counts, TAKEN, 1)
-    if k.counts[HEAD] == EMPTY or q >= k.counts[TAIL]:
+    if k.counts[HEAD] == EMPTY:
         return  # the queue has none: it waits (the place moves on with the buffer)
+    q = k.counts[HEAD] + wp.atomic_add(k.counts, TAKEN, 1)
+    if q >= k.counts[TAIL]:
+        return
     s = k.free[q % k.sites]
     particles.open_spawn[i] = 0
     x = particles.x[i] - wp.vec3(k.depth_in, 0.0, 0.0)
